@@ -1,0 +1,1 @@
+# plugin/: the MeshLab 2020.09 filter plugin.
