@@ -1,0 +1,53 @@
+#pragma once
+// The seam and stitch types TrueSeams knows, loaded from the declarative tables in
+// core/seam_types/ and core/stitch_types/ (installed to <datadir>/trueseams/). Users add
+// their own types by dropping files there (or into $TRUESEAMS_DATA_DIR) — no recompile.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trueseams/util/status.h"
+
+namespace trueseams {
+
+/// One ISO 4916 seam type (or the piece fold), as listed in a seam-types table.
+struct SeamTypeInfo {
+  std::string code;                     ///< canonical code, e.g. "1.01.01"; "fold" for piece folds
+  std::vector<std::string> names;       ///< accepted spellings in plans ("SSa 1.01", ...)
+  int isoClass = 1;                     ///< 1 SS, 2 LS, 3 BS, 4 FS, 6 EF, 0 piece fold
+  std::string name;                     ///< human-readable name
+  int sides = 2;                        ///< fabric sides taken: 2 seam, 1 edge finish, 0 fold
+  int layers = 2;                       ///< layers across the seam at its thickest
+  int rows = 1;                         ///< needle rows
+  std::vector<std::string> variations;  ///< accepted variation strings; the first is the default
+};
+
+/// One ISO 4915 stitch type.
+struct StitchTypeInfo {
+  int code = 301;        ///< ISO 4915 number
+  std::string name;      ///< human-readable name
+  int threads = 2;       ///< threads per repeat
+  int needles = 1;       ///< needle threads
+  double length = 2.5;   ///< default stitch length, mm
+};
+
+struct Catalog {
+  std::vector<SeamTypeInfo> seamTypes;
+  std::vector<StitchTypeInfo> stitchTypes;
+
+  /// The seam type a plan string names (any of its spellings, case-insensitive), or null.
+  const SeamTypeInfo* findSeamType(const std::string& text) const;
+  const StitchTypeInfo* findStitchType(int code) const;
+};
+
+/// Reads every *.json table in the seam_types/ and stitch_types/ folders under `dataDir`.
+/// Fails with BadInput naming the file and JSON path on a malformed table.
+Status loadCatalog(const std::string& dataDir, Catalog& out);
+
+/// The catalogue from the first folder that has tables: $TRUESEAMS_DATA_DIR, the source
+/// tree's core/ (for builds run in place), then the installed <datadir>/trueseams.
+/// Loaded once per process. Throws ContractError if no tables can be found or read,
+/// since that means a broken installation.
+const Catalog& defaultCatalog();
+
+}  // namespace trueseams

@@ -1,0 +1,62 @@
+#pragma once
+// Ties a plan's chunk references (plan/plan.h) to a loaded garment: every side becomes a
+// list of BoundaryRanges, detected seams the plan does not list get the plan's default
+// seam, and sides that cannot be sewn are rejected with the plan's JSON path.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "trueseams/garment/garment.h"
+#include "trueseams/plan/plan.h"
+#include "trueseams/util/status.h"
+
+namespace trueseams {
+
+/// One operation of the plan with its sides tied to the garment.
+struct ResolvedOperation {
+  Operation op;                                   ///< the plan's operation (or the default seam)
+  std::vector<std::vector<BoundaryRange>> sides;  ///< same shape as op.sides
+  int detectedSeam = -1;  ///< index into Garment::seams when the op came from the default seam
+  bool fromDefault = false;
+  int foldPiece = -1;     ///< piece index for folds
+};
+
+struct ResolveOptions {
+  /// Largest distance (mm) from a chunk's `from`/`to` point to the piece boundary before
+  /// the point is rejected as not on the boundary. 0: 2% of the piece's pattern diagonal.
+  double snapTolerance = 0;
+  /// Largest gap (fraction of the side's 3D length) between the 3D end points of two
+  /// sides of a seam before they are rejected as not sewn together.
+  double endGapFraction = 0.05;
+};
+
+struct ResolvedPlan {
+  /// Construction order: default seams first (the garment's basic assembly, in detection
+  /// order), then the plan's operations as listed.
+  std::vector<ResolvedOperation> operations;
+  std::vector<int> uncoveredSeams;    ///< detected seams neither listed nor defaulted
+  std::vector<std::string> warnings;  ///< one line each
+  Status status;
+};
+
+/// GarmentCode stitches mapped onto the garment (io/garmentcode.h): stitch k's two sides.
+using PatternStitchRanges = std::vector<std::array<BoundaryRange, 2>>;
+
+/// Resolves every chunk of `plan` against `garment`. Fails (BadInput, "plan: /json/path:
+/// ...") on missing pieces, points off the boundary, a Between pair with no shared
+/// boundary, stitch indices out of range, sides whose chunks overlap each other or the
+/// other side, and sides that do not meet in 3D. Precondition: detectSeams(garment) ran.
+ResolvedPlan resolvePlan(const Plan& plan, const Garment& garment,
+                         const PatternStitchRanges* patternStitches = nullptr,
+                         const ResolveOptions& options = {});
+
+/// Every boundary edge (piece, loop, position) a range covers, for overlap tests.
+struct BoundaryEdgeKey {
+  int piece, loop, pos;
+  bool operator<(const BoundaryEdgeKey& o) const {
+    return piece != o.piece ? piece < o.piece : loop != o.loop ? loop < o.loop : pos < o.pos;
+  }
+};
+std::vector<BoundaryEdgeKey> rangeEdges(const Garment& garment, const BoundaryRange& range);
+
+}  // namespace trueseams

@@ -1,0 +1,134 @@
+#include "trueseams/plan/catalog.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "trueseams/util/atomic_file.h"
+
+namespace trueseams {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+template <class T>
+T field(const nlohmann::json& j, const char* key, const std::string& file, const std::string& path) {
+  if (!j.contains(key)) throw InputError(file, path + "/" + key, "missing");
+  try {
+    return j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(file, path + "/" + key, "has the wrong type");
+  }
+}
+
+void readTable(const std::string& file, Catalog& out) {
+  std::string text;
+  Status st = readFileToString(file, text);
+  if (!st.ok()) throw InputError(file, "", st.message);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file, "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+  const std::string format = j.is_object() ? j.value("format", "") : "";
+  if (!j.is_object() || !j.contains("types") || !j["types"].is_array())
+    throw InputError(file, "/types", "expected an array of types");
+  const auto& types = j["types"];
+  for (size_t i = 0; i < types.size(); ++i) {
+    const std::string path = "/types/" + std::to_string(i);
+    const auto& t = types[i];
+    if (format == "trueseams/seam-types/1") {
+      SeamTypeInfo s;
+      s.code = field<std::string>(t, "code", file, path);
+      s.names = field<std::vector<std::string>>(t, "names", file, path);
+      s.isoClass = field<int>(t, "class", file, path);
+      s.name = field<std::string>(t, "name", file, path);
+      s.sides = field<int>(t, "sides", file, path);
+      s.layers = field<int>(t, "layers", file, path);
+      s.rows = field<int>(t, "rows", file, path);
+      s.variations = field<std::vector<std::string>>(t, "variations", file, path);
+      if (s.sides < 0 || s.sides > 2) throw InputError(file, path + "/sides", "must be 0, 1 or 2");
+      if (s.variations.empty()) throw InputError(file, path + "/variations", "needs at least one variation");
+      out.seamTypes.push_back(std::move(s));
+    } else if (format == "trueseams/stitch-types/1") {
+      StitchTypeInfo s;
+      s.code = field<int>(t, "code", file, path);
+      s.name = field<std::string>(t, "name", file, path);
+      s.threads = field<int>(t, "threads", file, path);
+      s.needles = field<int>(t, "needles", file, path);
+      s.length = field<double>(t, "length", file, path);
+      if (!(s.length > 0)) throw InputError(file, path + "/length", "must be > 0 mm");
+      out.stitchTypes.push_back(s);
+    } else {
+      throw InputError(file, "/format", "expected \"trueseams/seam-types/1\" or \"trueseams/stitch-types/1\"");
+    }
+  }
+}
+
+}  // namespace
+
+const SeamTypeInfo* Catalog::findSeamType(const std::string& text) const {
+  const std::string t = lower(text);
+  for (const auto& s : seamTypes) {
+    if (lower(s.code) == t) return &s;
+    for (const auto& n : s.names)
+      if (lower(n) == t) return &s;
+  }
+  return nullptr;
+}
+
+const StitchTypeInfo* Catalog::findStitchType(int code) const {
+  for (const auto& s : stitchTypes)
+    if (s.code == code) return &s;
+  return nullptr;
+}
+
+Status loadCatalog(const std::string& dataDir, Catalog& out) {
+  namespace fs = std::filesystem;
+  Catalog result;
+  try {
+    for (const char* sub : {"seam_types", "stitch_types"}) {
+      const fs::path dir = fs::path(dataDir) / sub;
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) continue;
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.path().extension() == ".json") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) readTable(f.string(), result);
+    }
+  } catch (const InputError& e) {
+    return Status::fromInputError(e);
+  }
+  if (result.seamTypes.empty() || result.stitchTypes.empty())
+    return Status::failure(ExitCode::BadInput, formatLocated(dataDir, "", "no seam or stitch type tables found"));
+  out = std::move(result);
+  return Status::success();
+}
+
+const Catalog& defaultCatalog() {
+  static const Catalog catalog = [] {
+    std::vector<std::string> dirs;
+    if (const char* env = std::getenv("TRUESEAMS_DATA_DIR")) dirs.emplace_back(env);
+    dirs.emplace_back(TRUESEAMS_DATA_DIR);
+    dirs.emplace_back(TRUESEAMS_INSTALL_DATA_DIR);
+    std::string why;
+    for (const auto& d : dirs) {
+      Catalog c;
+      Status st = loadCatalog(d, c);
+      if (st.ok()) return c;
+      why += (why.empty() ? "" : "; ") + st.message;
+    }
+    throw ContractError(__FILE__, __LINE__, "no seam/stitch type tables: " + why);
+  }();
+  return catalog;
+}
+
+}  // namespace trueseams
