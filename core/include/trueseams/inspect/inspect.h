@@ -1,0 +1,73 @@
+#pragma once
+// What `trueseams inspect` reports: a garment's pieces and seams as TrueSeams sees them,
+// and everything suspicious about them, before any seam is built.
+#include <string>
+#include <vector>
+
+#include "trueseams/garment/garment.h"
+#include "trueseams/plan/resolve.h"
+
+namespace trueseams {
+
+struct PieceReport {
+  std::string name;
+  int vertices = 0;
+  int faces = 0;
+  double area2d = 0;          ///< pattern-space area, mm²
+  double area3d = 0;          ///< world-space area, mm²
+  double areaRatio = 0;       ///< area3d / area2d (1 for an unstretched drape)
+  int boundaryLoops = 0;
+  std::vector<double> loopLengths2d;  ///< mm, outer loop first
+  int flippedTriangles = 0;   ///< pattern triangles with negative signed area
+};
+
+struct SeamSideReport {
+  std::vector<std::string> pieces;  ///< piece of each chunk
+  int chunks = 0;
+  int segments = 0;                 ///< boundary edges on this side
+  double length2d = 0;              ///< mm
+  double length3d = 0;              ///< mm
+};
+
+struct SeamReport {
+  std::string name;        ///< operation name, or "detected seam k" without a plan
+  std::string kind;        ///< "seam", "hem", "fold" or "detected"
+  std::string type;        ///< ISO 4916 code ("" for detected seams without a plan)
+  std::string variation;
+  int stitch = 0;          ///< ISO 4915 code
+  bool fromDefault = false;
+  std::vector<SeamSideReport> sides;  ///< 2 for seams, 1 for hems, 0 for folds
+  double asymmetry2d = 0;  ///< |L2d(A) - L2d(B)| / max, seams only
+  double asymmetry3d = 0;  ///< |L3d(A) - L3d(B)| / max, seams only (sewn sides: ~0)
+};
+
+struct InspectionReport {
+  std::string garment;  ///< mesh file
+  std::string sourceUnit;
+  std::vector<PieceReport> pieces;
+  std::vector<SeamReport> seams;
+  int detectedSeams = 0;
+  std::vector<std::string> warnings;
+};
+
+struct InspectOptions {
+  /// A piece whose 3D/2D area ratio leaves [1/ratioLimit, ratioLimit] is reported as a
+  /// likely unit or scale mismatch between its pattern and its drape.
+  double areaRatioLimit = 1.25;
+  /// Sewn sides whose 3D lengths differ by more than this fraction are reported.
+  double asymmetry3dLimit = 0.01;
+};
+
+/// Inspects `garment` and, when given, the resolved plan (its operations become the seam
+/// list, and detected seams it leaves uncovered are warned about). Without a plan the
+/// detected seams are listed.
+InspectionReport inspectGarment(const Garment& garment, const ResolvedPlan* plan = nullptr,
+                                const InspectOptions& options = {});
+
+/// Human-readable multi-line text, as `trueseams inspect` prints it.
+std::string inspectionText(const InspectionReport& report);
+
+/// Stable machine-readable form, as `trueseams inspect --json` prints it.
+std::string inspectionJson(const InspectionReport& report);
+
+}  // namespace trueseams
