@@ -255,6 +255,7 @@ class Parser {
     if (j.contains("name")) op.name = string(j["name"], path + "/name");
     if (op.kind == OperationKind::PieceFold && !j.contains("type")) {
       op.seamType = "fold";
+      op.stitchType = 0;
       const SeamTypeInfo* t = catalog_.findSeamType("fold");
       op.variation = t ? t->variations.front() : "right-side-out";
       if (j.contains("variation")) {

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The main job on the project's own default garment: installs what is missing, builds,
+# generates the T-shape of three pieces (paper Fig. 13) draped over a sphere cap, and runs
+# TrueSeams on it. Output goes to build/demo/ (override with TRUESEAMS_DEMO_DIR).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${TRUESEAMS_BUILD_DIR:-$root/build}"
+out="${TRUESEAMS_DEMO_DIR:-$build/demo}"
+
+bash "$root/scripts/setup.sh"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$(nproc)" --target trueseams_cli
+ts="$build/bin/trueseams"
+
+mkdir -p "$out"
+echo "== generating the default garment (T-shape over a sphere cap)"
+"$ts" fixture t_shape --shape sphere-cap --edge-length 10 -o "$out"
+echo
+echo "== trueseams inspect $out/t_shape.json"
+"$ts" inspect "$out/t_shape.json"
