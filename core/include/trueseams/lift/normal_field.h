@@ -1,0 +1,101 @@
+#pragma once
+// World-space normal field optimisation (§7.1, Eq. 9; Appendix A.2).
+//
+// Offsetting fabric nodes along the naive averaged vertex normals can make offset layers
+// cross where the surface bends faster than the offset height allows (a crease, a tight
+// fold of radius below h). Eq. 9 finds the normal field closest to the averaged normals N̄
+// whose rate of change inside each triangle is bounded:
+//
+//   min_N  Σ_i ‖N_i − N̄_i‖²   s.t.  acos(N_v·N_w) ≤ θ_max(t)  for every edge (v, w) of t,
+//
+// with θ_max(t) = c · d_t / h_max(t) (our completion of Eq. 11, in the spirit of Eq. 10):
+// d_t the triangle's smallest vertex-to-opposite-edge distance in world space, h_max(t)
+// the largest |h| of the fabric nodes it supports, c = NormalFieldOptions::angleFactor.
+// The A.1 argument carries over: normals turning by less than d/h between points d apart
+// keep offset segments of length h from crossing; c = 0.5 leaves the same margin as
+// Eq. 10. An edge shared by two triangles keeps the smaller (most restrictive) bound.
+// Triangles with h_max = 0 impose nothing; vertices touching no constrained triangle keep
+// N̄ exactly.
+//
+// Solver. nlopt's SLSQP is dense in the unknowns, and nlopt's own AUGLAG hands each
+// constraint a dense gradient of all unknowns (O(constraints × unknowns) per evaluation),
+// so neither scales to tens of thousands of normals. We run the augmented Lagrangian
+// (Powell–Hestenes–Rockafellar, for inequalities) ourselves, with sparse constraint
+// gradients, and minimise each subproblem with nlopt's L-BFGS (NLOPT_LD_LBFGS). Unknowns
+// are unconstrained 3-vectors x_i, N_i = x_i / ‖x_i‖ (no pole, no chart switching).
+// Constraints are evaluated in the chord form ‖N_v − N_w‖ ≤ 2 sin(θ_max/2), which is the
+// same set as the angle form and smooth where the normals agree.
+//
+// Precompute / solve split: which edges are constrained and by which triangles depends
+// only on topology and the heights (the 2D work), prepared once; d_t, N̄ and the solve
+// depend on the 3D surface, redone per animation frame (optionally warm-started).
+#include <array>
+#include <vector>
+
+#include "trueseams/lift/surface.h"
+#include "trueseams/util/status.h"
+
+namespace trueseams {
+namespace lift {
+
+struct NormalFieldOptions {
+  double angleFactor = 0.5;   ///< c in θ_max = c·d/h_max (dimensionless, > 0); Eq. 10 uses 0.5
+  double tolerance = 1e-4;    ///< allowed constraint violation, radians (> 0)
+  int maxIterations = 60;     ///< augmented Lagrangian outer iterations (>= 1)
+  int maxInnerEvaluations = 2000;  ///< L-BFGS function evaluations per outer iteration
+};
+
+struct NormalFieldResult {
+  std::vector<Vec3d> normals;  ///< one unit normal per surface vertex
+  Status status;               ///< NotConverged when worstViolation > tolerance at the end
+  int constraints = 0;         ///< constrained edges (one per edge, most restrictive bound)
+  int activeConstraints = 0;   ///< constraints with angle ≥ θ_max − tolerance at the end
+  int violatedByReference = 0; ///< constraints the reference normals N̄ violate
+  double worstViolation = 0;   ///< max(0, max over edges of acos(N_v·N_w) − θ_max), radians
+  double worstReferenceViolation = 0;  ///< the same for N̄, radians
+  int unknowns = 0;            ///< optimised normals (vertices of constrained triangles)
+  int iterations = 0;          ///< augmented Lagrangian outer iterations
+  int evaluations = 0;         ///< objective + gradient evaluations, all L-BFGS runs
+  double seconds = 0;          ///< wall time of the solve
+};
+
+/// The constraint structure of Eq. 9 for one surface and one set of heights.
+struct NormalFieldProblem {
+  int vertexCount = 0;
+  std::vector<double> triangleHMax;       ///< per surface triangle, mm (>= 0)
+  std::vector<int> variableVertex;        ///< surface vertex of each unknown
+  std::vector<int> vertexVariable;        ///< unknown of each surface vertex, or -1
+  std::vector<std::array<int, 2>> edges;  ///< constrained edges, as unknown indices
+  /// Constraining triangles of edge e: edgeTriangles[edgeTriangleStart[e] ..
+  /// edgeTriangleStart[e+1]).
+  std::vector<int> edgeTriangleStart;
+  std::vector<int> edgeTriangles;
+};
+
+/// Prepares Eq. 9 for `surface` with per-triangle maximum |h| `triangleHMax` (mm, one per
+/// surface triangle, >= 0; 0 means the triangle supports no lifted node).
+/// Precondition: triangleHMax.size() == surface.triangles.size(), all values finite, >= 0.
+NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
+                                      const std::vector<double>& triangleHMax);
+
+/// The per-edge bound θ_max (radians, in [0, π]) for the current world positions of
+/// `surface`, one per problem edge.
+std::vector<double> edgeAngleBounds(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                                    double angleFactor);
+
+/// Solves Eq. 9 on the current world positions of `surface`. `reference` is N̄ (one unit
+/// normal per surface vertex; empty: averagedVertexNormals(surface)); `initial` is an
+/// optional warm start (e.g. the previous frame's result; empty: start from N̄).
+/// Precondition: `problem` was prepared for a surface with the same topology.
+NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                                   const NormalFieldOptions& options = {},
+                                   const std::vector<Vec3d>& reference = {},
+                                   const std::vector<Vec3d>& initial = {});
+
+/// Per-edge constraint check of any normal field against `problem` on `surface`:
+/// the worst violation acos(N_v·N_w) − θ_max (radians, may be negative when all hold).
+double worstAngleViolation(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                           const std::vector<Vec3d>& normals, double angleFactor);
+
+}  // namespace lift
+}  // namespace trueseams

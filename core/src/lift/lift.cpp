@@ -1,0 +1,62 @@
+#include "trueseams/lift/lift.h"
+
+#include <cmath>
+#include <string>
+
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace lift {
+
+namespace {
+bool validSupport(const SeamedSurface& s, const FabricNodeSupport& n) {
+  if (n.piece < 0 || n.piece >= int(s.pieceTriangleOffset.size())) return false;
+  const int end = n.piece + 1 < int(s.pieceTriangleOffset.size()) ? s.pieceTriangleOffset[n.piece + 1]
+                                                                  : int(s.triangles.size());
+  return n.face >= 0 && s.pieceTriangleOffset[n.piece] + n.face < end;
+}
+}  // namespace
+
+LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
+                     const std::vector<FabricNodeSupport>& nodes) {
+  LiftResult r;
+  TRUESEAMS_ASSERT(normals.size() == surface.points.size(), "one normal per surface vertex");
+  std::vector<Vec3d> out;
+  out.reserve(nodes.size());
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const FabricNodeSupport& n = nodes[i];
+    auto fail = [&](const std::string& what) {
+      r.status = Status::failure(ExitCode::BadInput,
+                                 "lift: node " + std::to_string(i) + ": " + what);
+      return r;
+    };
+    if (!validSupport(surface, n))
+      return fail("support (piece " + std::to_string(n.piece) + ", face " +
+                  std::to_string(n.face) + ") names no face of the garment");
+    if (!std::isfinite(n.bary[0]) || !std::isfinite(n.bary[1]) || !std::isfinite(n.bary[2]) ||
+        !std::isfinite(n.h))
+      return fail("non-finite barycentric coordinates or height");
+    const auto& tri = surface.triangles[surface.triangleOf(n.piece, n.face)];
+    Vec3d p = n.bary[0] * surface.points[tri[0]] + n.bary[1] * surface.points[tri[1]] +
+              n.bary[2] * surface.points[tri[2]];
+    if (n.h != 0) {
+      const Vec3d nn = n.bary[0] * normals[tri[0]] + n.bary[1] * normals[tri[1]] +
+                       n.bary[2] * normals[tri[2]];
+      const double l = nn.norm();
+      if (!(l > 1e-12)) return fail("interpolated normal vanishes");
+      p += (n.h / l) * nn;  // Eq. 8
+    }
+    out.push_back(p);
+  }
+  r.positions = std::move(out);
+  return r;
+}
+
+Vec2d supportPatternPosition(const SeamedSurface& surface, const FabricNodeSupport& n) {
+  TRUESEAMS_ASSERT(validSupport(surface, n), "support names no face");
+  const auto& c = surface.patternCorners[surface.triangleOf(n.piece, n.face)];
+  return n.bary[0] * c[0] + n.bary[1] * c[1] + n.bary[2] * c[2];
+}
+
+}  // namespace lift
+}  // namespace trueseams

@@ -1,0 +1,278 @@
+#include "trueseams/lift/normal_field.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlopt.hpp>
+#include <unordered_map>
+
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace lift {
+
+namespace {
+
+double angleBetween(const Vec3d& a, const Vec3d& b) {
+  // atan2 form: accurate near 0 and π, unlike acos of the dot product.
+  return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
+}
+
+/// Data shared with the nlopt callback: the augmented Lagrangian of the current outer
+/// iteration.
+struct AugLag {
+  const NormalFieldProblem* problem = nullptr;
+  std::vector<Vec3d> reference;  // N̄ per unknown
+  std::vector<double> chord;     // 2 sin(θ/2) per edge
+  std::vector<double> scale;     // 1 / (2 max(chord, floor)) per edge
+  std::vector<double> lambda;    // multipliers
+  double rho = 1;
+  int evaluations = 0;
+  std::vector<Vec3d> unit;       // scratch: normalised unknowns
+  std::vector<double> norm;      // scratch: ‖x_i‖
+  std::vector<Vec3d> gradN;      // scratch: gradient wrt N_i
+
+  /// g_e in chord form, scaled so that near activity it reads like an angle (radians).
+  double constraint(int e, const std::vector<Vec3d>& n) const {
+    const auto& ed = problem->edges[e];
+    return ((n[ed[0]] - n[ed[1]]).sqrnorm() - chord[e] * chord[e]) * scale[e];
+  }
+
+  void normalise(const double* x) {
+    const size_t n = reference.size();
+    for (size_t i = 0; i < n; ++i) {
+      Vec3d v(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+      double l = v.norm();
+      if (!(l > 1e-300)) { v = reference[i]; l = 1; }
+      norm[i] = l;
+      unit[i] = v / l;
+    }
+  }
+
+  double value(const double* x, double* grad) {
+    ++evaluations;
+    normalise(x);
+    const size_t n = reference.size();
+    double f = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3d d = unit[i] - reference[i];
+      f += d.sqrnorm();
+      gradN[i] = 2.0 * d;
+    }
+    for (size_t e = 0; e < problem->edges.size(); ++e) {
+      const double s = lambda[e] + rho * constraint(int(e), unit);
+      if (s <= 0) continue;
+      // (ρ/2)·max(0, g + λ/ρ)²: value s²/(2ρ), gradient s·∇g.
+      f += 0.5 * s * s / rho;
+      const auto& ed = problem->edges[e];
+      const Vec3d dg = (2.0 * scale[e] * s) * (unit[ed[0]] - unit[ed[1]]);
+      gradN[ed[0]] += dg;
+      gradN[ed[1]] -= dg;
+    }
+    if (grad) {
+      // Chain rule through N = x/‖x‖: project out the radial part, divide by ‖x‖.
+      for (size_t i = 0; i < n; ++i) {
+        const Vec3d g = (gradN[i] - OpenMesh::dot(gradN[i], unit[i]) * unit[i]) / norm[i];
+        grad[3 * i] = g[0];
+        grad[3 * i + 1] = g[1];
+        grad[3 * i + 2] = g[2];
+      }
+    }
+    return f;
+  }
+};
+
+double nloptCallback(unsigned n, const double* x, double* grad, void* data) {
+  return static_cast<AugLag*>(data)->value(x, grad);
+}
+
+}  // namespace
+
+NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
+                                      const std::vector<double>& triangleHMax) {
+  TRUESEAMS_ASSERT(triangleHMax.size() == surface.triangles.size(),
+                   "one h_max per surface triangle expected");
+  NormalFieldProblem p;
+  p.vertexCount = static_cast<int>(surface.points.size());
+  p.triangleHMax = triangleHMax;
+  p.vertexVariable.assign(surface.points.size(), -1);
+  // Edge key over surface vertices (merged across seams, so a seam edge is one edge and
+  // gets the bound of the triangles of both pieces).
+  std::unordered_map<long long, int> edgeIndex;
+  std::vector<std::vector<int>> tris;
+  std::vector<std::array<int, 2>> surfaceEdges;
+  for (size_t t = 0; t < surface.triangles.size(); ++t) {
+    const double h = triangleHMax[t];
+    TRUESEAMS_ASSERT(std::isfinite(h) && h >= 0, "h_max must be finite and >= 0");
+    if (h <= 0) continue;
+    const auto& tri = surface.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      int a = tri[k], b = tri[(k + 1) % 3];
+      if (a == b) continue;
+      if (a > b) std::swap(a, b);
+      const long long key = (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
+      auto it = edgeIndex.find(key);
+      int e;
+      if (it == edgeIndex.end()) {
+        e = static_cast<int>(surfaceEdges.size());
+        edgeIndex.emplace(key, e);
+        surfaceEdges.push_back({a, b});
+        tris.emplace_back();
+      } else {
+        e = it->second;
+      }
+      tris[e].push_back(static_cast<int>(t));
+    }
+  }
+  for (const auto& e : surfaceEdges)
+    for (int v : e)
+      if (p.vertexVariable[v] < 0) {
+        p.vertexVariable[v] = static_cast<int>(p.variableVertex.size());
+        p.variableVertex.push_back(v);
+      }
+  p.edges.reserve(surfaceEdges.size());
+  p.edgeTriangleStart.push_back(0);
+  for (size_t e = 0; e < surfaceEdges.size(); ++e) {
+    p.edges.push_back({p.vertexVariable[surfaceEdges[e][0]], p.vertexVariable[surfaceEdges[e][1]]});
+    p.edgeTriangles.insert(p.edgeTriangles.end(), tris[e].begin(), tris[e].end());
+    p.edgeTriangleStart.push_back(static_cast<int>(p.edgeTriangles.size()));
+  }
+  return p;
+}
+
+std::vector<double> edgeAngleBounds(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                                    double angleFactor) {
+  std::vector<double> theta(problem.edges.size(), M_PI);
+  std::unordered_map<int, double> triTheta;
+  for (size_t e = 0; e < problem.edges.size(); ++e) {
+    for (int k = problem.edgeTriangleStart[e]; k < problem.edgeTriangleStart[e + 1]; ++k) {
+      const int t = problem.edgeTriangles[k];
+      const auto& tri = surface.triangles[t];
+      const double d = minimumAltitude(surface.points[tri[0]], surface.points[tri[1]],
+                                       surface.points[tri[2]]);
+      // Appendix A.2: θ_max = c·d/h_max, the most restrictive over the edge's triangles.
+      const double th = angleFactor * d / problem.triangleHMax[t];
+      theta[e] = std::min(theta[e], th);
+    }
+    theta[e] = std::max(0.0, std::min(theta[e], M_PI));
+  }
+  return theta;
+}
+
+double worstAngleViolation(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                           const std::vector<Vec3d>& normals, double angleFactor) {
+  const auto theta = edgeAngleBounds(problem, surface, angleFactor);
+  double worst = -M_PI;
+  for (size_t e = 0; e < problem.edges.size(); ++e) {
+    const int a = problem.variableVertex[problem.edges[e][0]];
+    const int b = problem.variableVertex[problem.edges[e][1]];
+    worst = std::max(worst, angleBetween(normals[a], normals[b]) - theta[e]);
+  }
+  return worst;
+}
+
+NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                                   const NormalFieldOptions& options,
+                                   const std::vector<Vec3d>& referenceIn,
+                                   const std::vector<Vec3d>& initial) {
+  const auto t0 = std::chrono::steady_clock::now();
+  NormalFieldResult r;
+  TRUESEAMS_ASSERT(problem.vertexCount == int(surface.points.size()),
+                   "normal field problem prepared for another surface");
+  TRUESEAMS_ASSERT(options.angleFactor > 0 && options.tolerance > 0 && options.maxIterations >= 1,
+                   "invalid NormalFieldOptions");
+  const std::vector<Vec3d> reference =
+      referenceIn.empty() ? averagedVertexNormals(surface) : referenceIn;
+  TRUESEAMS_ASSERT(reference.size() == surface.points.size(), "one reference normal per vertex");
+  TRUESEAMS_ASSERT(initial.empty() || initial.size() == surface.points.size(),
+                   "one initial normal per vertex");
+  r.normals = reference;
+  r.constraints = static_cast<int>(problem.edges.size());
+  r.unknowns = static_cast<int>(problem.variableVertex.size());
+
+  const size_t n = problem.variableVertex.size();
+  const size_t m = problem.edges.size();
+  const auto theta = edgeAngleBounds(problem, surface, options.angleFactor);
+
+  AugLag al;
+  al.problem = &problem;
+  al.reference.resize(n);
+  for (size_t i = 0; i < n; ++i) al.reference[i] = reference[problem.variableVertex[i]];
+  al.chord.resize(m);
+  al.scale.resize(m);
+  al.lambda.assign(m, 0.0);
+  for (size_t e = 0; e < m; ++e) {
+    al.chord[e] = 2 * std::sin(0.5 * theta[e]);
+    al.scale[e] = 1.0 / (2 * std::max(al.chord[e], 1e-3));
+  }
+  al.unit.resize(n);
+  al.norm.resize(n);
+  al.gradN.resize(n);
+
+  auto violations = [&](const std::vector<Vec3d>& unit, double* worst, int* active, int* violated) {
+    *worst = 0;
+    if (active) *active = 0;
+    if (violated) *violated = 0;
+    for (size_t e = 0; e < m; ++e) {
+      const double v = angleBetween(unit[problem.edges[e][0]], unit[problem.edges[e][1]]) - theta[e];
+      *worst = std::max(*worst, v);
+      if (active && v >= -options.tolerance) ++*active;
+      if (violated && v > options.tolerance) ++*violated;
+    }
+  };
+  violations(al.reference, &r.worstReferenceViolation, nullptr, &r.violatedByReference);
+
+  std::vector<double> x(3 * n);
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3d& s = initial.empty() ? al.reference[i] : initial[problem.variableVertex[i]];
+    for (int k = 0; k < 3; ++k) x[3 * i + k] = s[k];
+  }
+  al.normalise(x.data());
+  double worst = 0;
+  violations(al.unit, &worst, nullptr, nullptr);
+
+  if (n > 0 && worst > options.tolerance) {
+    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(3 * n));
+    opt.set_min_objective(nloptCallback, &al);
+    opt.set_maxeval(options.maxInnerEvaluations);
+    opt.set_ftol_rel(1e-12);
+    opt.set_xtol_rel(1e-10);
+    // The penalty starts where a violation of the tolerance costs about as much as moving
+    // one normal by it; it grows only when the violation stalls.
+    al.rho = 10.0;
+    double previous = worst;
+    for (int it = 0; it < options.maxIterations; ++it) {
+      r.iterations = it + 1;
+      double fval = 0;
+      try {
+        opt.optimize(x, fval);
+      } catch (const nlopt::roundoff_limited&) {
+        // x holds the best point found; the outer loop decides whether it is good enough.
+      } catch (const std::runtime_error&) {
+      }
+      al.normalise(x.data());
+      for (size_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) x[3 * i + k] = al.unit[i][k];  // keep ‖x‖ = 1
+      violations(al.unit, &worst, nullptr, nullptr);
+      for (size_t e = 0; e < m; ++e)
+        al.lambda[e] = std::max(0.0, al.lambda[e] + al.rho * al.constraint(int(e), al.unit));
+      if (worst <= options.tolerance) break;
+      if (worst > 0.25 * previous) al.rho = std::min(al.rho * 10, 1e12);
+      previous = worst;
+    }
+  }
+  r.evaluations = al.evaluations;
+  violations(al.unit, &r.worstViolation, &r.activeConstraints, nullptr);
+  for (size_t i = 0; i < n; ++i) r.normals[problem.variableVertex[i]] = al.unit[i];
+  if (r.worstViolation > options.tolerance)
+    r.status = Status::failure(ExitCode::NotConverged,
+                               "normal field: worst constraint violation " +
+                                   std::to_string(r.worstViolation) + " rad > tolerance " +
+                                   std::to_string(options.tolerance) + " rad after " +
+                                   std::to_string(r.iterations) + " iterations");
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace lift
+}  // namespace trueseams

@@ -1,0 +1,161 @@
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "lift/lift_test_support.h"
+#include "trueseams/lift/normal_field.h"
+
+using namespace trueseams;
+using namespace trueseams::lift;
+using namespace lifttest;
+
+namespace {
+const double kThickness = 0.5;  // mm
+const std::vector<double> kHeights = {-4 * kThickness, -3 * kThickness, -2 * kThickness, -kThickness, 0,
+                                      kThickness, 2 * kThickness, 3 * kThickness, 4 * kThickness};
+
+NormalFieldResult solveAll(const SeamedSurface& s, double hmax, const NormalFieldOptions& o = {}) {
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), hmax));
+  return solveNormalField(problem, s, o);
+}
+
+void checkUnit(const std::vector<Vec3d>& n) {
+  for (const auto& v : n) REQUIRE(v.norm() == Approx(1.0).margin(1e-12));
+}
+}  // namespace
+
+TEST_CASE("naive offsets of a sharp crease cross; the optimised field does not", "[lift]") {
+  // A 1 mm grid folded by 90 degrees: layers up to 2 mm into the concave side cross each
+  // other (a fold tighter than 4 x thickness).
+  Garment g = singlePiece(40, 6, 1.0, crease(20.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto naive = averagedVertexNormals(s);
+  CHECK(liftedLayersIntersect(s, naive, kHeights, 2));
+
+  const auto r = solveAll(s, 4 * kThickness);
+  INFO(r.status.message);
+  REQUIRE(r.status.ok());
+  CHECK(r.violatedByReference > 0);
+  CHECK(r.worstReferenceViolation > 0.5);
+  CHECK(r.worstViolation <= 1e-4);
+  CHECK(r.activeConstraints > 0);
+  checkUnit(r.normals);
+  CHECK_FALSE(liftedLayersIntersect(s, r.normals, kHeights, 2));
+  // Each problem edge, checked independently of the solver's bookkeeping.
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+  CHECK(worstAngleViolation(problem, s, r.normals, 0.5) <= 1e-4);
+}
+
+TEST_CASE("smooth cylinder and sphere cap: both fields lift to intersection-free layers", "[lift]") {
+  SECTION("cylinder") {
+    Garment g = twoPanels(8, 8, 6, 5.0, cylinder(20.0));
+    SeamedSurface s = buildSeamedSurface(g);
+    CHECK_FALSE(liftedLayersIntersect(s, averagedVertexNormals(s), kHeights, 3));
+    const auto r = solveAll(s, 4 * kThickness);
+    REQUIRE(r.status.ok());
+    checkUnit(r.normals);
+    CHECK_FALSE(liftedLayersIntersect(s, r.normals, kHeights, 3));
+  }
+  SECTION("sphere cap") {
+    Garment g = singlePiece(12, 12, 4.0, sphereCap(30.0, Vec2d(24, 24)));
+    SeamedSurface s = buildSeamedSurface(g);
+    CHECK_FALSE(liftedLayersIntersect(s, averagedVertexNormals(s), kHeights, 3));
+    const auto r = solveAll(s, 4 * kThickness);
+    REQUIRE(r.status.ok());
+    checkUnit(r.normals);
+    CHECK_FALSE(liftedLayersIntersect(s, r.normals, kHeights, 3));
+  }
+}
+
+TEST_CASE("tight cylinder: active constraints are met, normals unit", "[lift]") {
+  // Radius 6 mm, coarse: adjacent normals differ by ~0.33 rad; h_max = 3 mm allows less.
+  Garment g = twoPanels(6, 6, 4, 2.0, cylinder(6.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  NormalFieldOptions o;
+  o.tolerance = 1e-5;
+  const auto r = solveAll(s, 3.0, o);
+  INFO(r.status.message);
+  REQUIRE(r.status.ok());
+  CHECK(r.violatedByReference > 0);
+  CHECK(r.activeConstraints > 0);
+  CHECK(r.worstViolation <= o.tolerance);
+  checkUnit(r.normals);
+  // Still close to the reference: nothing flipped.
+  const auto ref = averagedVertexNormals(s);
+  for (size_t i = 0; i < ref.size(); ++i) CHECK(OpenMesh::dot(ref[i], r.normals[i]) > 0.5);
+}
+
+TEST_CASE("triangles without lifted nodes leave their normals untouched", "[lift]") {
+  Garment g = singlePiece(40, 6, 1.0, crease(20.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  // Only triangles within 4 mm of the crease (pattern x in [16, 24]) carry nodes.
+  std::vector<double> hmax(s.triangles.size(), 0.0);
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const auto& c = s.patternCorners[t];
+    const double cx = (c[0][0] + c[1][0] + c[2][0]) / 3;
+    if (std::abs(cx - 20) < 4) hmax[t] = 2.0;
+  }
+  const auto problem = prepareNormalField(s, hmax);
+  const auto r = solveNormalField(problem, s);
+  REQUIRE(r.status.ok());
+  CHECK(r.worstViolation <= 1e-4);
+  const auto ref = averagedVertexNormals(s);
+  int untouched = 0, moved = 0;
+  for (size_t v = 0; v < ref.size(); ++v) {
+    if (problem.vertexVariable[v] < 0) {
+      CHECK(r.normals[v] == ref[v]);  // exactly N̄
+      ++untouched;
+    } else if ((r.normals[v] - ref[v]).norm() > 1e-6) {
+      ++moved;
+    }
+  }
+  CHECK(untouched > 0);
+  CHECK(moved > 0);
+  CHECK(r.unknowns == int(ref.size()) - untouched);
+}
+
+TEST_CASE("normal field is scale invariant (x1e-3, x1e3)", "[lift]") {
+  Garment g = singlePiece(30, 4, 1.0, crease(15.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto base = solveAll(s, 2.0);
+  REQUIRE(base.status.ok());
+  for (double k : {1e-3, 1e3}) {
+    SeamedSurface sk = buildSeamedSurface(scaled(g, k));
+    const auto r = solveAll(sk, 2.0 * k);
+    REQUIRE(r.status.ok());
+    CHECK(r.iterations == base.iterations);
+    double worst = 0;
+    for (size_t i = 0; i < base.normals.size(); ++i)
+      worst = std::max(worst, (r.normals[i] - base.normals[i]).norm());
+    CHECK(worst < 1e-6);
+  }
+}
+
+TEST_CASE("a warm start from the previous frame's field converges to the same field", "[lift]") {
+  Garment g = singlePiece(30, 4, 1.0, crease(15.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+  const auto first = solveNormalField(problem, s);
+  REQUIRE(first.status.ok());
+  const auto again = solveNormalField(problem, s, {}, {}, first.normals);
+  REQUIRE(again.status.ok());
+  CHECK(again.evaluations <= first.evaluations);
+  CHECK(again.worstViolation <= 1e-4);
+}
+
+// Measurement, not a test of correctness: run with "[lift-bench]".
+TEST_CASE("normal field timing at about 10k and 50k constrained normals", "[.][lift-bench]") {
+  for (int side : {100, 224}) {
+    // A creased square sheet, every triangle constrained.
+    Garment g = singlePiece(side - 1, side - 1, 1.0, crease(0.5 * (side - 1)));
+    SeamedSurface s = buildSeamedSurface(g);
+    const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+    const auto r = solveNormalField(problem, s);
+    std::printf("normal field: %d unknowns, %d constraints (%d violated by N-bar, worst %.3f rad), "
+                "%d active, worst violation %.2e rad, %d outer iterations, %d evaluations, %.2f s, %s\n",
+                r.unknowns, r.constraints, r.violatedByReference, r.worstReferenceViolation,
+                r.activeConstraints, r.worstViolation, r.iterations, r.evaluations, r.seconds,
+                r.status.ok() ? "ok" : r.status.message.c_str());
+    CHECK(r.worstViolation >= 0);
+  }
+}
