@@ -1,0 +1,342 @@
+#include "trueseams/lift/support_refinement.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "trueseams/garment/seam_detection.h"
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace lift {
+
+namespace {
+
+struct BandSegment {
+  Vec2d a, b;
+  Vec2d lo, hi;  // bounding box
+  double distance;
+};
+
+double pointSegmentDistance(const Vec2d& p, const Vec2d& a, const Vec2d& b) {
+  const Vec2d ab = b - a;
+  const double l2 = ab.sqrnorm();
+  double t = l2 > 0 ? OpenMesh::dot(p - a, ab) / l2 : 0.0;
+  t = std::max(0.0, std::min(1.0, t));
+  return (p - (a + t * ab)).norm();
+}
+
+double segmentSegmentDistance(const Vec2d& p, const Vec2d& q, const Vec2d& a, const Vec2d& b) {
+  const double d1 = orient2d(p, q, a), d2 = orient2d(p, q, b);
+  const double d3 = orient2d(a, b, p), d4 = orient2d(a, b, q);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return 0.0;
+  return std::min({pointSegmentDistance(p, a, b), pointSegmentDistance(q, a, b),
+                   pointSegmentDistance(a, p, q), pointSegmentDistance(b, p, q)});
+}
+
+double boxDistance(const Vec2d& lo1, const Vec2d& hi1, const Vec2d& lo2, const Vec2d& hi2) {
+  const double dx = std::max({0.0, lo2[0] - hi1[0], lo1[0] - hi2[0]});
+  const double dy = std::max({0.0, lo2[1] - hi1[1], lo1[1] - hi2[1]});
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+/// True when some band makes an edge of length `len` (pattern p–q) too long.
+bool tooLongForBands(const std::vector<BandSegment>& segs, const Vec2d& p, const Vec2d& q,
+                     double len, const SupportRefinementOptions& o) {
+  if (len <= o.targetEdgeLength) return false;
+  const Vec2d lo(std::min(p[0], q[0]), std::min(p[1], q[1]));
+  const Vec2d hi(std::max(p[0], q[0]), std::max(p[1], q[1]));
+  for (const auto& s : segs) {
+    // Allowed length grows with distance beyond the band; a lower bound on the distance
+    // gives a lower bound on the allowed length, enough to skip most segments.
+    auto allowed = [&](double dist) {
+      if (dist <= s.distance) return o.targetEdgeLength;
+      if (o.grading <= 0) return std::numeric_limits<double>::infinity();
+      return o.targetEdgeLength + o.grading * (dist - s.distance);
+    };
+    if (allowed(boxDistance(lo, hi, s.lo, s.hi)) >= len) continue;
+    if (allowed(segmentSegmentDistance(p, q, s.a, s.b)) < len) return true;
+  }
+  return false;
+}
+
+double bandDistance(const std::vector<BandSegment>& segs, const Vec2d& p, const Vec2d& q) {
+  // Signed by band: <= 0 when inside some band.
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& s : segs) best = std::min(best, segmentSegmentDistance(p, q, s.a, s.b) - s.distance);
+  return best;
+}
+
+long long edgeKey(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
+}
+
+struct Instance {
+  int piece;
+  EdgeHandle edge;
+};
+
+}  // namespace
+
+SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<RefinementBand>& bands,
+                                       const SupportRefinementOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SupportRefinementResult r;
+  if (!(o.targetEdgeLength > 0) || !(o.grading >= 0) || o.maxRounds < 1) {
+    r.status = Status::failure(ExitCode::BadInput,
+                               "support refinement: targetEdgeLength must be > 0, grading >= 0, "
+                               "maxRounds >= 1");
+    return r;
+  }
+  const int np = static_cast<int>(garmentInOut.pieces.size());
+  std::vector<std::vector<BandSegment>> segs(np);
+  std::vector<std::pair<int, int>> bandEnds;  // original start / end vertex per band
+  for (size_t b = 0; b < bands.size(); ++b) {
+    const auto& band = bands[b];
+    const auto& rg = band.range;
+    const std::string where = "support refinement: band " + std::to_string(b) + ": ";
+    if (rg.piece < 0 || rg.piece >= np) {
+      r.status = Status::failure(ExitCode::BadInput, where + "piece " + std::to_string(rg.piece) +
+                                                         " does not exist");
+      return r;
+    }
+    const Piece& piece = garmentInOut.pieces[rg.piece];
+    if (rg.loop < 0 || rg.loop >= int(piece.boundary.size()) || rg.start < 0 ||
+        rg.start >= int(piece.boundary[rg.loop].vertices.size()) || rg.segments < 1 ||
+        rg.segments > int(piece.boundary[rg.loop].vertices.size())) {
+      r.status = Status::failure(ExitCode::BadInput,
+                                 where + "range does not index a boundary loop of piece '" +
+                                     piece.name + "'");
+      return r;
+    }
+    if (!(band.distance >= 0) || !std::isfinite(band.distance)) {
+      r.status = Status::failure(ExitCode::BadInput, where + "distance must be finite and >= 0");
+      return r;
+    }
+    const auto vs = rangeVertices(piece, rg);
+    bandEnds.push_back({vs.front(), vs.back()});
+    for (size_t k = 0; k + 1 < vs.size(); ++k) {
+      BandSegment s;
+      s.a = piece.pattern(vs[k]);
+      s.b = piece.pattern(vs[k + 1]);
+      s.lo = Vec2d(std::min(s.a[0], s.b[0]), std::min(s.a[1], s.b[1]));
+      s.hi = Vec2d(std::max(s.a[0], s.b[0]), std::max(s.a[1], s.b[1]));
+      s.distance = band.distance;
+      segs[rg.piece].push_back(s);
+    }
+  }
+
+  Garment g = garmentInOut;  // work on a copy: a failure leaves the input untouched
+  int nextId = 0;
+  for (const auto& piece : g.pieces) {
+    r.verticesBefore += int(piece.mesh.n_vertices());
+    r.trianglesBefore += int(piece.mesh.n_faces());
+    for (auto v : piece.mesh.vertices()) nextId = std::max(nextId, piece.worldId(v) + 1);
+  }
+  std::vector<int> originalVertices(np);
+  for (int p = 0; p < np; ++p) originalVertices[p] = int(g.pieces[p].mesh.n_vertices());
+
+  auto edgeLengths = [&](const Piece& piece, EdgeHandle e, double* l2, double* l3) {
+    const auto h = piece.mesh.halfedge_handle(e, 0);
+    const auto a = piece.mesh.from_vertex_handle(h), b = piece.mesh.to_vertex_handle(h);
+    *l2 = (piece.pattern(a) - piece.pattern(b)).norm();
+    *l3 = (piece.mesh.point(a) - piece.mesh.point(b)).norm();
+  };
+
+  bool converged = false;
+  for (int round = 0; round < o.maxRounds; ++round) {
+    // Surface edges by world id pair: the copies of one seam edge on every piece.
+    std::unordered_map<long long, std::vector<Instance>> byWorld;
+    for (int p = 0; p < np; ++p) {
+      const Piece& piece = g.pieces[p];
+      for (auto e : piece.mesh.edges()) {
+        const auto h = piece.mesh.halfedge_handle(e, 0);
+        const int a = piece.worldId(piece.mesh.from_vertex_handle(h));
+        const int b = piece.worldId(piece.mesh.to_vertex_handle(h));
+        if (a >= 0 && b >= 0) byWorld[edgeKey(a, b)].push_back({p, e});
+      }
+    }
+    struct Group {
+      std::vector<Instance> inst;
+      double length;
+      Vec3d world;
+    };
+    std::vector<Group> groups;
+    std::unordered_map<long long, char> taken;
+    for (int p = 0; p < np; ++p) {
+      if (segs[p].empty()) continue;
+      const Piece& piece = g.pieces[p];
+      for (auto e : piece.mesh.edges()) {
+        double l2, l3;
+        edgeLengths(piece, e, &l2, &l3);
+        const auto h = piece.mesh.halfedge_handle(e, 0);
+        const auto va = piece.mesh.from_vertex_handle(h), vb = piece.mesh.to_vertex_handle(h);
+        if (!tooLongForBands(segs[p], piece.pattern(va), piece.pattern(vb), std::max(l2, l3), o))
+          continue;
+        const int a = piece.worldId(va), b = piece.worldId(vb);
+        Group grp;
+        if (a >= 0 && b >= 0) {
+          const long long key = edgeKey(a, b);
+          if (taken.count(key)) continue;
+          taken[key] = 1;
+          grp.inst = byWorld[key];
+        } else {
+          grp.inst = {{p, e}};
+        }
+        grp.length = 0;
+        for (const auto& in : grp.inst) {
+          double m2, m3;
+          edgeLengths(g.pieces[in.piece], in.edge, &m2, &m3);
+          grp.length = std::max({grp.length, m2, m3});
+        }
+        groups.push_back(std::move(grp));
+      }
+    }
+    if (groups.empty()) {
+      converged = true;
+      break;
+    }
+    r.rounds = round + 1;
+    // New world positions from the round's starting state: the midpoint of the cubic edge
+    // curve that the end points' normals define (PN triangles' edge curve), normal part
+    // only. Normals are the merged surface's (summed over every piece sharing a world id),
+    // so a seam edge bends the same way from both sides.
+    std::unordered_map<int, Vec3d> worldNormal;
+    std::vector<std::vector<Vec3d>> localNormal(np);
+    if (o.smooth) {
+      for (int p = 0; p < np; ++p) {
+        const TriMesh& m = g.pieces[p].mesh;
+        auto& ln = localNormal[p];
+        ln.assign(m.n_vertices(), Vec3d(0, 0, 0));
+        for (auto f : m.faces()) {
+          Vec3d c[3];
+          int vi[3], k = 0;
+          for (auto v : m.fv_range(f)) { c[k] = m.point(v); vi[k++] = v.idx(); }
+          const Vec3d n = OpenMesh::cross(c[1] - c[0], c[2] - c[0]);
+          for (int i = 0; i < 3; ++i) ln[vi[i]] += n;
+        }
+        for (auto v : m.vertices()) {
+          const int id = g.pieces[p].worldId(v);
+          if (id < 0) continue;
+          auto it = worldNormal.find(id);
+          if (it == worldNormal.end()) worldNormal.emplace(id, ln[v.idx()]);
+          else it->second += ln[v.idx()];
+        }
+      }
+    }
+    auto vertexNormal = [&](int p, VertexHandle v) {
+      const int id = g.pieces[p].worldId(v);
+      Vec3d n = id >= 0 ? worldNormal[id] : localNormal[p][v.idx()];
+      const double l = n.norm();
+      return l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
+    };
+    for (auto& grp : groups) {
+      const int p0 = grp.inst[0].piece;
+      const TriMesh& m = g.pieces[p0].mesh;
+      const auto h0 = m.halfedge_handle(grp.inst[0].edge, 0);
+      const VertexHandle va = m.from_vertex_handle(h0), vb = m.to_vertex_handle(h0);
+      const Vec3d a = m.point(va), b = m.point(vb);
+      const Vec3d mid = 0.5 * (a + b);
+      grp.world = mid;
+      if (!o.smooth) continue;
+      const Vec3d na = vertexNormal(p0, va), nb = vertexNormal(p0, vb);
+      Vec3d n = na + nb;
+      const double nl = n.norm();
+      if (!(nl > 1e-6)) continue;  // opposite normals: a fold back onto itself, keep linear
+      n /= nl;
+      // Cubic Bézier with control points (2a + b − ((b−a)·n_a) n_a)/3 and its mirror: its
+      // midpoint is mid − ((b−a)·n_a n_a + (a−b)·n_b n_b)/8.
+      const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
+      grp.world = mid + OpenMesh::dot(pn - mid, n) * n;
+    }
+    std::stable_sort(groups.begin(), groups.end(),
+                     [](const Group& x, const Group& y) { return x.length > y.length; });
+    for (const auto& grp : groups) {
+      const int id = nextId++;
+      for (const auto& in : grp.inst) {
+        Piece& piece = g.pieces[in.piece];
+        const auto h = piece.mesh.halfedge_handle(in.edge, 0);
+        const Vec2d uv = 0.5 * (piece.pattern(piece.mesh.from_vertex_handle(h)) +
+                                piece.pattern(piece.mesh.to_vertex_handle(h)));
+        const VertexHandle v = piece.addVertex(grp.world, uv);
+        piece.setWorldId(v, id);
+        piece.mesh.split_edge(in.edge, v);
+        ++r.splits;
+      }
+    }
+  }
+  if (!converged) {
+    r.status = Status::failure(ExitCode::NotConverged,
+                               "support refinement: edges still longer than the target after " +
+                                   std::to_string(o.maxRounds) + " rounds");
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+
+  detectSeams(g);
+  r.minAngleDegrees = 180;
+  for (int p = 0; p < np; ++p) {
+    const Piece& piece = g.pieces[p];
+    r.verticesAfter += int(piece.mesh.n_vertices());
+    r.trianglesAfter += int(piece.mesh.n_faces());
+    for (auto e : piece.mesh.edges()) {
+      if (segs[p].empty()) break;
+      const auto h = piece.mesh.halfedge_handle(e, 0);
+      const auto va = piece.mesh.from_vertex_handle(h), vb = piece.mesh.to_vertex_handle(h);
+      if (bandDistance(segs[p], piece.pattern(va), piece.pattern(vb)) > 0) continue;
+      double l2, l3;
+      edgeLengths(piece, e, &l2, &l3);
+      r.maxBandEdgeLength = std::max({r.maxBandEdgeLength, l2, l3});
+    }
+    for (auto f : piece.mesh.faces()) {
+      Vec2d c[3];
+      int k = 0;
+      bool refined = false;
+      for (auto v : piece.mesh.fv_range(f)) {
+        c[k++] = piece.pattern(v);
+        refined |= v.idx() >= originalVertices[p];
+      }
+      if (!refined) continue;
+      for (int i = 0; i < 3; ++i) {
+        const Vec2d u = c[(i + 1) % 3] - c[i], w = c[(i + 2) % 3] - c[i];
+        const double ang = std::atan2(std::abs(orient2d(Vec2d(0, 0), u, w)), OpenMesh::dot(u, w));
+        r.minAngleDegrees = std::min(r.minAngleDegrees, ang * 180 / M_PI);
+      }
+    }
+  }
+  // The bands' ranges in the refined loops: old vertices keep their indices, so find the
+  // start vertex again and walk the loop to the end vertex.
+  for (size_t b = 0; b < bands.size(); ++b) {
+    const auto& rg = bands[b].range;
+    const Piece& piece = g.pieces[rg.piece];
+    const int wasLoopSize = int(garmentInOut.pieces[rg.piece].boundary[rg.loop].vertices.size());
+    BoundaryRange out = rg;
+    for (size_t l = 0; l < piece.boundary.size(); ++l) {
+      const auto& vs = piece.boundary[l].vertices;
+      auto it = std::find(vs.begin(), vs.end(), bandEnds[b].first);
+      if (it == vs.end()) continue;
+      out.loop = int(l);
+      out.start = int(it - vs.begin());
+      if (rg.segments == wasLoopSize) {
+        out.segments = int(vs.size());
+      } else {
+        int k = 0;
+        const int n = int(vs.size());
+        while (k < n && vs[(out.start + k) % n] != bandEnds[b].second) ++k;
+        out.segments = k;
+      }
+      break;
+    }
+    r.refinedBands.push_back(out);
+  }
+  garmentInOut = std::move(g);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace lift
+}  // namespace trueseams
