@@ -1,0 +1,83 @@
+#include "trueseams/io/garment_reader.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "trueseams/io/obj_reader.h"
+#include "trueseams/io/ply_reader.h"
+#include "trueseams/util/atomic_file.h"
+
+namespace trueseams::io {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  const size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+GarmentReadResult readGarmentFromMemory(std::string_view bytes, const std::string& filename,
+                                        const GarmentReadOptions& options) {
+  GarmentReadResult r;
+  const std::string ext = lowerExtension(filename);
+  GarmentSoup soup;
+  std::optional<Unit> fileUnit;
+  std::vector<std::string> parseWarnings;
+  if (ext == "obj") {
+    ObjData obj;
+    r.status = parseObj(bytes, filename, obj);
+    if (!r.status.ok()) return r;
+    fileUnit = obj.unit;
+    parseWarnings = std::move(obj.warnings);
+    soup = soupFromObj(obj, filename);
+  } else if (ext == "ply") {
+    PlyData ply;
+    r.status = parsePly(bytes, filename, ply);
+    if (!r.status.ok()) return r;
+    fileUnit = ply.unit;
+    parseWarnings = std::move(ply.warnings);
+    soup = soupFromPly(ply, filename);
+  } else {
+    r.status = Status::failure(ExitCode::BadInput,
+                               formatLocated(filename, "", "unknown garment file extension '" +
+                                                               (ext.empty() ? std::string("(none)") : "." + ext) +
+                                                               "', expected .obj or .ply"));
+    return r;
+  }
+  Unit unit = Unit::Millimetre;
+  bool assumed = false;
+  if (options.unit) unit = *options.unit;
+  else if (fileUnit) unit = *fileUnit;
+  else assumed = true;
+  AssemblyOptions ao;
+  ao.layout = options.layout;
+  ao.unitScale = millimetresPer(unit);
+  ao.weldTolerance = options.weldTolerance;
+  Garment g;
+  r.status = assembleGarment(soup, ao, g, &r.info);
+  if (!r.status.ok()) return r;
+  g.sourceUnit = unit;
+  std::vector<std::string> w = std::move(parseWarnings);
+  if (assumed) w.push_back(filename + ": the file states no unit; assuming millimetres (set the unit to override)");
+  w.insert(w.end(), g.warnings.begin(), g.warnings.end());
+  g.warnings = std::move(w);
+  r.garment = std::move(g);
+  return r;
+}
+
+GarmentReadResult readGarment(const std::string& path, const GarmentReadOptions& options) {
+  GarmentReadResult r;
+  const std::string ext = lowerExtension(path);
+  if (ext != "obj" && ext != "ply") return readGarmentFromMemory({}, path, options);  // the extension error
+  std::string bytes;
+  r.status = readFileToString(path, bytes);
+  if (!r.status.ok()) return r;
+  return readGarmentFromMemory(bytes, path, options);
+}
+
+}  // namespace trueseams::io
