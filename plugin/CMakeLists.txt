@@ -1,1 +1,134 @@
-# plugin/: the MeshLab 2020.09 filter plugin.
+# MeshLab 2020.09 filter plugin: a thin adapter over libtrueseams (DESIGN.md §2).
+#
+# Debian's MeshLab ships no headers, so the plugin compiles against the matching Debian
+# source package, which scripts/setup.sh unpacks (TRUESEAMS_MESHLAB_SRC), and links the
+# libmeshlab-common.so of the installed meshlab package. When either is missing,
+# configuring FAILS with a message saying what to do: the plugin is part of the product
+# (TRUESEAMS_BUILD_PLUGIN defaults ON), so a silent skip would ship a build without it.
+# Pass -DTRUESEAMS_BUILD_PLUGIN=OFF to build without it on purpose.
+
+set(TRUESEAMS_MESHLAB_SRC "/usr/local/src/trueseams/meshlab-2020.09" CACHE PATH
+  "MeshLab 2020.09 source tree (the Debian source package that scripts/setup.sh unpacks)")
+
+set(_ts_plugin_hint
+  "run scripts/setup.sh (it installs meshlab and unpacks its source package), or point "
+  "-DTRUESEAMS_MESHLAB_SRC=<dir> at a MeshLab 2020.09 source tree, or configure with "
+  "-DTRUESEAMS_BUILD_PLUGIN=OFF to build without the MeshLab plugin")
+string(CONCAT _ts_plugin_hint ${_ts_plugin_hint})
+
+if(NOT EXISTS "${TRUESEAMS_MESHLAB_SRC}/src/common/interfaces.h"
+   OR NOT EXISTS "${TRUESEAMS_MESHLAB_SRC}/vcglib/vcg/complex/complex.h")
+  message(FATAL_ERROR
+    "TrueSeams plugin: no MeshLab 2020.09 source tree at TRUESEAMS_MESHLAB_SRC="
+    "'${TRUESEAMS_MESHLAB_SRC}' (expected src/common/interfaces.h and vcglib/). "
+    "${_ts_plugin_hint}.")
+endif()
+if(EXISTS "${TRUESEAMS_MESHLAB_SRC}/ML_VERSION")
+  file(STRINGS "${TRUESEAMS_MESHLAB_SRC}/ML_VERSION" _ts_ml_version LIMIT_COUNT 1)
+  if(NOT _ts_ml_version MATCHES "^2020\\.09")
+    message(WARNING "TrueSeams plugin: ${TRUESEAMS_MESHLAB_SRC} is MeshLab '${_ts_ml_version}', "
+      "the plugin is written for 2020.09; it must match the installed meshlab package.")
+  endif()
+endif()
+
+# The meshlab package installs libmeshlab-common.so (no SONAME version) beside its plugins.
+find_library(TRUESEAMS_MESHLAB_COMMON_LIBRARY NAMES meshlab-common
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/meshlab /usr/lib/meshlab /usr/lib64/meshlab
+  PATH_SUFFIXES meshlab
+  DOC "libmeshlab-common.so of the installed MeshLab 2020.09 (dpkg -L meshlab)")
+if(NOT TRUESEAMS_MESHLAB_COMMON_LIBRARY)
+  message(FATAL_ERROR "TrueSeams plugin: libmeshlab-common.so not found (is the meshlab package "
+    "installed?). ${_ts_plugin_hint}.")
+endif()
+get_filename_component(TRUESEAMS_MESHLAB_LIB_DIR "${TRUESEAMS_MESHLAB_COMMON_LIBRARY}" DIRECTORY)
+
+set(TRUESEAMS_MESHLAB_PLUGIN_INSTALL_DIR "${TRUESEAMS_MESHLAB_LIB_DIR}/plugins" CACHE PATH
+  "Where 'cmake --install' puts libfilter_trueseams.so: MeshLab's system plugin folder by \
+default, so MeshLab and meshlabserver load it (needs root; use DESTDIR to stage)")
+
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(Qt5 5.9 REQUIRED COMPONENTS Core Gui Widgets OpenGL Xml)
+find_package(GLEW REQUIRED)
+
+# The adapter as an object library: the module is these objects and nothing else, and
+# the unit tests (tests/plugin) link the very same objects.
+add_library(trueseams_meshlab_adapter OBJECT
+  filter_trueseams.cpp filter_trueseams.h
+  meshlab_conversion.cpp meshlab_conversion.h
+  core_bridge.cpp core_bridge.h mesh_arrays.h)
+set_target_properties(trueseams_meshlab_adapter PROPERTIES
+  AUTOMOC ON
+  # Only qt_plugin_instance/qt_plugin_query_metadata (Q_DECL_EXPORT) leave the plugin:
+  # our copy of libtrueseams and the vcg templates must not interpose on MeshLab's.
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(trueseams_meshlab_adapter SYSTEM PUBLIC
+  ${TRUESEAMS_MESHLAB_SRC}/src ${TRUESEAMS_MESHLAB_SRC}/vcglib)
+target_include_directories(trueseams_meshlab_adapter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# MESHLAB_SCALAR must match the one libmeshlab-common.so was built with (float).
+target_compile_definitions(trueseams_meshlab_adapter PUBLIC MESHLAB_SCALAR=float)
+target_compile_options(trueseams_meshlab_adapter PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(trueseams_meshlab_adapter PUBLIC
+  trueseams Eigen3::Eigen
+  ${TRUESEAMS_MESHLAB_COMMON_LIBRARY}
+  Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Xml GLEW::GLEW)
+
+add_library(filter_trueseams MODULE $<TARGET_OBJECTS:trueseams_meshlab_adapter>)
+set_target_properties(filter_trueseams PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(filter_trueseams PRIVATE trueseams_meshlab_adapter)
+target_link_options(filter_trueseams PRIVATE "LINKER:--exclude-libs,ALL" "LINKER:--no-undefined")
+
+install(TARGETS filter_trueseams
+  LIBRARY DESTINATION "${TRUESEAMS_MESHLAB_PLUGIN_INSTALL_DIR}" COMPONENT meshlab_plugin)
+install(FILES
+  ${PROJECT_SOURCE_DIR}/scripts/meshlab/inspect.mlx
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/trueseams/meshlab COMPONENT meshlab_plugin)
+
+# A private MeshLab for the tests, so nothing is installed to run them (DESIGN.md §2):
+# meshlabserver looks for plugins in <binary dir>/../lib/<arch>/meshlab/plugins, so a copy
+# of it in meshlab-sandbox/bin beside links to the system plugins, libmeshlab-common.so
+# and our plugin runs exactly what a user's MeshLab runs.
+find_program(TRUESEAMS_MESHLABSERVER meshlabserver DOC "meshlabserver of the meshlab package")
+set(TRUESEAMS_MESHLAB_SANDBOX ${CMAKE_CURRENT_BINARY_DIR}/meshlab-sandbox)
+if(TRUESEAMS_MESHLABSERVER)
+  add_custom_command(TARGET filter_trueseams POST_BUILD
+    COMMAND ${CMAKE_COMMAND}
+      -DSANDBOX=${TRUESEAMS_MESHLAB_SANDBOX}
+      -DMESHLABSERVER=${TRUESEAMS_MESHLABSERVER}
+      -DMESHLAB_LIB_DIR=${TRUESEAMS_MESHLAB_LIB_DIR}
+      -DARCH=${CMAKE_LIBRARY_ARCHITECTURE}
+      -DPLUGIN=$<TARGET_FILE:filter_trueseams>
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/make_sandbox.cmake
+    COMMENT "TrueSeams: MeshLab sandbox in ${TRUESEAMS_MESHLAB_SANDBOX}"
+    VERBATIM)
+endif()
+
+if(TRUESEAMS_BUILD_TESTS)
+  # Tests are registered here, before the top-level enable_testing() has run.
+  enable_testing()
+  if(NOT TRUESEAMS_MESHLABSERVER)
+    message(WARNING "TrueSeams plugin: meshlabserver not found, the [plugin] tests will fail; "
+      "${_ts_plugin_hint}.")
+  endif()
+  # Unit level: the adapter's objects on in-memory MeshLab documents, no display needed.
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_executable(trueseams_plugin_tests ${PROJECT_SOURCE_DIR}/tests/plugin/test_plugin_adapter.cpp)
+  target_link_libraries(trueseams_plugin_tests PRIVATE trueseams_meshlab_adapter Catch2::Catch2)
+  catch_discover_tests(trueseams_plugin_tests TEST_PREFIX "plugin: "
+    PROPERTIES LABELS plugin ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+  # End to end: the real meshlabserver in the sandbox, under xvfb-run.
+  set(_ts_driver ${PROJECT_SOURCE_DIR}/tests/plugin/meshlabserver_test.sh)
+  foreach(_ts_case inspect units no_texcoords)
+    add_test(NAME plugin_meshlabserver_${_ts_case}
+      COMMAND bash ${_ts_driver} ${_ts_case}
+        ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlabserver
+        ${PROJECT_SOURCE_DIR}/scripts/meshlab
+        ${CMAKE_CURRENT_BINARY_DIR}/test-work/${_ts_case})
+    # 77: xvfb-run is missing, the only reason to skip.
+    set_tests_properties(plugin_meshlabserver_${_ts_case} PROPERTIES
+      SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS plugin)
+  endforeach()
+endif()

@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# [plugin] End-to-end tests of the TrueSeams MeshLab filter plugin: the real
+# meshlabserver (a copy in the build's sandbox, with the system plugins and ours) runs
+# scripts/meshlab/*.mlx under xvfb-run on PLY garments written here.
+#
+#   meshlabserver_test.sh <case> <sandbox meshlabserver> <scripts/meshlab dir> <work dir>
+#
+# Cases:
+#   inspect       two triangulated 100 mm squares sewn along one edge (welded in 3D, two
+#                 UV islands): the report must show 2 pieces, 1 seam of 100 mm on both
+#                 sides, areas of 10000 mm2 and ratio 1.
+#   units         the same garment written in metres (x1e-3) and in cm (x0.1), read with
+#                 the matching "units" value: the report must be the same in mm, which
+#                 proves the parameter reaches the core; read with the wrong unit it must
+#                 not be; and x1e3 in mm: same topology and ratios at a large scale.
+#   no_texcoords  the same mesh without texture coordinates: meshlabserver must exit
+#                 with its script-failure code (255, not a signal) and print our message.
+# Exit codes: 0 pass, 1 fail, 77 skip (xvfb-run missing: no display for meshlabserver).
+set -u
+
+case_name=${1:?case}
+server=${2:?sandbox meshlabserver}
+scripts=${3:?scripts/meshlab dir}
+work=${4:?work dir}
+
+fail() { echo "FAIL [plugin] $case_name: $*" >&2; exit 1; }
+
+if ! command -v xvfb-run >/dev/null 2>&1; then
+  echo "SKIP [plugin] $case_name: xvfb-run not found (install xvfb and xauth; scripts/setup.sh does)"
+  exit 77
+fi
+[ -x "$server" ] || fail "no sandbox meshlabserver at $server (build the filter_trueseams target first)"
+[ -f "$scripts/inspect.mlx" ] || fail "no $scripts/inspect.mlx"
+
+rm -rf "$work" && mkdir -p "$work" || fail "cannot create $work"
+
+# write_ply <file> <scale> <with texcoords: 1|0>
+# Vertices 1 and 2 are shared by both squares in 3D; in the pattern square A is
+# [0,100]^2 and square B is [200,300]x[0,100], so those two vertices carry different
+# per-wedge texcoords in A's and B's faces: that edge is the seam.
+write_ply() {
+  local file=$1 s=$2 tex=$3
+  awk -v s="$s" -v tex="$tex" 'BEGIN {
+    n = split("0 0 0|100 0 0|100 100 0|0 100 0|200 0 0|200 100 0", V, "|");
+    split("0 1 2|0 2 3|1 4 5|1 5 2", F, "|");
+    split("0 0 100 0 100 100|0 0 100 100 0 100|200 0 300 0 300 100|200 0 300 100 200 100", T, "|");
+    print "ply"; print "format ascii 1.0"; print "comment TrueSeams plugin test garment";
+    print "element vertex " n;
+    print "property float x"; print "property float y"; print "property float z";
+    print "element face 4"; print "property list uchar int vertex_indices";
+    if (tex) print "property list uchar float texcoord";
+    print "end_header";
+    for (i = 1; i <= n; i++) { split(V[i], c, " "); printf "%.9g %.9g %.9g\n", c[1]*s, c[2]*s, c[3]*s }
+    for (f = 1; f <= 4; f++) {
+      line = "3 " F[f];
+      if (tex) { m = split(T[f], t, " "); line = line " 6"; for (k = 1; k <= m; k++) line = line sprintf(" %.9g", t[k]*s) }
+      print line
+    }
+  }' > "$file" || fail "cannot write $file"
+}
+
+# run_server <ply> <mlx> <log>: meshlabserver's exit code in $rc, its output in <log>.
+run_server() {
+  (cd "$work" && timeout 90 xvfb-run -a "$server" -i "$1" -s "$2") >"$3" 2>&1
+  rc=$?
+}
+
+# The report must have these lines (fixed strings), whatever the unit of the file.
+expect_report() {
+  local log=$1
+  for want in \
+    "2 piece(s), 1 operation(s), 1 detected seam(s)" \
+    "piece_0: 4 vertices, 2 faces, area 2D 10000.0 mm2, 3D 10000.0 mm2, ratio 1.0000, 1 boundary loop(s)" \
+    "piece_1: 4 vertices, 2 faces, area 2D 10000.0 mm2, 3D 10000.0 mm2, ratio 1.0000, 1 boundary loop(s)" \
+    "side A: piece_0, 1 segments, 2D 100.00 mm, 3D 100.00 mm" \
+    "side B: piece_1, 1 segments, 2D 100.00 mm, 3D 100.00 mm" \
+    "asymmetry: 2D 0.00%, 3D 0.00%" \
+    "0 warning(s)"; do
+    grep -qF -- "$want" "$log" || { cat "$log" >&2; fail "report lacks '$want' ($log)"; }
+  done
+  # Exactly one seam and two pieces, not more.
+  [ "$(grep -cE '^ +detected seam [0-9]+ \[detected\]' "$log")" = 1 ] || { cat "$log" >&2; fail "not exactly one seam listed"; }
+  [ "$(grep -cE '^ *piece_[0-9]+: ' "$log")" -ge 2 ] || fail "pieces not listed"
+  grep -qE '^ *piece_2: ' "$log" && fail "a third piece was reported"
+  return 0
+}
+
+# mlx_with_units <index> <out>: the shipped script with another "units" value.
+mlx_with_units() {
+  sed -E 's/(name="units" value=")[0-9]+"/\1'"$1"'"/' "$scripts/inspect.mlx" > "$2" || fail "cannot write $2"
+  grep -q "name=\"units\" value=\"$1\"" "$2" || fail "could not set units=$1 in a copy of inspect.mlx"
+}
+
+case "$case_name" in
+  inspect)
+    write_ply "$work/garment.ply" 1 1
+    run_server "$work/garment.ply" "$scripts/inspect.mlx" "$work/log.txt"
+    [ "$rc" = 0 ] || { cat "$work/log.txt" >&2; fail "meshlabserver exited with $rc"; }
+    grep -qF "filter: TrueSeams: Inspect garment" "$work/log.txt" || fail "the filter did not run"
+    expect_report "$work/log.txt"
+    grep -qF "(read in mm, reported in mm)" "$work/log.txt" || fail "unit line missing"
+    ;;
+  units)
+    # The same garment written in metres (x1e-3) and in cm (x0.1); with the matching
+    # units parameter both must report exactly the mm values of the inspect case.
+    write_ply "$work/garment_m.ply" 0.001 1
+    mlx_with_units 2 "$work/inspect_m.mlx"
+    run_server "$work/garment_m.ply" "$work/inspect_m.mlx" "$work/log_m.txt"
+    [ "$rc" = 0 ] || { cat "$work/log_m.txt" >&2; fail "meshlabserver (m) exited with $rc"; }
+    expect_report "$work/log_m.txt"
+    grep -qF "(read in m, reported in mm)" "$work/log_m.txt" || fail "m: unit line missing"
+
+    write_ply "$work/garment_cm.ply" 0.1 1
+    mlx_with_units 1 "$work/inspect_cm.mlx"
+    run_server "$work/garment_cm.ply" "$work/inspect_cm.mlx" "$work/log_cm.txt"
+    [ "$rc" = 0 ] || { cat "$work/log_cm.txt" >&2; fail "meshlabserver (cm) exited with $rc"; }
+    expect_report "$work/log_cm.txt"
+
+    # And the wrong unit is visible: the metre file read as mm is 1e6 times smaller.
+    run_server "$work/garment_m.ply" "$scripts/inspect.mlx" "$work/log_wrong.txt"
+    [ "$rc" = 0 ] || { cat "$work/log_wrong.txt" >&2; fail "meshlabserver (wrong unit) exited with $rc"; }
+    grep -qF "area 2D 0.0 mm2" "$work/log_wrong.txt" || { cat "$work/log_wrong.txt" >&2; fail "unit parameter has no effect"; }
+
+    # x1e3 in mm: lengths and areas scale, the pieces, the seam and the ratios do not.
+    write_ply "$work/garment_big.ply" 1000 1
+    run_server "$work/garment_big.ply" "$scripts/inspect.mlx" "$work/log_big.txt"
+    [ "$rc" = 0 ] || { cat "$work/log_big.txt" >&2; fail "meshlabserver (x1e3) exited with $rc"; }
+    for want in "2 piece(s), 1 operation(s), 1 detected seam(s)" \
+      "area 2D 10000000000.0 mm2, 3D 10000000000.0 mm2, ratio 1.0000" \
+      "side A: piece_0, 1 segments, 2D 100000.00 mm, 3D 100000.00 mm" "0 warning(s)"; do
+      grep -qF -- "$want" "$work/log_big.txt" || { cat "$work/log_big.txt" >&2; fail "x1e3: report lacks '$want'"; }
+    done
+    ;;
+  no_texcoords)
+    write_ply "$work/plain.ply" 1 0
+    run_server "$work/plain.ply" "$scripts/inspect.mlx" "$work/log.txt"
+    # meshlabserver exits with exit(-1) = 255 when a filter returns false; a crash would
+    # be 128 + signal, a timeout 124, success 0.
+    [ "$rc" = 255 ] || { cat "$work/log.txt" >&2; fail "expected meshlabserver's script-failure exit 255, got $rc"; }
+    grep -qF "TrueSeams: layer 'plain.ply' has no texture coordinates" "$work/log.txt" ||
+      { cat "$work/log.txt" >&2; fail "our error message is missing"; }
+    grep -qF "Problem with filter: TrueSeams: Inspect garment" "$work/log.txt" || fail "meshlabserver did not see the failure"
+    grep -qF "piece(s)" "$work/log.txt" && fail "a report was printed for a mesh without a pattern"
+    ;;
+  *)
+    fail "unknown case (inspect, units, no_texcoords)"
+    ;;
+esac
+echo "PASS [plugin] $case_name"
+exit 0
