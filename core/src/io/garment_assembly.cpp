@@ -321,15 +321,24 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
     OmerrMute mute;
     std::vector<int> local(corners.size(), -1);
     int skippedTotal = 0;
+    // Orientation from the signed pattern area. When every piece runs clockwise the file
+    // simply winds its faces the other way: flip the faces. When only some do, their UVs
+    // were exported mirrored: mirror the pattern instead, which keeps the file's 3D
+    // winding consistent with the other pieces (seam sides must run opposite ways, and
+    // the right side must face outward in 3D and +z in the pattern, DESIGN.md §3).
+    std::vector<double> area2(nPieces, 0.0);
+    for (int p = 0; p < nPieces; ++p)
+      for (int f : facesOf[p]) {
+        const auto& t = s.faceVt[f];
+        area2[p] += orient2d(s.texcoords[t[0]], s.texcoords[t[1]], s.texcoords[t[2]]);
+      }
+    const bool allClockwise = std::all_of(area2.begin(), area2.end(), [](double a) { return a < 0; });
+    if (allClockwise)
+      warnings.push_back(file + ": every piece's pattern runs clockwise (faces wound the other way); faces flipped");
     for (int p = 0; p < nPieces; ++p) {
       const auto& fl = facesOf[p];
-      // Orientation from the signed pattern area (mirror-exported UVs run clockwise).
-      double area2 = 0;
-      for (int f : fl) {
-        const auto& t = s.faceVt[f];
-        area2 += orient2d(s.texcoords[t[0]], s.texcoords[t[1]], s.texcoords[t[2]]);
-      }
-      const bool flip = area2 < 0;
+      const bool flip = allClockwise;
+      const bool mirror = !allClockwise && area2[p] < 0;
       // Built in place: a Piece's mesh is expensive to copy.
       g.pieces.emplace_back();
       Piece& piece = g.pieces.back();
@@ -339,7 +348,9 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
         const int c = faceCorner[f][k];
         if (local[c] < 0) {
           const int v = s.faceV[f][k], t = s.faceVt[f][k];
-          VertexHandle vh = piece.addVertex(s.positions[v] * sc, s.texcoords[t] * sc);
+          Vec2d uv = s.texcoords[t] * sc;
+          if (mirror) uv[0] = -uv[0];
+          VertexHandle vh = piece.addVertex(s.positions[v] * sc, uv);
           piece.setSourceIndex(vh, v + 1);
           piece.setWorldId(vh, v);
           local[c] = vh.idx();
@@ -359,7 +370,8 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
       }
       for (int c : touched) local[c] = -1;
       const std::string pref = file + ": piece '" + piece.name + "': ";
-      if (flip) warnings.push_back(pref + "pattern ran clockwise (mirror-exported texture coordinates); faces flipped");
+      if (mirror)
+        warnings.push_back(pref + "pattern ran clockwise (mirror-exported texture coordinates); pattern mirrored (u -> -u)");
       if (flipped > 0) warnings.push_back(pref + std::to_string(flipped) + " pattern triangle(s) flipped against the piece");
       if (zeroArea > 0) warnings.push_back(pref + std::to_string(zeroArea) + " pattern triangle(s) of zero area");
       if (nonManifold > 0) warnings.push_back(pref + std::to_string(nonManifold) + " non-manifold face(s) skipped");

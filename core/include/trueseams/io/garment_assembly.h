@@ -70,8 +70,10 @@ struct AssemblyInfo {
 
 /// Builds one Piece per island (Welded) or group (Pieces): name = group name, else
 /// "piece_<k>"; point = v × unitScale, pattern = vt × unitScale, worldId, sourceIndex =
-/// 1-based v. A piece whose total signed pattern area is negative (mirror-exported UVs)
-/// has its faces flipped, with a warning; individually flipped pattern triangles,
+/// 1-based v. Orientation, with a warning: when every piece's total signed pattern area
+/// is negative the faces are flipped (the file winds clockwise); when only some pieces'
+/// are (mirror-exported UVs) their pattern is mirrored, u -> -u, so that the 3D winding
+/// stays consistent across seams. Individually flipped pattern triangles,
 /// degenerate faces (repeated vertex: skipped; zero pattern area: kept), non-manifold
 /// faces (skipped) and unused vertices are counted in warnings. Then runs
 /// detectSeams(). On failure (no faces, a face without vt, index out of range, NaN,

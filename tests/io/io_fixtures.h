@@ -1,0 +1,84 @@
+#pragma once
+// Small garments written as text, for the reader tests: a two-panel tube skirt (front
+// and back panels sewn along both sides) in the welded layout, with knobs for scale and
+// mirrored UVs.
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "trueseams/garment/garment.h"
+
+namespace trueseams::testio {
+
+struct TubeOptions {
+  int cols = 4;           ///< quads across each panel
+  int rows = 3;           ///< quads down each panel
+  double cell = 10.0;     ///< pattern cell size, file units
+  bool mirrorBackUv = false;  ///< export the back panel's UVs mirrored in x
+  const char* unitComment = "# This file uses millimeters as units";
+};
+
+/// A welded OBJ: 2·cols·(rows+1) shared positions around a cylinder whose circumference
+/// equals both panels' widths, one vt set per panel; front faces under `g front`, back
+/// under `g back`.
+inline std::string weldedTubeObj(const TubeOptions& o = {}) {
+  std::ostringstream s;
+  s.precision(17);
+  if (o.unitComment) s << o.unitComment << "\n";
+  const int n = 2 * o.cols;
+  const double R = n * o.cell / (2 * M_PI);
+  for (int j = 0; j <= o.rows; ++j)
+    for (int a = 0; a < n; ++a) {
+      const double t = 2 * M_PI * a / n;
+      s << "v " << R * std::cos(t) << " " << j * o.cell << " " << R * std::sin(t) << "\n";
+    }
+  for (int panel = 0; panel < 2; ++panel)
+    for (int j = 0; j <= o.rows; ++j)
+      for (int i = 0; i <= o.cols; ++i) {
+        const double u = (panel == 1 && o.mirrorBackUv) ? -i * o.cell : i * o.cell;
+        s << "vt " << u << " " << j * o.cell << "\n";
+      }
+  auto vIndex = [&](int panel, int i, int j) { return j * n + (panel * o.cols + i) % n + 1; };
+  auto tIndex = [&](int panel, int i, int j) { return panel * (o.cols + 1) * (o.rows + 1) + j * (o.cols + 1) + i + 1; };
+  for (int panel = 0; panel < 2; ++panel) {
+    s << "g " << (panel == 0 ? "front" : "back") << "\n";
+    for (int j = 0; j < o.rows; ++j)
+      for (int i = 0; i < o.cols; ++i) {
+        auto c = [&](int di, int dj) {
+          return std::to_string(vIndex(panel, i + di, j + dj)) + "/" + std::to_string(tIndex(panel, i + di, j + dj));
+        };
+        s << "f " << c(0, 0) << " " << c(1, 0) << " " << c(1, 1) << " " << c(0, 1) << "\n";  // a quad
+      }
+  }
+  return s.str();
+}
+
+/// Two garments have the same pieces (names, connectivity, both geometries within `tol`
+/// mm) and the same seams (as unordered pairs of ranges).
+inline void requireSameGarment(const Garment& a, const Garment& b, double tol) {
+  REQUIRE(a.pieces.size() == b.pieces.size());
+  for (size_t p = 0; p < a.pieces.size(); ++p) {
+    const Piece& pa = a.pieces[p];
+    const Piece& pb = b.pieces[p];
+    CHECK(pa.name == pb.name);
+    REQUIRE(pa.mesh.n_vertices() == pb.mesh.n_vertices());
+    REQUIRE(pa.mesh.n_faces() == pb.mesh.n_faces());
+    for (auto v : pa.mesh.vertices()) {
+      CHECK((pa.mesh.point(v) - pb.mesh.point(v)).norm() <= tol);
+      CHECK((pa.pattern(v) - pb.pattern(v)).norm() <= tol);
+    }
+    REQUIRE(pa.boundary.size() == pb.boundary.size());
+    for (size_t l = 0; l < pa.boundary.size(); ++l) CHECK(pa.boundary[l].vertices == pb.boundary[l].vertices);
+  }
+  REQUIRE(a.seams.size() == b.seams.size());
+  for (const DetectedSeam& s : a.seams) {
+    bool found = false;
+    for (const DetectedSeam& t : b.seams)
+      found |= (s.a == t.a && s.b == t.b) || (s.a == t.b && s.b == t.a);
+    CHECK(found);
+  }
+}
+
+}  // namespace trueseams::testio
