@@ -131,4 +131,17 @@ if(TRUESEAMS_BUILD_TESTS)
     set_tests_properties(plugin_meshlabserver_${_ts_case} PROPERTIES
       SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS plugin)
   endforeach()
+
+  # Same report as the CLI, on real data: the core writes the PLY MeshLab reads.
+  add_executable(trueseams_write_test_ply ${PROJECT_SOURCE_DIR}/tests/plugin/write_test_ply.cpp)
+  target_link_libraries(trueseams_write_test_ply PRIVATE trueseams)
+  add_test(NAME plugin_meshlabserver_cli_parity
+    COMMAND bash ${_ts_driver} cli_parity
+      ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlabserver
+      ${PROJECT_SOURCE_DIR}/scripts/meshlab
+      ${CMAKE_CURRENT_BINARY_DIR}/test-work/cli_parity
+      $<TARGET_FILE:trueseams_write_test_ply> $<TARGET_FILE:trueseams_cli>
+      ${PROJECT_SOURCE_DIR}/../shared/data)
+  set_tests_properties(plugin_meshlabserver_cli_parity PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
 endif()

@@ -15,6 +15,12 @@
 #                 not be; and x1e3 in mm: same topology and ratios at a large scale.
 #   no_texcoords  the same mesh without texture coordinates: meshlabserver must exit
 #                 with its script-failure code (255, not a signal) and print our message.
+#   cli_parity    real data and fixtures (the GarmentCode skirt OBJ, read in cm, and the
+#                 CLI's t_shape / tube / asymmetric_curved / collar fixtures on curved
+#                 drapes), written as PLY by the core (write_test_ply): the plugin's report
+#                 inside MeshLab must equal `trueseams inspect` on the same PLY line for
+#                 line, piece names aside (MeshLab drops the PLY comments that carry them).
+#                 Extra arguments: <write_test_ply> <trueseams CLI> <shared data dir>.
 # Exit codes: 0 pass, 1 fail, 77 skip (xvfb-run missing: no display for meshlabserver).
 set -u
 
@@ -85,6 +91,27 @@ expect_report() {
   return 0
 }
 
+# report_of <output>: the inspection report from its "N piece(s), ..." line to the end,
+# blank lines dropped, piece names replaced by P<k> in order of first listing (the
+# same order in both: pieces are texcoord islands in face order).
+report_of() {
+  awk '
+    /^[0-9]+ piece\(s\), / { on = 1 }
+    !on || /^$/ { next }
+    match($0, /^  [^ ][^:]*: [0-9]+ vertices, /) {
+      n = substr($0, 3, index(substr($0, 3), ":") - 1)
+      if (!(n in id)) id[n] = "P" k++
+      $0 = "  " id[n] substr($0, 3 + length(n))
+    }
+    match($0, /^    side [AB]: /) {
+      head = substr($0, 1, RLENGTH); rest = substr($0, RLENGTH + 1)
+      cut = index(rest, ", "); m = split(substr(rest, 1, cut - 1), ps, "+"); out = ""
+      for (i = 1; i <= m; i++) out = out (i > 1 ? "+" : "") ((ps[i] in id) ? id[ps[i]] : ps[i])
+      $0 = head out substr(rest, cut)
+    }
+    { print }' "$1"
+}
+
 # mlx_with_units <index> <out>: the shipped script with another "units" value.
 mlx_with_units() {
   sed -E 's/(name="units" value=")[0-9]+"/\1'"$1"'"/' "$scripts/inspect.mlx" > "$2" || fail "cannot write $2"
@@ -141,6 +168,34 @@ case "$case_name" in
       { cat "$work/log.txt" >&2; fail "our error message is missing"; }
     grep -qF "Problem with filter: TrueSeams: Inspect garment" "$work/log.txt" || fail "meshlabserver did not see the failure"
     grep -qF "piece(s)" "$work/log.txt" && fail "a report was printed for a mesh without a pattern"
+    ;;
+  cli_parity)
+    helper=${5:?write_test_ply}; cli=${6:?trueseams CLI}; shared=${7:?shared data dir}
+    skirt="$shared/garmentcode-skirt/skirt_maya_coords_sim.obj"
+    [ -f "$skirt" ] || fail "no real data at $skirt (TRUESEAMS_SHARED_DATA_DIR)"
+    "$helper" "$skirt" cm "$work/skirt.ply" || fail "write_test_ply failed on $skirt"
+    plys="$work/skirt.ply"
+    for fx in t_shape:cylinder tube:cylinder asymmetric_curved:sphere-cap collar:cylinder; do
+      name=${fx%%:*}; shape=${fx#*:}
+      "$cli" fixture "$name" --shape "$shape" -o "$work/fx" >/dev/null || fail "trueseams fixture $name failed"
+      "$helper" "$work/fx/$name.obj" mm "$work/$name.ply" || fail "write_test_ply failed on $name"
+      plys="$plys $work/$name.ply"
+    done
+    for ply in $plys; do
+      base=$(basename "$ply" .ply)
+      "$cli" inspect "$ply" > "$work/$base.cli.txt" || fail "trueseams inspect $ply failed"
+      (cd "$work" && timeout 90 xvfb-run -a "$server" -i "$ply" -s "$scripts/inspect.mlx") \
+        >"$work/$base.ml.txt" 2>"$work/$base.ml.err"
+      rc=$?
+      [ "$rc" = 0 ] || { cat "$work/$base.ml.txt" "$work/$base.ml.err" >&2; fail "meshlabserver on $base exited with $rc"; }
+      # The report from its count line on (the first line names the file, which differs).
+      report_of "$work/$base.cli.txt" > "$work/$base.cli.norm"
+      report_of "$work/$base.ml.txt" > "$work/$base.ml.norm"
+      [ -s "$work/$base.cli.norm" ] || fail "$base: no CLI report"
+      diff -u "$work/$base.cli.norm" "$work/$base.ml.norm" >&2 ||
+        fail "$base: the plugin's report differs from trueseams inspect"
+      echo "  $base: $(head -n1 "$work/$base.cli.norm")"
+    done
     ;;
   *)
     fail "unknown case (inspect, units, no_texcoords)"
