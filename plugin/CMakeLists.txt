@@ -11,7 +11,7 @@ set(TRUESEAMS_MESHLAB_SRC "/usr/local/src/trueseams/meshlab-2020.09" CACHE PATH
   "MeshLab 2020.09 source tree (the Debian source package that scripts/setup.sh unpacks)")
 
 set(_ts_plugin_hint
-  "run scripts/setup.sh (it installs meshlab and unpacks its source package), or point "
+  "To fix: run scripts/setup.sh (it installs meshlab and unpacks its source package), or point "
   "-DTRUESEAMS_MESHLAB_SRC=<dir> at a MeshLab 2020.09 source tree, or configure with "
   "-DTRUESEAMS_BUILD_PLUGIN=OFF to build without the MeshLab plugin")
 string(CONCAT _ts_plugin_hint ${_ts_plugin_hint})
