@@ -1,3 +1,50 @@
-# viz/: trueseams-validate (issue 3). Configures VTK the Debian 9.1 way (DESIGN.md §2).
+# viz/: trueseams-validate (issue 3).
+#  - trueseams_validate_core: mesh reading, checks, cross-sections, JSON/HTML report
+#    (CGAL + TBB, no VTK), so tests and other tools can use the checks without VTK;
+#  - trueseams_validate_render: offscreen VTK pictures;
+#  - trueseams-validate: the command line tool.
+
+add_library(trueseams_validate_core
+  src/triangle_soup.cpp src/thread_set.cpp src/validation.cpp src/cross_section.cpp src/report.cpp)
+target_include_directories(trueseams_validate_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(trueseams_validate_core PUBLIC trueseams nlohmann_json::nlohmann_json PRIVATE CGAL::CGAL)
+if(TBB_FOUND)
+  target_link_libraries(trueseams_validate_core PRIVATE TBB::tbb)
+  target_compile_definitions(trueseams_validate_core PRIVATE CGAL_LINKED_WITH_TBB TRUESEAMS_HAVE_TBB)
+endif()
+target_compile_options(trueseams_validate_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
+
+# VTK 9.1's CMake package needs MPI::MPI_C (C is enabled by the top-level project()).
 find_package(MPI COMPONENTS C REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore)
+find_package(VTK 9 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonColor FiltersCore FiltersSources FiltersGeometry
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation RenderingContext2D
+  RenderingContextOpenGL2 ChartsCore ViewsContext2D IOImage InteractionStyle)
+find_package(X11 REQUIRED)
+
+add_library(trueseams_validate_render src/render.cpp)
+target_link_libraries(trueseams_validate_render PUBLIC trueseams_validate_core PRIVATE ${VTK_LIBRARIES} X11::X11)
+target_compile_options(trueseams_validate_render PRIVATE -Wall -Wextra -Wno-unused-parameter)
+vtk_module_autoinit(TARGETS trueseams_validate_render MODULES ${VTK_LIBRARIES})
+
+add_executable(trueseams_validate apps/trueseams_validate.cpp)
+set_target_properties(trueseams_validate PROPERTIES OUTPUT_NAME trueseams-validate
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(trueseams_validate PRIVATE trueseams_validate_render trueseams_validate_core CLI11::CLI11)
+if(TBB_FOUND)
+  target_link_libraries(trueseams_validate PRIVATE TBB::tbb)
+  target_compile_definitions(trueseams_validate PRIVATE TRUESEAMS_HAVE_TBB)
+endif()
+install(TARGETS trueseams_validate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(TRUESEAMS_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  file(GLOB TRUESEAMS_VALIDATE_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/viz/*.cpp)
+  add_executable(trueseams_validate_tests ${TRUESEAMS_VALIDATE_TEST_SOURCES})
+  target_link_libraries(trueseams_validate_tests PRIVATE trueseams_validate_render trueseams_validate_core Catch2::Catch2)
+  target_compile_definitions(trueseams_validate_tests PRIVATE
+    TRUESEAMS_VALIDATE_CLI="$<TARGET_FILE:trueseams_validate>")
+  add_dependencies(trueseams_validate_tests trueseams_validate)
+  catch_discover_tests(trueseams_validate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

@@ -1,0 +1,563 @@
+// Tests for trueseams-validate (issue 3): readers, checks, report, rendering, CLI.
+#define CATCH_CONFIG_MAIN
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "trueseams/validate/cross_section.h"
+#include "trueseams/validate/render.h"
+#include "trueseams/validate/report.h"
+#include "trueseams/validate/thread_set.h"
+#include "trueseams/validate/triangle_soup.h"
+#include "trueseams/validate/validation.h"
+
+using namespace trueseams;
+using namespace trueseams::validate;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A flat nx x ny grid of squares split into two triangles each, in the plane z = z0,
+// spanning [x0, x0 + nx h] x [y0, y0 + ny h], counter-clockwise seen from +z.
+void addGrid(TriangleSoup& m, int nx, int ny, double h, double x0, double y0, double z0, int piece) {
+  const auto base = static_cast<std::uint32_t>(m.points.size());
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) m.points.push_back({x0 + i * h, y0 + j * h, z0});
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::uint32_t a = base + j * (nx + 1) + i, b = a + 1, c = a + nx + 1, d = c + 1;
+      m.faces.push_back({a, b, d});
+      m.faces.push_back({a, d, c});
+      m.facePiece.push_back(piece);
+      m.facePiece.push_back(piece);
+    }
+}
+
+void addTriangle(TriangleSoup& m, std::array<double, 3> a, std::array<double, 3> b, std::array<double, 3> c,
+                 int piece = 0) {
+  const auto base = static_cast<std::uint32_t>(m.points.size());
+  m.points.push_back(a);
+  m.points.push_back(b);
+  m.points.push_back(c);
+  m.faces.push_back({base, base + 1, base + 2});
+  if (!m.facePiece.empty() || m.faces.size() == 1) m.facePiece.push_back(piece);
+}
+
+TriangleSoup scaled(TriangleSoup m, double s) {
+  for (auto& p : m.points)
+    for (auto& x : p) x *= s;
+  return m;
+}
+
+TriangleSoup translated(TriangleSoup m, double dx, std::size_t fromVertex) {
+  for (std::size_t v = fromVertex; v < m.points.size(); ++v) m.points[v][0] += dx;
+  return m;
+}
+
+// A unit square (2 faces) at z = 0 pierced by a vertical quad (2 faces) at x = 0.3,
+// y in [0.1, 0.25], z in [-0.5, 0.5]: both quad faces cross the square's lower triangle
+// (y < x) and neither touches the upper one, so exactly 2 intersecting pairs.
+TriangleSoup piercedSquare(std::size_t* quadFirstVertex = nullptr) {
+  TriangleSoup m;
+  addGrid(m, 1, 1, 1.0, 0, 0, 0, 0);
+  if (quadFirstVertex) *quadFirstVertex = m.points.size();
+  const auto b = static_cast<std::uint32_t>(m.points.size());
+  m.points.push_back({0.3, 0.1, -0.5});
+  m.points.push_back({0.3, 0.25, -0.5});
+  m.points.push_back({0.3, 0.25, 0.5});
+  m.points.push_back({0.3, 0.1, 0.5});
+  m.faces.push_back({b, b + 1, b + 2});
+  m.faces.push_back({b, b + 2, b + 3});
+  m.facePiece.push_back(1);
+  m.facePiece.push_back(1);
+  return m;
+}
+
+ValidationOptions optionsFor(double scale) {
+  ValidationOptions o;
+  o.thickness = 0.5 * scale;
+  o.threadRadius = 0.1 * scale;
+  return o;
+}
+
+fs::path tempDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("trueseams_viz_tests_" + std::to_string(::getpid())) / name;
+  fs::create_directories(p);
+  return p;
+}
+
+void writeText(const fs::path& p, const std::string& s) {
+  std::ofstream o(p, std::ios::binary);
+  o << s;
+}
+
+int runCli(const std::string& args) {
+  const std::string cmd = std::string("\"") + TRUESEAMS_VALIDATE_CLI + "\" " + args + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string plyAscii(const TriangleSoup& m) {
+  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.points.size()) +
+                  "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+                  std::to_string(m.faces.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  char buf[128];
+  for (const auto& p : m.points) std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", p[0], p[1], p[2]), s += buf;
+  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a mesh known to self-intersect gives the right count, at every scale", "[viz]") {
+  for (double scale : {1.0, 1e-3, 1e3}) {
+    INFO("scale " << scale);
+    const TriangleSoup m = scaled(piercedSquare(), scale);
+    const ValidationResult r = validateMesh(m, optionsFor(scale));
+    REQUIRE(r.status.ok());
+    CHECK(r.intersectingPairs == 2);
+    CHECK(r.intersectingPairsBetweenComponents == 2);
+    CHECK(r.components == 2);
+    REQUIRE(r.intersections.size() == 2);
+    for (const auto& p : r.intersections) {
+      CHECK(p.pieceA == 0);  // the square's lower triangle is face 0
+      CHECK(p.a == 0);
+      CHECK(p.pieceB == 1);
+    }
+    CHECK(r.faceIntersects[1] == 0);
+    CHECK(r.hasIntersections());
+    CHECK(exitCodeFor(r) == ExitCode::Findings);
+  }
+}
+
+TEST_CASE("the same mesh moved apart is clean, at every scale", "[viz]") {
+  for (double scale : {1.0, 1e-3, 1e3}) {
+    std::size_t first = 0;
+    const TriangleSoup base = piercedSquare(&first);
+    const TriangleSoup m = scaled(translated(base, 2.0, first), scale);
+    const ValidationResult r = validateMesh(m, optionsFor(scale));
+    CHECK(r.intersectingPairs == 0);
+    CHECK(r.nearContactPairs == 0);
+    CHECK_FALSE(r.hasIntersections());
+    CHECK(exitCodeFor(r) == ExitCode::Ok);
+  }
+}
+
+TEST_CASE("parallel and sequential runs agree", "[viz]") {
+  TriangleSoup m;
+  addGrid(m, 60, 60, 1.0, 0, 0, 0, 0);
+  addGrid(m, 10, 10, 1.0, 20.5, 20.5, 0, 1);
+  // Tilt the second grid so that it crosses the first along a line.
+  for (std::size_t v = 61 * 61; v < m.points.size(); ++v) m.points[v][2] = (m.points[v][0] - 25.3) * 0.7;
+  ValidationOptions o = optionsFor(1);
+  o.parallel = false;
+  const ValidationResult seq = validateMesh(m, o);
+  o.parallel = true;
+  const ValidationResult par = validateMesh(m, o);
+  CHECK(seq.intersectingPairs > 10);
+  CHECK(seq.intersectingPairs == par.intersectingPairs);
+  CHECK(seq.nearContactPairs == par.nearContactPairs);
+  CHECK(seq.faceIntersects == par.faceIntersects);
+}
+
+TEST_CASE("two stacked layers below the clearance give a warning, not an error", "[viz]") {
+  for (double scale : {1.0, 1e-3, 1e3}) {
+    INFO("scale " << scale);
+    TriangleSoup m;
+    addGrid(m, 4, 4, 1.0 * scale, 0, 0, 0, 0);
+    addGrid(m, 4, 4, 1.0 * scale, 0, 0, 0.1 * scale, 1);  // 0.1 mm apart, clearance 0.25 mm
+    const ValidationResult r = validateMesh(m, optionsFor(scale));
+    CHECK(r.intersectingPairs == 0);
+    CHECK(r.nearContactPairs > 0);
+    CHECK(r.minNearContactDistance == Approx(0.1 * scale).epsilon(1e-6));
+    CHECK(r.hasWarnings());
+    CHECK_FALSE(r.hasIntersections());
+    CHECK(exitCodeFor(r) == ExitCode::Ok);
+    // Above the clearance: nothing.
+    TriangleSoup far;
+    addGrid(far, 4, 4, 1.0 * scale, 0, 0, 0, 0);
+    addGrid(far, 4, 4, 1.0 * scale, 0, 0, 0.3 * scale, 1);
+    CHECK(validateMesh(far, optionsFor(scale)).nearContactPairs == 0);
+  }
+}
+
+TEST_CASE("a fine single sheet has no near-contacts with itself", "[viz]") {
+  TriangleSoup m;
+  addGrid(m, 40, 40, 0.05, 0, 0, 0, 0);  // triangles far smaller than the clearance
+  for (auto& p : m.points) p[2] = 0.3 * std::sin(p[0]) * std::cos(p[1]);
+  const ValidationResult r = validateMesh(m, optionsFor(1));
+  CHECK(r.intersectingPairs == 0);
+  CHECK(r.nearContactPairs == 0);
+  CHECK(r.flippedEdges == 0);
+  CHECK(r.nonManifoldEdges == 0);
+  CHECK(r.boundaryEdges == 4 * 40);
+}
+
+TEST_CASE("adjacent faces: touching at the shared element is fine, a real fold is not", "[viz]") {
+  SECTION("shared edge, not coplanar: clean") {
+    TriangleSoup m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0.5}};
+    m.faces = {{0, 1, 2}, {1, 3, 2}};
+    CHECK(validateMesh(m, optionsFor(1)).intersectingPairs == 0);
+  }
+  SECTION("shared edge, folded flat onto the neighbour: intersection") {
+    TriangleSoup m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.2, 0.2, 0}};
+    m.faces = {{0, 1, 2}, {1, 2, 3}};
+    const ValidationResult r = validateMesh(m, optionsFor(1));
+    CHECK(r.intersectingPairs == 1);
+    CHECK(r.flippedEdges == 1);  // and the fold reverses the orientation across the edge
+  }
+  SECTION("shared vertex only, opposite edge piercing the other face: intersection") {
+    TriangleSoup m;
+    m.points = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0.5, 0.5, -1}, {0.5, 0.5, 1}};
+    m.faces = {{0, 1, 2}, {0, 3, 4}};
+    CHECK(validateMesh(m, optionsFor(1)).intersectingPairs == 1);
+  }
+  SECTION("shared vertex only, fan around it: clean") {
+    TriangleSoup m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0.2}};
+    m.faces = {{0, 1, 2}, {0, 2, 3}};
+    CHECK(validateMesh(m, optionsFor(1)).intersectingPairs == 0);
+  }
+  SECTION("duplicated vertices at a seam are welded, not reported as touching") {
+    TriangleSoup m;
+    m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    m.faces = {{0, 1, 2}, {3, 5, 4}};
+    const ValidationResult r = validateMesh(m, optionsFor(1));
+    CHECK(r.intersectingPairs == 0);
+    CHECK(r.weldedVertices == 4);
+    CHECK(r.components == 1);
+  }
+}
+
+TEST_CASE("degenerate, needle, non-manifold and flipped faces are found", "[viz]") {
+  TriangleSoup m;
+  addTriangle(m, {0, 0, 0}, {1, 0, 0}, {2, 0, 0});          // collinear: degenerate
+  addTriangle(m, {10, 0, 0}, {20, 0, 0}, {20, 0.2, 0});     // edge ratio ~ 50: needle
+  // Three faces on one edge (30,0,0)-(31,0,0): non-manifold.
+  const auto b = static_cast<std::uint32_t>(m.points.size());
+  m.points.push_back({30, 0, 0});
+  m.points.push_back({31, 0, 0});
+  m.points.push_back({30.5, 1, 0});
+  m.points.push_back({30.5, -1, 0.1});
+  m.points.push_back({30.5, 0, 1});
+  m.faces.push_back({b, b + 1, b + 2});
+  m.faces.push_back({b + 1, b, b + 3});
+  m.faces.push_back({b + 1, b, b + 4});
+  // Two faces traversing their shared edge the same way: flipped neighbour.
+  const auto c = static_cast<std::uint32_t>(m.points.size());
+  m.points.push_back({40, 0, 0});
+  m.points.push_back({41, 0, 0});
+  m.points.push_back({40.5, 1, 0});
+  m.points.push_back({40.5, -1, 0});
+  m.faces.push_back({c, c + 1, c + 2});
+  m.faces.push_back({c, c + 1, c + 3});
+  m.facePiece.assign(m.faces.size(), 0);
+  ValidationOptions o = optionsFor(1);
+  o.clearance = 0;
+  const ValidationResult r = validateMesh(m, o);
+  CHECK(r.degenerateFaces == 1);
+  REQUIRE(r.degenerates.size() == 1);
+  CHECK(r.degenerates[0].face == 0);
+  CHECK(r.needleFaces == 1);
+  REQUIRE(r.needles.size() == 1);
+  CHECK(r.needles[0].face == 1);
+  CHECK(r.needles[0].value == Approx(std::sqrt(100.04) / 0.2).epsilon(1e-4));
+  CHECK(r.nonManifoldEdges == 1);
+  REQUIRE(r.nonManifold.size() == 1);
+  CHECK(r.nonManifold[0].faces.size() == 3);
+  CHECK(r.flippedEdges == 1);
+  CHECK(r.intersectingPairs == 0);
+}
+
+TEST_CASE("a thread crossing a layer where no puncture was declared is reported", "[viz]") {
+  for (double scale : {1.0, 1e-3, 1e3}) {
+    INFO("scale " << scale);
+    TriangleSoup m;
+    addGrid(m, 10, 10, 1.0 * scale, 0, 0, 0, 0);
+    const double s = scale;
+    ThreadSet t;
+    std::string text = "v " + std::to_string(5.3 * s) + " " + std::to_string(5.6 * s) + " " + std::to_string(1 * s) +
+                       "\nv " + std::to_string(5.3 * s) + " " + std::to_string(5.6 * s) + " " + std::to_string(-1 * s) +
+                       "\nl 1 2\n";
+    REQUIRE(parseThreadSet("t.obj", text, t).ok());
+    ValidationResult r = validateMesh(m, optionsFor(scale), &t);
+    CHECK(r.threadFabricCrossings == 1);
+    REQUIRE(r.threadFabric.size() == 1);
+    CHECK(r.threadFabric[0].position[2] == Approx(0).margin(1e-9 * s));
+    CHECK(r.hasIntersections());
+    // The same thread with its puncture declared passes.
+    text = "v " + std::to_string(5.3 * s) + " " + std::to_string(5.6 * s) + " " + std::to_string(1 * s) + "\nv " +
+           std::to_string(5.3 * s) + " " + std::to_string(5.6 * s) + " 0\nv " + std::to_string(5.3 * s) + " " +
+           std::to_string(5.6 * s) + " " + std::to_string(-1 * s) + "\nl 1 2 3\np 2\n";
+    REQUIRE(parseThreadSet("t.obj", text, t).ok());
+    r = validateMesh(m, optionsFor(scale), &t);
+    CHECK(r.threadFabricCrossings == 0);
+    CHECK(r.threadPuncturesUsed >= 1);
+    CHECK_FALSE(r.hasIntersections());
+  }
+}
+
+TEST_CASE("thread segments crossing each other are reported", "[viz]") {
+  TriangleSoup m;
+  addGrid(m, 2, 2, 1.0, 100, 100, 0, 0);  // far away
+  ThreadSet t;
+  REQUIRE(parseThreadSet("t.obj",
+                         "v 0 0 0\nv 10 0 0\nv 5 -5 0.05\nv 5 5 0.05\nv 0 3 0\nv 10 3 0\nl 1 2\nl 3 4\ng far\nl 5 6\n", t)
+              .ok());
+  const ValidationResult r = validateMesh(m, optionsFor(1), &t);
+  CHECK(r.threadThreadCrossings == 2);  // the 2nd thread is 0.05 mm from both others (< 2 x 0.1)
+  REQUIRE_FALSE(r.threadThread.empty());
+  CHECK(r.threadThread[0].distance == Approx(0.05));
+  CHECK(r.threadFabricCrossings == 0);
+}
+
+TEST_CASE("readers: PLY ascii and binary, OBJ groups, STL ascii and binary", "[viz]") {
+  const fs::path dir = tempDir("readers");
+  SECTION("PLY ascii with attributes") {
+    writeText(dir / "a.ply",
+              "ply\nformat ascii 1.0\ncomment x\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+              "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float h\nproperty int piece\n"
+              "element face 1\nproperty list uchar int vertex_indices\nproperty int piece\nproperty int side\nend_header\n"
+              "0 0 0 255 0 0 0.5 3\n1 0 0 0 255 0 0.5 3\n1 1 0 0 0 255 0.5 3\n0 1 0 9 9 9 0.25 3\n4 0 1 2 3 7 1\n");
+    TriangleSoup m;
+    const Status s = readTriangleSoup((dir / "a.ply").string(), m);
+    REQUIRE(s.ok());
+    CHECK(m.format == "ply-ascii");
+    CHECK(m.points.size() == 4);
+    CHECK(m.faces.size() == 2);  // quad fan-triangulated
+    REQUIRE(m.facePiece.size() == 2);
+    CHECK(m.facePiece[1] == 7);
+    CHECK(m.faceSide[0] == 1);
+    REQUIRE(m.vertexColor.size() == 4);
+    CHECK(m.vertexColor[2][2] == 255);
+    CHECK(m.vertexHeight[3] == Approx(0.25));
+    CHECK(m.vertexPiece[0] == 3);
+  }
+  SECTION("PLY binary little endian equals the ascii one") {
+    TriangleSoup grid;
+    addGrid(grid, 3, 2, 0.5, 1, 2, 3, 0);
+    std::string bin = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(grid.points.size()) +
+                      "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+                      std::to_string(grid.faces.size()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+    for (const auto& p : grid.points) bin.append(reinterpret_cast<const char*>(p.data()), 24);
+    for (const auto& f : grid.faces) {
+      bin.push_back(3);
+      bin.append(reinterpret_cast<const char*>(f.data()), 12);
+    }
+    writeText(dir / "b.ply", bin);
+    writeText(dir / "c.ply", plyAscii(grid));
+    TriangleSoup b, c;
+    REQUIRE(readTriangleSoup((dir / "b.ply").string(), b).ok());
+    REQUIRE(readTriangleSoup((dir / "c.ply").string(), c).ok());
+    CHECK(b.format == "ply-binary");
+    CHECK(b.points == grid.points);
+    CHECK(c.points == grid.points);
+    CHECK(b.faces == grid.faces);
+    CHECK(c.faces == grid.faces);
+  }
+  SECTION("OBJ groups become pieces; negative indices; colours") {
+    writeText(dir / "g.obj",
+              "# test\nmtllib x.mtl\nv 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 1 1 0 1 1 1\nvn 0 0 1\n"
+              "g front\nf 1//1 2//1 3//1\ng back\nf -3/1 -1/2 -2/3\ng front\nf 1 2 4 3\n");
+    TriangleSoup m;
+    REQUIRE(readTriangleSoup((dir / "g.obj").string(), m).ok());
+    CHECK(m.faces.size() == 4);
+    REQUIRE(m.pieceNames.size() == 2);
+    CHECK(m.pieceNames[1] == "back");
+    CHECK(m.facePiece == std::vector<std::int32_t>{0, 1, 0, 0});
+    CHECK(m.faces[1] == std::array<std::uint32_t, 3>{1, 3, 2});
+    CHECK(m.vertexColor[0][0] == 255);
+  }
+  SECTION("STL ascii and binary are welded into an indexed mesh") {
+    writeText(dir / "a.stl",
+              "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+              "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+    std::string bin(80, ' ');
+    std::uint32_t n = 2;
+    bin.append(reinterpret_cast<const char*>(&n), 4);
+    const float tri[2][12] = {{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 0}};
+    for (const auto& t : tri) {
+      bin.append(reinterpret_cast<const char*>(t), 48);
+      bin.append(2, '\0');
+    }
+    writeText(dir / "b.stl", bin);
+    TriangleSoup a, b;
+    REQUIRE(readTriangleSoup((dir / "a.stl").string(), a).ok());
+    REQUIRE(readTriangleSoup((dir / "b.stl").string(), b).ok());
+    CHECK(a.format == "stl-ascii");
+    CHECK(b.format == "stl-binary");
+    CHECK(a.points.size() == 4);
+    CHECK(b.points.size() == 4);
+    CHECK(a.faces == b.faces);
+    CHECK(validateMesh(a, optionsFor(1)).boundaryEdges == 4);
+  }
+}
+
+TEST_CASE("bad input files give a located one-line error and exit 2", "[viz]") {
+  const fs::path dir = tempDir("bad");
+  struct Case {
+    const char* name;
+    std::string content;
+    const char* where;
+  };
+  std::string truncated = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                          "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  truncated.append(20, '\0');
+  const Case cases[] = {
+      {"magic.ply", "plx\nformat ascii 1.0\n", "line 1"},
+      {"header.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty flot x\nend_header\n", "line 4"},
+      {"number.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 zero\n0 1 0\n3 0 1 2\n",
+       "line 11"},
+      {"index.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 5\n",
+       "line 13"},
+      {"truncated.ply", truncated, "byte"},
+      {"index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "line 4"},
+      {"number.obj", "v 0 0 0\nv 1 nan? 0\n", "line 2"},
+      {"empty.obj", "# nothing\n", ""},
+      {"garbage.stl", "this is not an stl file at all, not even close to one\n", "line 1"},
+      {"facet.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\n", "line 7"},
+      {"mesh.xyz", "1 2 3\n", ""},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const fs::path p = dir / c.name;
+    writeText(p, c.content);
+    TriangleSoup m;
+    m.format = "untouched";
+    const Status s = readTriangleSoup(p.string(), m);
+    CHECK(s.code == ExitCode::BadInput);
+    CHECK(s.message.find(p.string()) != std::string::npos);
+    CHECK(s.message.find(c.where) != std::string::npos);
+    CHECK(s.message.find('\n') == std::string::npos);
+    CHECK(m.format == "untouched");
+    CHECK(runCli("\"" + p.string() + "\"") == 2);
+  }
+  CHECK(runCli("\"" + (dir / "missing.ply").string() + "\"") == 2);
+  // A bad threads file.
+  writeText(dir / "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  writeText(dir / "bad_threads.obj", "v 0 0 0\nv 1 0 0\nl 1 3\n");
+  ThreadSet t;
+  const Status ts = readThreadSet((dir / "bad_threads.obj").string(), t);
+  CHECK(ts.code == ExitCode::BadInput);
+  CHECK(ts.message.find("line 3") != std::string::npos);
+  CHECK(runCli("\"" + (dir / "ok.obj").string() + "\" --threads \"" + (dir / "bad_threads.obj").string() + "\"") == 2);
+  CHECK(runCli("\"" + (dir / "ok.obj").string() + "\" --section 1,2,3") == 2);
+}
+
+TEST_CASE("the command line exits 1 on intersections and 0 when clean", "[viz]") {
+  const fs::path dir = tempDir("cli");
+  std::size_t first = 0;
+  const TriangleSoup bad = piercedSquare(&first);
+  writeText(dir / "bad.ply", plyAscii(bad));
+  writeText(dir / "good.ply", plyAscii(translated(bad, 2.0, first)));
+  CHECK(runCli("\"" + (dir / "bad.ply").string() + "\" --no-render --report \"" + (dir / "bad_report").string() + "\"") == 1);
+  CHECK(runCli("\"" + (dir / "good.ply").string() + "\" -q") == 0);
+  std::ifstream in(dir / "bad_report" / "report.json");
+  REQUIRE(in.good());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  CHECK(j["summary"]["self_intersections"] == 2);
+  CHECK(j["summary"]["exit_code"] == 1);
+  CHECK(j["render"]["status"] == "skipped");
+  CHECK(fs::exists(dir / "bad_report" / "report.html"));
+}
+
+TEST_CASE("the report writer produces report.json with the expected keys", "[viz]") {
+  const fs::path dir = tempDir("report");
+  const TriangleSoup m = piercedSquare();
+  const ValidationOptions o = optionsFor(1);
+  const ValidationResult r = validateMesh(m, o);
+  ReportInputs in;
+  in.meshPath = "pierced.ply";
+  in.mesh = &m;
+  in.options = &o;
+  in.result = &r;
+  in.render.status = "skipped";
+  REQUIRE(writeReport(dir.string(), in).ok());
+  std::ifstream f(dir / "report.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  CHECK(j["schema"] == "trueseams-validate/1");
+  for (const char* k : {"schema", "input", "options", "summary", "checks", "timings_s", "render"}) CHECK(j.contains(k));
+  for (const char* k : {"status", "exit_code", "self_intersections", "near_contacts", "degenerate_faces", "needle_faces",
+                        "non_manifold_edges", "flipped_edges", "boundary_edges", "thread_fabric_crossings",
+                        "thread_thread_crossings"})
+    CHECK(j["summary"].contains(k));
+  for (const char* k : {"self_intersections", "near_contacts", "degenerate_faces", "needle_faces", "non_manifold_edges",
+                        "flipped_normals", "threads"})
+    CHECK(j["checks"].contains(k));
+  for (const char* k : {"read", "weld", "faces", "edges", "pairs", "total"}) CHECK(j["timings_s"].contains(k));
+  CHECK(j["summary"]["status"] == "intersections");
+  CHECK(j["checks"]["self_intersections"]["worst"].size() == 2);
+  CHECK(j["checks"]["self_intersections"]["worst"][0]["position"].size() == 3);
+  std::ifstream h(dir / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(h)), std::istreambuf_iterator<char>());
+  CHECK(html.find("<table>") != std::string::npos);
+  CHECK(html.find("Intersections found") != std::string::npos);
+}
+
+TEST_CASE("cross-sections of stacked layers give one polyline per layer", "[viz]") {
+  for (double scale : {1.0, 1e-3, 1e3}) {
+    TriangleSoup m;
+    addGrid(m, 10, 4, 1.0 * scale, 0, 0, 0, 0);
+    addGrid(m, 10, 4, 1.0 * scale, 0, 0, 0.5 * scale, 1);
+    addGrid(m, 10, 4, 1.0 * scale, 0, 0, 1.0 * scale, 2);
+    // Cut across x = 5.25 (the seam would run along x): three polylines, at v = 0, 0.5, 1.
+    const SectionPlane plane{{5.25 * scale, 2.1 * scale, 0.5 * scale}, {1, 0, 0}, "test"};
+    const CrossSection cs = computeCrossSection(m, plane, 100 * scale);
+    REQUIRE(cs.polylines.size() == 3);
+    std::vector<double> heights;
+    for (const auto& pl : cs.polylines) {
+      CHECK(pl.points.size() >= 5);
+      double lo = 1e300, hi = -1e300;
+      for (const auto& q : pl.points) lo = std::min(lo, q[0]), hi = std::max(hi, q[0]);
+      CHECK((hi - lo) == Approx(4 * scale));
+      heights.push_back(pl.points.front()[1]);
+    }
+    std::sort(heights.begin(), heights.end());
+    CHECK(heights[1] - heights[0] == Approx(0.5 * scale));
+    CHECK(heights[2] - heights[1] == Approx(0.5 * scale));
+    const SectionPlane auto_ = sectionAcrossNearestBoundary(m, {5.25 * scale, 0.1 * scale, 0}, "auto");
+    CHECK(std::abs(auto_.normal[0]) == Approx(1));  // nearest boundary edge runs along x
+  }
+}
+
+TEST_CASE("rendered pictures are written and not blank", "[viz][render]") {
+  std::string why;
+  if (!displayAvailable(&why)) {
+    WARN("skipping the rendering test: " << why);
+    SUCCEED();
+    return;
+  }
+  const fs::path dir = tempDir("render");
+  TriangleSoup m = piercedSquare();
+  addGrid(m, 6, 6, 0.2, -0.6, -0.6, -0.05, 2);
+  const ValidationOptions o = optionsFor(1);
+  const ValidationResult r = validateMesh(m, o);
+  RenderOptions ro;
+  ro.width = 320;
+  ro.height = 240;
+  ro.closeups = 2;
+  const RenderOutcome out = renderImages(m, r, ro, dir.string());
+  REQUIRE(out.status == "ok");
+  CHECK(out.images.size() >= 8);  // 6 views + close-ups + a section
+  bool anySection = false;
+  for (const auto& im : out.images) {
+    INFO(im.file);
+    CHECK(fs::exists(dir / im.file));
+    CHECK(distinctColoursInPng((dir / im.file).string()) > 20);
+    anySection |= im.kind == "section";
+  }
+  CHECK(anySection);
+}
