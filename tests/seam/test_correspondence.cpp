@@ -350,3 +350,33 @@ TEST_CASE("correspondence: measureCorrespondence reports lengths and refuses unm
   CHECK(measureCorrespondence(nc->garment, sidesFromOp(nc->garment, nc->construction.ops[0])).status.code ==
         ExitCode::BadInput);
 }
+
+TEST_CASE("correspondence: a closed side may start anywhere on its loop", "[correspondence]") {
+  auto fx = buildFixture("collar", {});
+  REQUIRE(fx);
+  Garment g = fx->garment;
+  SeamSides s = sidesFromOp(g, fx->construction.ops[2]);
+  const int n = s.b[0].segments;
+  const int start0 = s.b[0].start;
+  s.b[0].start = (s.b[0].start + 7) % n;  // the neck loop, started elsewhere
+  const Garment before = g;
+  const auto m = measureCorrespondence(g, s);
+  REQUIRE(m.status.ok());
+  const auto r = resampleSeam(g, s);
+  REQUIRE(r.status.ok());
+  CHECK(r.insertedA + r.insertedB == 0);
+  CHECK(s.b[0].start == start0);
+  checkMatched(before, g, r.correspondence);
+}
+
+TEST_CASE("correspondence: sides given the same way round fail as not meeting", "[correspondence]") {
+  Garment g = makeTwoPanels();
+  SeamSides s = sidesOf(g.seams[0]);
+  // Side B given the same way round as side A (here: A itself): A's start would have to
+  // meet B's end, 300 mm away.
+  s.b = s.a;
+  const Garment before = g;
+  const auto r = resampleSeam(g, s);
+  CHECK(r.status.code == ExitCode::BadInput);
+  CHECK(g.pieces[0].mesh.n_vertices() == before.pieces[0].mesh.n_vertices());
+}

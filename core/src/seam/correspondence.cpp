@@ -189,6 +189,35 @@ Plan merge(const Polyline& A, const Polyline& B, double snap) {
   return plan;
 }
 
+bool isClosed(const PieceAt& at, const std::vector<BoundaryRange>& side) {
+  return side.size() == 1 &&
+         side[0].segments == static_cast<int>(at(side[0].piece).boundary[side[0].loop].vertices.size());
+}
+
+// Moves the start of a closed side to the loop vertex nearest (in 3D) the point it must
+// meet: side A's start sits on side B's end. Both closed: B turns to meet A.
+void alignClosedSides(const PieceAt& at, SeamSides& s) {
+  auto turn = [&](BoundaryRange& r, const Vec3d& target) {
+    const auto& vs = at(r.piece).boundary[r.loop].vertices;
+    int best = r.start;
+    double bestD = (pos3(at, r.piece, vs[r.start]) - target).norm();
+    for (int k = 0; k < static_cast<int>(vs.size()); ++k) {
+      const double d = (pos3(at, r.piece, vs[k]) - target).norm();
+      if (d < bestD) { bestD = d; best = k; }
+    }
+    r.start = best;
+  };
+  auto endOf = [&](const BoundaryRange& r) {
+    const auto vs = rangeVertices(at(r.piece), r);
+    return pos3(at, r.piece, vs.back());
+  };
+  auto startOf = [&](const BoundaryRange& r) {
+    return pos3(at, r.piece, at(r.piece).boundary[r.loop].vertices[r.start]);
+  };
+  if (isClosed(at, s.b)) turn(s.b[0], startOf(s.a.front()));
+  else if (isClosed(at, s.a)) turn(s.a[0], endOf(s.b.back()));
+}
+
 Status gapError(const std::string& what, double gap) {
   std::ostringstream os;
   os << "the two sides do not meet in 3D " << what << " (gap " << gap << " mm)";
@@ -206,7 +235,11 @@ CorrespondenceResult resampleOne(Garment& garment, SeamSides& sides, const std::
     res.status = checkRanges(orig, nPieces, *ranges, name);
     if (!res.status.ok()) return res;
   }
-  Polyline A = buildPolyline(orig, sides.a), B = buildPolyline(orig, sides.b);
+  // A closed side (one chunk, its whole loop) has no natural start: turn it to start where
+  // its partner side ends, so hand-written cyclic sides need not agree on a start vertex.
+  SeamSides in = sides;
+  alignClosedSides(orig, in);
+  Polyline A = buildPolyline(orig, in.a), B = buildPolyline(orig, in.b);
   const bool use2d = parametrise(A, B);
   const int KA = A.segments(), KB = B.segments();
   const double slack = 1e-9 * std::max({A.cum3.back(), B.cum3.back(), A.cum2.back(), B.cum2.back()});
@@ -256,7 +289,7 @@ CorrespondenceResult resampleOne(Garment& garment, SeamSides& sides, const std::
     auto it = work.find(pi);
     return it == work.end() ? garment.pieces[pi] : it->second;
   };
-  SeamSides mySides = sides;
+  SeamSides mySides = in;
   std::vector<SeamSides> otherSides;
   for (const SeamSides* o : others) otherSides.push_back(*o);
   std::vector<DetectedSeam> detected = garment.seams;
@@ -324,7 +357,7 @@ CorrespondenceResult resampleOne(Garment& garment, SeamSides& sides, const std::
     std::sort(list.begin(), list.end(), [](const Insert* x, const Insert* y) { return x->f < y->f; });
     const Polyline& X = key.first == 0 ? A : B;
     const Polyline& Y = key.first == 0 ? B : A;
-    const std::vector<BoundaryRange>& ranges = key.first == 0 ? sides.a : sides.b;
+    const std::vector<BoundaryRange>& ranges = key.first == 0 ? in.a : in.b;
     const SidePoint& p = X.pts[key.second];
     const int pi = p.piece, loop = ranges[p.chunk].loop;
     const int u0 = p.vertex, w = X.edgeEnd[key.second];
@@ -450,7 +483,9 @@ CorrespondenceResult measureCorrespondence(const Garment& garment, const SeamSid
     res.status = checkRanges(at, static_cast<int>(garment.pieces.size()), *ranges, name);
     if (!res.status.ok()) return res;
   }
-  Polyline A = buildPolyline(at, sides.a), B = buildPolyline(at, sides.b);
+  SeamSides in = sides;
+  alignClosedSides(at, in);
+  Polyline A = buildPolyline(at, in.a), B = buildPolyline(at, in.b);
   const bool use2d = parametrise(A, B);
   if (A.segments() != B.segments()) {
     res.status = Status::failure(ExitCode::BadInput, "sides have " + std::to_string(A.segments()) + " and " +

@@ -33,7 +33,10 @@ namespace trueseams {
 /// chunks are each in their own loop's order and listed in that order too, so side B runs
 /// the opposite way along the seam: B's first vertex sits on A's last (as in DetectedSeam).
 /// Consecutive chunks of one side must meet in 3D (the last vertex of one and the first of
-/// the next coincide; they may be on different pieces).
+/// the next coincide; they may be on different pieces). A closed side (one chunk covering
+/// its whole loop, a cyclic seam such as a collar round a neck) may start anywhere: the
+/// functions below turn its start to the loop vertex nearest where the other side begins
+/// (and report the turned range back through `sides`).
 struct SeamSides {
   std::vector<BoundaryRange> a;
   std::vector<BoundaryRange> b;
