@@ -5,6 +5,7 @@
 
 #include "trueseams/fixtures/fixtures.h"
 #include "trueseams/garment/seam_detection.h"
+#include "trueseams/io/garment_reader.h"
 #include "trueseams/seam/correspondence.h"
 
 using namespace trueseams;
@@ -379,4 +380,28 @@ TEST_CASE("correspondence: sides given the same way round fail as not meeting", 
   const auto r = resampleSeam(g, s);
   CHECK(r.status.code == ExitCode::BadInput);
   CHECK(g.pieces[0].mesh.n_vertices() == before.pieces[0].mesh.n_vertices());
+}
+
+TEST_CASE("correspondence: real GarmentCode skirt, one side refined, all seams resampled", "[correspondence]") {
+  auto rr = io::readGarment(std::string(TRUESEAMS_SHARED_DATA_DIR) + "/garmentcode-skirt/skirt_maya_coords_sim.obj");
+  REQUIRE(rr.status.ok());
+  Garment g = rr.garment;
+  REQUIRE(g.seams.size() == 2);
+  std::vector<SeamSides> seams = sidesOf(g);
+  const int k0 = seams[0].a[0].segments;
+  splitSomeEdges(g, seams[0].b[0], {&seams[0].a[0], &seams[1].a[0], &seams[1].b[0], &g.seams[0].a, &g.seams[0].b,
+                                    &g.seams[1].a, &g.seams[1].b}, 2, 0.45);
+  const Garment before = g;
+  const auto r = resampleAllSeams(g, seams);
+  REQUIRE(r.status.ok());
+  CHECK(r.seams[0].insertedA == seams[0].b[0].segments - k0);
+  CHECK(r.seams[0].insertedB == 0);
+  CHECK(r.seams[1].insertedA + r.seams[1].insertedB == 0);
+  for (const auto& s : r.seams) {
+    checkMatched(before, g, s.correspondence);
+    CHECK(s.correspondence.asymmetry < 1e-9);  // GarmentCode sews equal lengths
+  }
+  Garment d = g;
+  detectSeams(d);
+  CHECK(d.seams.size() == 2);
 }
