@@ -1,0 +1,95 @@
+// `trueseams fixture NAME -o DIR`: writes one of the built-in garments (paper Figs. 11-15)
+// as DIR/NAME.obj plus the plan DIR/NAME.json that sews it.
+#include <filesystem>
+#include <iostream>
+
+#include "command.h"
+#include "trueseams/fixtures/fixture_plan.h"
+#include "trueseams/io/garment_writer.h"
+#include "trueseams/plan/plan_writer.h"
+#include "trueseams/util/atomic_file.h"
+
+namespace trueseams::cli {
+namespace {
+
+struct FixtureArgs {
+  std::string name;
+  std::string outDir = ".";
+  std::string shape = "flat";
+  double edgeLength = 10.0;
+  double scale = 1.0;
+  double radius = 0.0;
+  std::string layout = "welded";
+  std::string stitch = "301";
+  double allowance = 10.0;
+  double thickness = 0.5;
+};
+
+int run(const FixtureArgs& a) {
+  FixtureOptions fo;
+  if (a.shape == "flat") fo.shape = FixtureShape::Flat;
+  else if (a.shape == "cylinder") fo.shape = FixtureShape::Cylinder;
+  else if (a.shape == "sphere-cap") fo.shape = FixtureShape::SphereCap;
+  else return fail(2, "--shape: unknown shape \"" + a.shape + "\" (expected flat, cylinder or sphere-cap)");
+  fo.edgeLength = a.edgeLength;
+  fo.scale = a.scale;
+  fo.radius = a.radius;
+  if (!(fo.edgeLength > 0) || !(fo.scale > 0) || !(fo.radius >= 0))
+    return fail(2, "--edge-length and --scale must be > 0, --radius >= 0");
+  auto fx = buildFixture(a.name, fo);
+  if (!fx) {
+    std::string names;
+    for (const auto& n : fixtureNames()) names += (names.empty() ? "" : ", ") + n;
+    return fail(2, "unknown fixture \"" + a.name + "\" (expected one of: " + names + ")");
+  }
+  io::GarmentLayout layout;
+  if (a.layout == "welded") layout = io::GarmentLayout::Welded;
+  else if (a.layout == "pieces") layout = io::GarmentLayout::Pieces;
+  else return fail(2, "--layout: expected welded or pieces");
+
+  std::error_code ec;
+  std::filesystem::create_directories(a.outDir, ec);
+  if (ec) return fail(3, a.outDir + ": cannot create folder: " + ec.message());
+  const std::string mesh = (std::filesystem::path(a.outDir) / (a.name + ".obj")).string();
+  const std::string planFile = (std::filesystem::path(a.outDir) / (a.name + ".json")).string();
+
+  FixturePlanOptions po;
+  po.allowance = a.allowance;
+  po.thickness = a.thickness;
+  try {
+    po.stitchType = std::stoi(a.stitch);
+  } catch (...) {
+    return fail(2, "--stitch: expected an ISO 4915 number such as 301");
+  }
+  Plan plan = fixturePlan(*fx, std::filesystem::absolute(mesh).string(), po);
+  plan.layout = layout == io::GarmentLayout::Pieces ? GarmentLayout::Pieces : GarmentLayout::Welded;
+
+  Status st = io::writeGarmentObj(fx->garment, mesh, layout, Unit::Millimetre);
+  if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
+  st = writeFileAtomic(planFile, planToJson(plan, std::filesystem::absolute(a.outDir).string()));
+  if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
+  std::cout << "wrote " << mesh << " (" << fx->garment.pieces.size() << " pieces, " << fx->garment.seams.size()
+            << " detected seams) and " << planFile << " (" << plan.operations.size() << " operations)\n";
+  return 0;
+}
+
+CommandRegistration reg("fixture", [](CLI::App& app, int& exitCode) {
+  auto args = std::make_shared<FixtureArgs>();
+  CLI::App* sub = app.add_subcommand("fixture", "Write a built-in test garment (OBJ, mm) and the plan that sews it");
+  std::string names;
+  for (const auto& n : fixtureNames()) names += (names.empty() ? "" : ", ") + n;
+  sub->add_option("name", args->name, "Fixture: " + names)->required();
+  sub->add_option("-o,--output", args->outDir, "Output folder (created if missing)");
+  sub->add_option("--shape", args->shape, "flat, cylinder or sphere-cap (the 3D drape)")->capture_default_str();
+  sub->add_option("--edge-length", args->edgeLength, "Target triangle edge length, mm")->capture_default_str();
+  sub->add_option("--scale", args->scale, "Scale factor on every length")->capture_default_str();
+  sub->add_option("--radius", args->radius, "Bend radius for cylinder / sphere-cap, mm (0 = automatic)")->capture_default_str();
+  sub->add_option("--layout", args->layout, "OBJ layout: welded (GarmentCode-like) or pieces (CLO3D-like)")->capture_default_str();
+  sub->add_option("--stitch", args->stitch, "ISO 4915 stitch type for every seam")->capture_default_str();
+  sub->add_option("--allowance", args->allowance, "Seam allowance, mm")->capture_default_str();
+  sub->add_option("--thickness", args->thickness, "Fabric thickness, mm")->capture_default_str();
+  sub->callback([args, &exitCode] { exitCode = run(*args); });
+});
+
+}  // namespace
+}  // namespace trueseams::cli

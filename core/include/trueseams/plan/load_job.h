@@ -1,0 +1,34 @@
+#pragma once
+// Everything a run needs before any seam is built: the plan, the garment it names (and
+// its GarmentCode pattern, if any), and the plan resolved against that garment (§3.1).
+// One call shared by `trueseams inspect`, `allowance`, `apply` and the MeshLab plugin.
+#include <string>
+#include <vector>
+
+#include "trueseams/garment/garment.h"
+#include "trueseams/plan/plan.h"
+#include "trueseams/plan/resolve.h"
+#include "trueseams/util/status.h"
+
+namespace trueseams {
+
+struct Job {
+  Plan plan;
+  Garment garment;        ///< pieces carry their plan fabric index
+  ResolvedPlan resolved;  ///< operations in construction order
+  PatternStitchRanges patternStitches;  ///< GarmentCode stitches on the garment, if a pattern was given
+  std::vector<std::string> unmatchedPanels;  ///< GarmentCode panels that matched no piece
+  std::vector<std::string> warnings;         ///< reader, pattern and resolution warnings, one line each
+};
+
+struct JobLoadResult {
+  Job job;        ///< valid when status.ok()
+  Status status;  ///< the first error met, "file: where: what", BadInput
+};
+
+/// Reads `planPath`, the garment mesh it names (units, layout, weld tolerance as the plan
+/// says), the GarmentCode pattern if any, and resolves the plan. Pieces named in the
+/// plan's /pieces must exist.
+JobLoadResult loadJob(const std::string& planPath);
+
+}  // namespace trueseams

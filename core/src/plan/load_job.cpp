@@ -1,0 +1,87 @@
+#include "trueseams/plan/load_job.h"
+
+#include "trueseams/io/garment_reader.h"
+#include "trueseams/io/garmentcode.h"
+#include "trueseams/plan/plan_reader.h"
+
+namespace trueseams {
+
+JobLoadResult loadJob(const std::string& planPath) {
+  JobLoadResult out;
+  PlanReadResult pr = readPlan(planPath);
+  if (!pr.status.ok()) {
+    out.status = pr.status;
+    return out;
+  }
+  Job job;
+  job.plan = std::move(pr.plan);
+
+  io::GarmentReadOptions ro;
+  ro.unit = job.plan.meshUnit;
+  ro.layout = job.plan.layout == GarmentLayout::Welded   ? io::GarmentLayout::Welded
+              : job.plan.layout == GarmentLayout::Pieces ? io::GarmentLayout::Pieces
+                                                         : io::GarmentLayout::Auto;
+  ro.weldTolerance = job.plan.weldTolerance;
+  io::GarmentReadResult gr = io::readGarment(job.plan.meshPath, ro);
+  if (!gr.status.ok()) {
+    out.status = gr.status;
+    return out;
+  }
+  job.garment = std::move(gr.garment);
+  job.warnings = job.garment.warnings;
+
+  const PatternStitchRanges* stitches = nullptr;
+  if (!job.plan.patternPath.empty()) {
+    io::GarmentCodePattern pattern;
+    Status st = io::readGarmentCode(job.plan.patternPath, pattern);
+    if (!st.ok()) {
+      out.status = st;
+      return out;
+    }
+    io::GarmentCodeMatch match = io::matchGarmentCode(job.garment, pattern);
+    job.unmatchedPanels = match.unmatchedPanels;
+    for (const auto& p : match.unmatchedPanels) job.warnings.push_back("GarmentCode panel \"" + p + "\" matched no piece");
+    for (const auto& p : match.unmatchedPieces) job.warnings.push_back("piece \"" + p + "\" matched no GarmentCode panel");
+    for (const auto& w : match.warnings) job.warnings.push_back(w);
+    // A matched piece takes its panel's name (readers can only number vt islands), unless
+    // the plan addresses pieces by the mesh's own names or a name would repeat.
+    for (const auto& pm : match.panels) {
+      const std::string& panelName = pattern.panels[pm.panel].name;
+      Piece& piece = job.garment.pieces[pm.piece];
+      if (piece.name == panelName || job.garment.findPiece(panelName) >= 0) continue;
+      if (job.plan.pieceFabric.count(piece.name)) continue;
+      job.warnings.push_back("piece \"" + piece.name + "\" is GarmentCode panel \"" + panelName + "\": renamed");
+      piece.name = panelName;
+    }
+    for (const auto& s : match.stitches) {
+      std::array<BoundaryRange, 2> sides{s.a, s.b};
+      if (!s.mapped) sides = {BoundaryRange{}, BoundaryRange{}};
+      job.patternStitches.push_back(sides);
+    }
+    stitches = &job.patternStitches;
+  }
+
+  for (const auto& [name, fabric] : job.plan.pieceFabric) {
+    const int pi = job.garment.findPiece(name);
+    if (pi < 0) {
+      std::string names;
+      for (const auto& p : job.garment.pieces) names += (names.empty() ? "" : ", ") + p.name;
+      out.status = Status::failure(ExitCode::BadInput, formatLocated(job.plan.path, "/pieces/" + name,
+                                                                     "no such piece in " + job.garment.source +
+                                                                         " (pieces: " + names + ")"));
+      return out;
+    }
+    job.garment.pieces[pi].fabric = fabric;
+  }
+
+  job.resolved = resolvePlan(job.plan, job.garment, stitches);
+  if (!job.resolved.status.ok()) {
+    out.status = job.resolved.status;
+    return out;
+  }
+  for (const auto& w : job.resolved.warnings) job.warnings.push_back(w);
+  out.job = std::move(job);
+  return out;
+}
+
+}  // namespace trueseams
