@@ -395,12 +395,7 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
           }
           double sum2 = 0;
           for (const auto& cpair : corr) sum2 += cpair.first;
-          // Symmetric part: piece samples against the aligned panel outline.
-          std::vector<Vec2d> aligned(q.size());
-          for (size_t k = 0; k < q.size(); ++k) aligned[k] = q[k] + off;
-          double back2 = 0;
-          for (const Vec2d& p : pieceSamples[j]) back2 += polyDist2(p, aligned, true);
-          rms = std::sqrt(0.5 * (sum2 / q.size() + back2 / pieceSamples[j].size()));
+          rms = sum2 / q.size();  // forward part; the symmetric part is added below
           const size_t keep = std::max<size_t>(1, corr.size() * 7 / 10);
           std::nth_element(corr.begin(), corr.begin() + (keep - 1), corr.end(),
                            [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -409,6 +404,15 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
           shift /= static_cast<double>(keep);
           if (iter == 11 || shift.norm() < 1e-9 * std::max(panelDiag[i], 1e-12)) break;
           off += shift;
+        }
+        {
+          // Symmetric distance once aligned: piece samples against the panel outline too,
+          // so a panel matching only part of a larger piece does not score well.
+          std::vector<Vec2d> aligned(q.size());
+          for (size_t k = 0; k < q.size(); ++k) aligned[k] = q[k] + off;
+          double back2 = 0;
+          for (const Vec2d& p : pieceSamples[j]) back2 += polyDist2(p, aligned, true);
+          rms = std::sqrt(0.5 * (rms + back2 / pieceSamples[j].size()));
         }
         if (rms < bestRms) { bestRms = rms; bestT = static_cast<int>(t); bestOff = off; }
       }
