@@ -71,41 +71,47 @@ echo "date:      $(date -u '+%Y-%m-%d %H:%M UTC')"
 echo "nproc:     $(nproc)"
 echo "cpu:       $(lscpu | sed -n 's/^Model name: *//p' | head -1)"
 echo "ram:       $(free -g | awk '/^Mem:/{print $2 " GiB"}')"
+echo "load avg:  $(cut -d" " -f1-3 /proc/loadavg) (other work on the machine slows both tools alike)"
 
 echo "== trueseams-validate (read + all checks, exact predicates, TBB), best of $runs"
-best=""
+echo "   (wall clock, and CPU = user + sys over all threads: on a shared machine CPU time is the steadier figure)"
+best=""; bestcpu=""
 for r in $(seq "$runs"); do
-  s=$(date +%s.%N)
-  set +e; "$tool" "$mesh" --json > "$work/ours.json"; rc=$?; set -e
-  e=$(date +%s.%N)
-  t=$(python3 -c "print(f'{$e - $s:.2f}')")
-  echo "run $r: ${t} s wall (exit $rc)"
+  set +e; /usr/bin/time -f "%e %U %S" -o "$work/time.txt" "$tool" "$mesh" --json > "$work/ours.json" 2>/dev/null; rc=$?; set -e
+  read -r wall user sys < "$work/time.txt"
+  cpu=$(python3 -c "print(f'{$user + $sys:.2f}')")
+  echo "run $r: ${wall} s wall, ${cpu} s CPU (exit $rc)"
   [ "$rc" -eq 0 ] || { echo "bench_validate: the benchmark mesh should be clean (exit $rc)" >&2; exit 1; }
-  if [ -z "$best" ] || python3 -c "import sys; sys.exit(0 if $t < $best else 1)"; then best=$t; fi
+  if [ -z "$best" ] || python3 -c "import sys; sys.exit(0 if $wall < $best else 1)"; then best=$wall; fi
+  if [ -z "$bestcpu" ] || python3 -c "import sys; sys.exit(0 if $cpu < $bestcpu else 1)"; then bestcpu=$cpu; fi
 done
 python3 - "$work/ours.json" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
-print("stages (s):", ", ".join(f"{k} {v:.2f}" for k, v in j["timings_s"].items()))
-print("self-intersections:", j["summary"]["self_intersections"], " faces:", j["input"]["faces"])
+print("stages of the last run (s):", ", ".join(f"{k} {v:.2f}" for k, v in j["timings_s"].items()))
+print("self-intersections:", j["summary"]["self_intersections"], " near-contacts:", j["summary"]["near_contacts"],
+      " faces:", j["input"]["faces"])
 PY
-echo "trueseams-validate best: ${best} s"
+echo "trueseams-validate best: ${best} s wall, ${bestcpu} s CPU"
 
 echo "== pymeshlab: load_new_mesh + compute_selection_by_self_intersections_per_face, best of $runs"
 python3 - "$mesh" "$runs" <<'PY'
 import sys, time, pymeshlab
 path, runs = sys.argv[1], int(sys.argv[2])
-best = None
+best = bestcpu = None
 for r in range(runs):
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     ms = pymeshlab.MeshSet()
     ms.load_new_mesh(path)
     t1 = time.perf_counter()
     f = getattr(ms, "compute_selection_by_self_intersections_per_face", None) or getattr(ms, "select_self_intersecting_faces")
     f()
-    t2 = time.perf_counter()
+    t2, c2 = time.perf_counter(), time.process_time()
     sel = ms.current_mesh().selected_face_number()
-    print(f"run {r + 1}: {t2 - t0:.2f} s (load {t1 - t0:.2f} s, filter {t2 - t1:.2f} s), selected faces {sel}")
+    print(f"run {r + 1}: {t2 - t0:.2f} s wall (load {t1 - t0:.2f} s, filter {t2 - t1:.2f} s), {c2 - c0:.2f} s CPU, "
+          f"selected faces {sel}")
     best = t2 - t0 if best is None else min(best, t2 - t0)
-print(f"pymeshlab best: {best:.2f} s")
+    bestcpu = c2 - c0 if bestcpu is None else min(bestcpu, c2 - c0)
+print(f"pymeshlab best: {best:.2f} s wall, {bestcpu:.2f} s CPU")
 PY
+echo "load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -38,6 +38,9 @@ endif()
 install(TARGETS trueseams_validate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(TRUESEAMS_BUILD_TESTS)
+  # The top level calls enable_testing() after add_subdirectory(viz); tests declared
+  # here need it already.
+  enable_testing()
   find_package(Catch2 2 REQUIRED)
   include(Catch)
   file(GLOB TRUESEAMS_VALIDATE_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/viz/*.cpp)
@@ -47,4 +50,12 @@ if(TRUESEAMS_BUILD_TESTS)
     TRUESEAMS_VALIDATE_CLI="$<TARGET_FILE:trueseams_validate>")
   add_dependencies(trueseams_validate_tests trueseams_validate)
   catch_discover_tests(trueseams_validate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # The rendering test skips (with a warning) without a display; run it once more under
+  # Xvfb so that ctest really renders on headless machines.
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME trueseams_validate_render_xvfb
+      COMMAND ${XVFB_RUN} -a $<TARGET_FILE:trueseams_validate_tests> "[render]"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
 endif()

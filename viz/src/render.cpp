@@ -247,22 +247,27 @@ bool displayAvailable(std::string* reason) {
   return true;
 }
 
-RenderOutcome renderImages(const TriangleSoup& mesh, const ValidationResult& res, const RenderOptions& opt,
-                           const std::string& dir) {
+namespace {
+
+int onXIOError(Display*) {
+  std::fputs("trueseams-validate: the X display went away while rendering; rerun under `xvfb-run -a`, or use --no-render\n",
+             stderr);
+  std::_Exit(static_cast<int>(ExitCode::Internal));
+}
+
+// All windows share one display connection that we opened and checked ourselves, so VTK
+// never opens (and never aborts on) a display of its own.
+RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const ValidationResult& res,
+                                const RenderOptions& opt, const std::string& dir) {
   RenderOutcome out;
   const auto t0 = std::chrono::steady_clock::now();
-  std::string why;
-  if (!displayAvailable(&why)) {
-    out.status = "no_display";
-    out.message = why;
-    return out;
-  }
   if (mesh.faces.empty()) {
     out.status = "skipped";
     out.message = "nothing to draw: the mesh has no faces";
     return out;
   }
   Scene s;
+  s.window->SetDisplayId(dpy);
   buildScene(mesh, res, s, opt.width, opt.height);
   const V3 centre{0.5 * (s.bounds[0] + s.bounds[1]), 0.5 * (s.bounds[2] + s.bounds[3]), 0.5 * (s.bounds[4] + s.bounds[5])};
   std::string summary = std::to_string(res.intersectingPairs) + " intersecting pairs (red), " +
@@ -363,6 +368,7 @@ RenderOutcome renderImages(const TriangleSoup& mesh, const ValidationResult& res
   for (std::size_t i = 0; i < planes.size(); ++i) {
     const CrossSection cs = computeCrossSection(mesh, planes[i], radius);
     vtkNew<vtkContextView> view;
+    view->GetRenderWindow()->SetDisplayId(dpy);
     view->GetRenderWindow()->SetOffScreenRendering(1);
     view->GetRenderWindow()->SetSize(opt.width, opt.height);
     view->GetRenderer()->SetBackground(1, 1, 1);
@@ -387,12 +393,26 @@ RenderOutcome renderImages(const TriangleSoup& mesh, const ValidationResult& res
       vtkPlot* line = chart->AddPlot(vtkChart::LINE);
       line->SetInputData(table, 0, 1);
       RGB c = pieceColour(poly.piece < 0 ? 0 : poly.piece);
-      bool red = false;
-      (void)red;
       line->SetColor(c[0], c[1], c[2], 255);
       line->SetWidth(2.0);
     }
-    if (cs.polylines.empty()) chart->SetTitle(chart->GetTitle() + std::string(" - the plane cuts no faces here"));
+    if (cs.polylines.empty()) {
+      chart->SetTitle(chart->GetTitle() + std::string(" - the plane cuts no faces here"));
+    } else {
+      // Fixed ranges with a margin, and at least a few thicknesses of height, so that a
+      // single flat layer does not fill the plot from edge to edge.
+      double ulo = 1e300, uhi = -1e300, vlo = 1e300, vhi = -1e300;
+      for (const auto& poly : cs.polylines)
+        for (const auto& q : poly.points)
+          ulo = std::min(ulo, q[0]), uhi = std::max(uhi, q[0]), vlo = std::min(vlo, q[1]), vhi = std::max(vhi, q[1]);
+      const double vmid = 0.5 * (vlo + vhi);
+      const double vhalf = std::max(0.5 * (vhi - vlo) * 1.15, 2.0 * opt.thickness);
+      const double upad = 0.05 * std::max(uhi - ulo, 1e-12);
+      chart->GetAxis(vtkAxis::BOTTOM)->SetBehavior(vtkAxis::FIXED);
+      chart->GetAxis(vtkAxis::BOTTOM)->SetRange(ulo - upad, uhi + upad);
+      chart->GetAxis(vtkAxis::LEFT)->SetBehavior(vtkAxis::FIXED);
+      chart->GetAxis(vtkAxis::LEFT)->SetRange(vmid - vhalf, vmid + vhalf);
+    }
     view->GetRenderWindow()->Render();
     const std::string file = "section_" + std::to_string(i + 1) + ".png";
     Status st = writePng(view->GetRenderWindow(), dir + "/" + file);
@@ -408,6 +428,30 @@ RenderOutcome renderImages(const TriangleSoup& mesh, const ValidationResult& res
   }
   out.status = "ok";
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace
+
+RenderOutcome renderImages(const TriangleSoup& mesh, const ValidationResult& res, const RenderOptions& opt,
+                           const std::string& dir) {
+  RenderOutcome out;
+  const char* d = std::getenv("DISPLAY");
+  if (!d || !*d) {
+    out.status = "no_display";
+    out.message = "no X display: DISPLAY is not set (run under `xvfb-run -a` to render headless)";
+    return out;
+  }
+  Display* dpy = XOpenDisplay(nullptr);
+  if (!dpy) {
+    out.status = "no_display";
+    out.message = std::string("no X display: cannot open DISPLAY=") + d + " (run under `xvfb-run -a`)";
+    return out;
+  }
+  auto previous = XSetIOErrorHandler(onXIOError);
+  out = renderWithDisplay(dpy, mesh, res, opt, dir);
+  XSetIOErrorHandler(previous);
+  XCloseDisplay(dpy);
   return out;
 }
 

@@ -250,7 +250,7 @@ std::string reportHtml(const ReportInputs& in) {
   if (in.render.images.empty()) {
     h << "<p class=\"warn\">No pictures: " << esc(in.render.message.empty() ? in.render.status : in.render.message) << "</p>\n";
   } else {
-    h << "<p>Right side in the piece colour (or the file's colours), wrong side (back faces) grey-blue; intersecting "
+    h << "<p>Right side in the piece colour (or the file's colours), wrong side (back faces) a dark grey version of it; intersecting "
          "faces red, near-contacts orange.</p>\n";
     for (const char* kind : {"view", "closeup", "section"}) {
       bool any = false;

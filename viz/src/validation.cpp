@@ -232,6 +232,11 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
     std::uint64_t key;
     std::uint32_t box;
   };
+  // The sorted entries carry their box, so that the pair pass reads memory in order.
+  struct SortedEntry {
+    std::uint64_t key;
+    FaceBox box;
+  };
   std::vector<Entry> raw(m);
   // Buckets follow the cells' linear index (x fastest) modulo a table size, so that
   // neighbouring cells sit in neighbouring buckets and the pass walks memory in order.
@@ -259,10 +264,10 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
   forRange(m, parallel, [&](std::size_t k) { bucketOfRaw[k] = static_cast<std::uint32_t>(bucketOf(raw[k].key)); });
   for (std::size_t k = 0; k < m; ++k) ++bucketStart[bucketOfRaw[k] + 1];
   for (std::size_t b = 0; b < tableSize; ++b) bucketStart[b + 1] += bucketStart[b];
-  std::vector<Entry> entries(m);
+  std::vector<SortedEntry> entries(m);
   {
     std::vector<std::uint32_t> fill(bucketStart.begin(), bucketStart.end() - 1);
-    for (std::size_t k = 0; k < m; ++k) entries[fill[bucketOfRaw[k]]++] = raw[k];
+    for (std::size_t k = 0; k < m; ++k) entries[fill[bucketOfRaw[k]]++] = {raw[k].key, boxes[raw[k].box]};
   }
   std::vector<Entry>().swap(raw);
   std::vector<std::uint32_t>().swap(bucketOfRaw);
@@ -271,12 +276,12 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
     for (std::size_t b = b0; b < b1; ++b) {
       const std::uint32_t s = bucketStart[b], e = bucketStart[b + 1];
       for (std::uint32_t i = s; i < e; ++i) {
-        const Entry& ei = entries[i];
-        const FaceBox& bi = boxes[ei.box];
+        const SortedEntry& ei = entries[i];
+        const FaceBox& bi = ei.box;
         for (std::uint32_t j = i + 1; j < e; ++j) {
-          const Entry& ej = entries[j];
+          const SortedEntry& ej = entries[j];
           if (ej.key != ei.key) continue;  // another cell hashed to this bucket
-          const FaceBox& bj = boxes[ej.box];
+          const FaceBox& bj = ej.box;
           if (!boxesOverlap(bi, bj)) continue;
           const std::uint64_t home = keyOf(cellOf(std::max(bi.lo[0], bj.lo[0]), 0), cellOf(std::max(bi.lo[1], bj.lo[1]), 1),
                                            cellOf(std::max(bi.lo[2], bj.lo[2]), 2));
