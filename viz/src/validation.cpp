@@ -312,6 +312,89 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
     }
 }
 
+// Query form of the same grid: calls f(query.fid, box.fid) once for every query box
+// overlapping a box (threads against fabric). Query boxes spanning very many cells, and
+// boxes spanning very many cells, are tested directly.
+template <typename F>
+void forEachBoxQuery(const std::vector<FaceBox>& boxes, const std::vector<FaceBox>& queries, F&& f) {
+  const std::size_t n = boxes.size();
+  if (n == 0 || queries.empty()) return;
+  std::vector<float> ext(n);
+  for (std::size_t i = 0; i < n; ++i)
+    ext[i] = std::max({boxes[i].hi[0] - boxes[i].lo[0], boxes[i].hi[1] - boxes[i].lo[1], boxes[i].hi[2] - boxes[i].lo[2]});
+  std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(n / 2), ext.end());
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (const auto* set : {&boxes, &queries})
+    for (const auto& b : *set)
+      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], double(b.lo[d])), hi[d] = std::max(hi[d], double(b.hi[d]));
+  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double cell = std::max({2.0 * double(ext[n / 2]), span / double(1 << 20), 1e-30});
+  const double inv = 1.0 / cell;
+  auto cellOf = [&](double x, int d) {
+    return static_cast<std::int64_t>(std::clamp(std::floor((x - lo[d]) * inv), 0.0, double((1 << 21) - 1)));
+  };
+  auto keyOf = [](std::int64_t x, std::int64_t y, std::int64_t z) {
+    return static_cast<std::uint64_t>(x) | (static_cast<std::uint64_t>(y) << 21) | (static_cast<std::uint64_t>(z) << 42);
+  };
+  auto cellsOf = [&](const FaceBox& b) {
+    std::int64_t c = 1;
+    for (int d = 0; d < 3; ++d) c *= cellOf(b.hi[d], d) - cellOf(b.lo[d], d) + 1;
+    return c;
+  };
+  constexpr std::int64_t kMaxCells = 4096;
+  std::vector<std::uint32_t> big;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t c = cellsOf(boxes[i]);
+    if (c > kMaxCells) big.push_back(static_cast<std::uint32_t>(i));
+    else m += static_cast<std::size_t>(c);
+  }
+  const std::size_t tableSize = 2 * m + 1;
+  auto bucketOf = [&](std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) % tableSize); };
+  std::vector<std::uint32_t> start(tableSize + 1, 0);
+  auto forCells = [&](const FaceBox& b, auto&& g) {
+    for (std::int64_t z = cellOf(b.lo[2], 2); z <= cellOf(b.hi[2], 2); ++z)
+      for (std::int64_t y = cellOf(b.lo[1], 1); y <= cellOf(b.hi[1], 1); ++y)
+        for (std::int64_t x = cellOf(b.lo[0], 0); x <= cellOf(b.hi[0], 0); ++x) g(keyOf(x, y, z));
+  };
+  std::vector<std::uint8_t> isBig(n, 0);
+  for (auto i : big) isBig[i] = 1;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!isBig[i]) forCells(boxes[i], [&](std::uint64_t k) { ++start[bucketOf(k) + 1]; });
+  for (std::size_t b = 0; b < tableSize; ++b) start[b + 1] += start[b];
+  struct Item {
+    std::uint64_t key;
+    std::uint32_t box;
+  };
+  std::vector<Item> items(m);
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!isBig[i])
+        forCells(boxes[i], [&](std::uint64_t k) { items[fill[bucketOf(k)]++] = {k, static_cast<std::uint32_t>(i)}; });
+  }
+  for (const FaceBox& q : queries) {
+    if (cellsOf(q) > kMaxCells) {
+      for (const FaceBox& b : boxes)
+        if (boxesOverlap(q, b)) f(q.fid, b.fid);
+      continue;
+    }
+    forCells(q, [&](std::uint64_t k) {
+      const std::size_t bk = bucketOf(k);
+      for (std::uint32_t t = start[bk]; t < start[bk + 1]; ++t) {
+        if (items[t].key != k) continue;
+        const FaceBox& b = boxes[items[t].box];
+        if (!boxesOverlap(q, b)) continue;
+        const std::uint64_t home = keyOf(cellOf(std::max(q.lo[0], b.lo[0]), 0), cellOf(std::max(q.lo[1], b.lo[1]), 1),
+                                         cellOf(std::max(q.lo[2], b.lo[2]), 2));
+        if (home == k) f(q.fid, b.fid);
+      }
+    });
+    for (auto i : big)
+      if (boxesOverlap(q, boxes[i])) f(q.fid, boxes[i].fid);
+  }
+}
+
 struct PairHits {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> intersections;
   std::vector<FacePair> near;
@@ -709,8 +792,9 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     std::vector<ThreadFinding> crossing;
     std::size_t used = 0;
     const double tol = res.punctureTolerance;
-    CGAL::box_intersection_d(sboxes.begin(), sboxes.end(), fboxes.begin(), fboxes.end(),
-                             [&](const FaceBox& sb, const FaceBox& fbx) {
+    forEachBoxQuery(fboxes, sboxes, [&](std::uint32_t segId, std::uint32_t faceId) {
+                               const FaceBox sb{{0, 0, 0}, {0, 0, 0}, segId};
+                               const FaceBox fbx{{0, 0, 0}, {0, 0, 0}, faceId};
                                const Seg& sg = segs[sb.fid];
                                const V3 &p0 = ts.points[sg.v0], &p1 = ts.points[sg.v1];
                                if (p0 == p1) return;
