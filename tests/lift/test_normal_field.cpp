@@ -152,9 +152,9 @@ TEST_CASE("normal field timing at about 10k and 50k constrained normals", "[.][l
     const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
     const auto r = solveNormalField(problem, s);
     std::printf("normal field: %d unknowns, %d constraints (%d violated by N-bar, worst %.3f rad), "
-                "%d active, worst violation %.2e rad, %d outer iterations, %d evaluations, %.2f s, %s\n",
+                "%d active, worst violation %.2e rad, %d outer iterations, %d evaluations, %.2f s (cpu %.2f s), %s\n",
                 r.unknowns, r.constraints, r.violatedByReference, r.worstReferenceViolation,
-                r.activeConstraints, r.worstViolation, r.iterations, r.evaluations, r.seconds,
+                r.activeConstraints, r.worstViolation, r.iterations, r.evaluations, r.seconds, r.cpuSeconds,
                 r.status.ok() ? "ok" : r.status.message.c_str());
     CHECK(r.worstViolation >= 0);
   }

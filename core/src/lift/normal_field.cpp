@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <nlopt.hpp>
 #include <unordered_map>
@@ -176,6 +177,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
                                    const std::vector<Vec3d>& referenceIn,
                                    const std::vector<Vec3d>& initial) {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   NormalFieldResult r;
   TRUESEAMS_ASSERT(problem.vertexCount == int(surface.points.size()),
                    "normal field problem prepared for another surface");
@@ -235,6 +237,10 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(3 * n));
     opt.set_min_objective(nloptCallback, &al);
     opt.set_maxeval(options.maxInnerEvaluations);
+    // nlopt sizes the L-BFGS history from a memory budget (hundreds of vectors at this
+    // size), which makes each iteration cost O(history · unknowns); a short history is the
+    // usual choice and measured ~20x faster here.
+    opt.set_vector_storage(static_cast<unsigned>(options.lbfgsHistory));
     opt.set_ftol_rel(1e-12);
     opt.set_xtol_rel(1e-10);
     // The penalty starts where a violation of the tolerance costs about as much as moving
@@ -271,6 +277,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
                                    std::to_string(options.tolerance) + " rad after " +
                                    std::to_string(r.iterations) + " iterations");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpuSeconds = double(std::clock() - c0) / CLOCKS_PER_SEC;
   return r;
 }
 

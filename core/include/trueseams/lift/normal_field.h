@@ -43,6 +43,7 @@ struct NormalFieldOptions {
   double tolerance = 1e-4;    ///< allowed constraint violation, radians (> 0)
   int maxIterations = 60;     ///< augmented Lagrangian outer iterations (>= 1)
   int maxInnerEvaluations = 2000;  ///< L-BFGS function evaluations per outer iteration
+  int lbfgsHistory = 10;      ///< L-BFGS stored correction pairs (>= 1)
 };
 
 struct NormalFieldResult {
@@ -57,6 +58,7 @@ struct NormalFieldResult {
   int iterations = 0;          ///< augmented Lagrangian outer iterations
   int evaluations = 0;         ///< objective + gradient evaluations, all L-BFGS runs
   double seconds = 0;          ///< wall time of the solve
+  double cpuSeconds = 0;       ///< processor time of the solve (single-threaded)
 };
 
 /// The constraint structure of Eq. 9 for one surface and one set of heights.

@@ -1,0 +1,240 @@
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <cstdio>
+
+#include "lift/lift_test_support.h"
+#include "trueseams/fixtures/fixtures.h"
+#include "trueseams/lift/normal_field.h"
+#include "trueseams/lift/support_refinement.h"
+
+using namespace trueseams;
+using namespace trueseams::lift;
+using namespace lifttest;
+
+namespace {
+
+const double kThickness = 0.5;  // mm
+
+std::vector<double> layerHeights() {
+  std::vector<double> h = {0};
+  for (int k = 1; k <= 4; ++k) {
+    h.push_back(k * kThickness);
+    h.push_back(-k * kThickness);
+  }
+  return h;
+}
+
+/// Singular values (min, max) of the affine map from a triangle's pattern corners to its
+/// world corners: the input's own 3D/2D stretch on that triangle.
+std::pair<double, double> stretch(const std::array<Vec2d, 3>& p, const std::array<Vec3d, 3>& q) {
+  Eigen::Matrix2d E;
+  E << p[1][0] - p[0][0], p[2][0] - p[0][0], p[1][1] - p[0][1], p[2][1] - p[0][1];
+  Eigen::Matrix<double, 3, 2> F;
+  for (int r = 0; r < 3; ++r) {
+    F(r, 0) = q[1][r] - q[0][r];
+    F(r, 1) = q[2][r] - q[0][r];
+  }
+  const Eigen::Matrix<double, 3, 2> J = F * E.inverse();
+  Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>> svd(J);
+  return {svd.singularValues()[1], svd.singularValues()[0]};
+}
+
+/// For every surface triangle, lattice nodes at height h lifted on that triangle; checks
+/// each lattice edge's world/pattern length ratio against [lo·σmin, hi·σmax] of the
+/// triangle. Returns the number of edges checked.
+int checkLatticeLengths(const SeamedSurface& s, const std::vector<Vec3d>& normals, double h, int n,
+                        double lo, double hi) {
+  int checked = 0;
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    std::vector<FabricNodeSupport> nodes;
+    std::vector<Vec2d> uv;
+    std::vector<std::array<int, 2>> ab;
+    for (int a = 0; a <= n; ++a)
+      for (int b = 0; a + b <= n; ++b) {
+        FabricNodeSupport fn{s.trianglePiece[t], s.triangleFace[t], {double(a) / n, double(b) / n,
+                                                                     double(n - a - b) / n}, h};
+        nodes.push_back(fn);
+        uv.push_back(supportPatternPosition(s, fn));
+        ab.push_back({a, b});
+      }
+    const auto r = liftNodes(s, normals, nodes);
+    REQUIRE(r.status.ok());
+    const auto sv = stretch(s.patternCorners[t], {s.points[s.triangles[t][0]], s.points[s.triangles[t][1]],
+                                                  s.points[s.triangles[t][2]]});
+    for (size_t i = 0; i < nodes.size(); ++i)
+      for (size_t j = i + 1; j < nodes.size(); ++j) {
+        const int da = ab[j][0] - ab[i][0], db = ab[j][1] - ab[i][1];
+        const bool neighbours = (std::abs(da) + std::abs(db) == 1) || (da == 1 && db == -1) ||
+                                (da == -1 && db == 1);
+        if (!neighbours) continue;
+        const double ratio = (r.positions[i] - r.positions[j]).norm() / (uv[i] - uv[j]).norm();
+        CHECK(ratio >= lo * sv.first * (1 - 1e-9));
+        CHECK(ratio <= hi * sv.second * (1 + 1e-9));
+        ++checked;
+      }
+  }
+  return checked;
+}
+
+}  // namespace
+
+TEST_CASE("a node at h = 0 lands exactly on the surface", "[lift]") {
+  Garment g = twoPanels(4, 4, 3, 10.0, cylinder(30.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto normals = averagedVertexNormals(s);
+  std::vector<FabricNodeSupport> nodes;
+  for (size_t t = 0; t < s.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      FabricNodeSupport n{s.trianglePiece[t], s.triangleFace[t], {0, 0, 0}, 0.0};
+      n.bary[k] = 1;
+      nodes.push_back(n);
+    }
+  nodes.push_back({1, 5, {0.2, 0.3, 0.5}, 0.0});
+  const auto r = liftNodes(s, normals, nodes);
+  REQUIRE(r.status.ok());
+  for (size_t t = 0; t < s.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) CHECK(r.positions[3 * t + k] == s.points[s.triangles[t][k]]);
+  const auto& tri = s.triangles[s.triangleOf(1, 5)];
+  const Vec3d expect = 0.2 * s.points[tri[0]] + 0.3 * s.points[tri[1]] + 0.5 * s.points[tri[2]];
+  CHECK((r.positions.back() - expect).norm() == 0.0);
+  // Seam vertices are merged: 5 + 5 columns share one, 4 rows -> 4 merged vertices.
+  CHECK(s.points.size() == size_t(2 * 5 * 4 - 4));
+  // And at h the node moves by exactly |h| along a unit direction.
+  nodes.back().h = 1.5;
+  const auto r2 = liftNodes(s, normals, nodes);
+  CHECK((r2.positions.back() - expect).norm() == Approx(1.5));
+}
+
+TEST_CASE("the lift keeps pattern lengths within the input's own stretch", "[lift]") {
+  for (double k : {1.0, 1e-3, 1e3}) {
+    CAPTURE(k);
+    FixtureOptions fo;
+    fo.shape = FixtureShape::SphereCap;
+    fo.edgeLength = 25.0;
+    fo.scale = k;
+    auto g = makeFixture("asymmetric_curved", fo);
+    REQUIRE(g);
+    SeamedSurface s = buildSeamedSurface(*g);
+    const auto normals = averagedVertexNormals(s);
+    // h = 0: the lift is the triangle's affine map, so every length ratio lies between the
+    // triangle's singular values.
+    CHECK(checkLatticeLengths(s, normals, 0.0, 4, 1.0, 1.0) > 1000);
+  }
+  // h != 0 on a cylinder of radius R: lengths across the axis grow by (R + h)/R.
+  const double R = 40.0;
+  Garment g = twoPanels(6, 6, 4, 8.0, cylinder(R));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+  const auto field = solveNormalField(problem, s);
+  REQUIRE(field.status.ok());
+  for (double h : {-2.0, -0.5, 0.5, 2.0}) {
+    CAPTURE(h);
+    const double slack = 1.1 * std::abs(h) / R;
+    CHECK(checkLatticeLengths(s, field.normals, h, 3, 1 - slack, 1 + slack) > 500);
+  }
+}
+
+TEST_CASE("the lift rejects bad supports with the node's index and no output", "[lift]") {
+  Garment g = twoPanels(2, 2, 2, 10.0, cylinder(30.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto normals = averagedVertexNormals(s);
+  std::vector<FabricNodeSupport> nodes(3, FabricNodeSupport{0, 0, {0.2, 0.3, 0.5}, 1.0});
+  nodes[2].face = 99;
+  auto r = liftNodes(s, normals, nodes);
+  CHECK(r.status.code == ExitCode::BadInput);
+  CHECK(r.status.message.find("node 2") != std::string::npos);
+  CHECK(r.positions.empty());
+  nodes[2] = {5, 0, {1, 0, 0}, 0};
+  CHECK(liftNodes(s, normals, nodes).status.code == ExitCode::BadInput);
+  nodes[2] = {0, 0, {std::nan(""), 0, 0}, 0};
+  CHECK(liftNodes(s, normals, nodes).status.code == ExitCode::BadInput);
+}
+
+TEST_CASE("refined fixtures lifted at +-k thickness give intersection-free layers", "[lift]") {
+  const auto heights = layerHeights();
+  struct Case {
+    std::string name;
+    FixtureShape shape;
+    double radius;
+  };
+  const std::vector<Case> cases = {{"two_panels", FixtureShape::Cylinder, 80.0},
+                                   {"t_shape", FixtureShape::SphereCap, 0.0},
+                                   {"tube", FixtureShape::Cylinder, 0.0},
+                                   {"asymmetric_curved", FixtureShape::SphereCap, 0.0},
+                                   {"collar", FixtureShape::Flat, 0.0}};
+  int naiveFailures = 0;
+  for (const auto& c : cases) {
+    CAPTURE(c.name);
+    FixtureOptions fo;
+    fo.shape = c.shape;
+    fo.radius = c.radius;
+    fo.edgeLength = 25.0;
+    auto g = makeFixture(c.name, fo);
+    REQUIRE(g);
+    std::vector<RefinementBand> bands;
+    for (const auto& sm : g->seams) {
+      bands.push_back({sm.a, 6.0});
+      bands.push_back({sm.b, 6.0});
+    }
+    SupportRefinementOptions ro;
+    ro.targetEdgeLength = 3.0;
+    const auto rr = refineSupports(*g, bands, ro);
+    REQUIRE(rr.status.ok());
+    SeamedSurface s = buildSeamedSurface(*g);
+    const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 4 * kThickness));
+    const auto field = solveNormalField(problem, s);
+    INFO(field.status.message);
+    REQUIRE(field.status.ok());
+    CHECK(field.worstViolation <= 1e-4);
+    const bool naive = liftedLayersIntersect(s, averagedVertexNormals(s), heights, 1);
+    naiveFailures += naive;
+    CHECK_FALSE(liftedLayersIntersect(s, field.normals, heights, 1));
+    std::printf("[lift] %s: %zu surface triangles, %d unknowns, %d constraints, %d violated by N-bar, "
+                "%d active, worst %.1e rad, naive layers %s\n",
+                c.name.c_str(), s.triangles.size(), field.unknowns, field.constraints,
+                field.violatedByReference, field.activeConstraints, field.worstViolation,
+                naive ? "INTERSECT" : "clear");
+  }
+  CHECK(naiveFailures == 0);  // at 3 mm the naive field still passes; see the next case
+}
+
+TEST_CASE("collar refined to 1 mm at its neck seam: naive offsets cross, optimised do not", "[lift]") {
+  // The collar stands at 90 degrees on the yoke. Refined linearly to the paper's 1 mm (the
+  // input's crease kept crisp, as a fine simulation would drape it), the neck seam is a
+  // fold far tighter than 4 x thickness: the naive layers cross there. (With the default
+  // normal-curve midpoints the refinement itself rounds the crease, worst N-bar violation
+  // 0.15 rad, and the naive layers happen to clear.) Scaled to 0.3 to keep the test fast.
+  FixtureOptions fo;
+  fo.edgeLength = 25.0;
+  fo.scale = 0.3;
+  auto g = makeFixture("collar", fo);
+  REQUIRE(g);
+  std::vector<RefinementBand> bands;
+  for (const auto& sm : g->seams)
+    if (sm.a.piece != sm.b.piece) {  // the neck seam only
+      bands.push_back({sm.a, 4.0});
+      bands.push_back({sm.b, 4.0});
+    }
+  REQUIRE(bands.size() == 2);
+  SupportRefinementOptions ro;
+  ro.targetEdgeLength = 1.0;
+  ro.smooth = false;
+  const auto rr = refineSupports(*g, bands, ro);
+  REQUIRE(rr.status.ok());
+  SeamedSurface s = buildSeamedSurface(*g);
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 4 * kThickness));
+  const auto field = solveNormalField(problem, s);
+  INFO(field.status.message);
+  REQUIRE(field.status.ok());
+  CHECK(field.violatedByReference > 0);
+  CHECK(field.worstViolation <= 1e-4);
+  const auto heights = layerHeights();
+  CHECK(liftedLayersIntersect(s, averagedVertexNormals(s), heights, 1));
+  CHECK_FALSE(liftedLayersIntersect(s, field.normals, heights, 1));
+  std::printf("[lift] collar at 1 mm: %zu triangles, %d unknowns, %d constraints, %d violated by N-bar "
+              "(worst %.2f rad), %d active, worst %.1e rad, %d iterations, %d evaluations, %.2f s\n",
+              s.triangles.size(), field.unknowns, field.constraints, field.violatedByReference,
+              field.worstReferenceViolation, field.activeConstraints, field.worstViolation,
+              field.iterations, field.evaluations, field.seconds);
+}
