@@ -550,6 +550,7 @@ TEST_CASE("rendered pictures are written and not blank", "[viz][render]") {
   ro.height = 240;
   ro.closeups = 2;
   const RenderOutcome out = renderImages(m, r, ro, dir.string());
+  INFO(out.message);
   REQUIRE(out.status == "ok");
   CHECK(out.images.size() >= 8);  // 6 views + close-ups + a section
   bool anySection = false;
@@ -560,4 +561,58 @@ TEST_CASE("rendered pictures are written and not blank", "[viz][render]") {
     anySection |= im.kind == "section";
   }
   CHECK(anySection);
+}
+
+TEST_CASE("a sheet folded back onto itself within the clearance is a near-contact", "[viz]") {
+  for (double scale : {1.0, 1e-3, 1e3}) {
+    INFO("scale " << scale);
+    // A U-turn: bottom sheet at z = 0, a one-row turn band at x = 10, top sheet at
+    // z = 0.1 coming back; one connected component.
+    TriangleSoup m;
+    const int nx = 10, ny = 2;
+    auto id = [&](int layer, int i, int j) { return static_cast<std::uint32_t>(layer * (nx + 1) * (ny + 1) + j * (nx + 1) + i); };
+    for (int layer = 0; layer < 2; ++layer)
+      for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i) m.points.push_back({i * scale, j * scale, layer * 0.1 * scale});
+    for (int j = 0; j < ny; ++j) {
+      for (int i = 0; i < nx; ++i) {
+        m.faces.push_back({id(0, i, j), id(0, i + 1, j), id(0, i + 1, j + 1)});
+        m.faces.push_back({id(0, i, j), id(0, i + 1, j + 1), id(0, i, j + 1)});
+        m.faces.push_back({id(1, i, j), id(1, i + 1, j + 1), id(1, i + 1, j)});
+        m.faces.push_back({id(1, i, j), id(1, i, j + 1), id(1, i + 1, j + 1)});
+      }
+      m.faces.push_back({id(0, nx, j), id(1, nx, j), id(1, nx, j + 1)});
+      m.faces.push_back({id(0, nx, j), id(1, nx, j + 1), id(0, nx, j + 1)});
+    }
+    const ValidationResult r = validateMesh(m, optionsFor(scale));
+    CHECK(r.components == 1);
+    CHECK(r.intersectingPairs == 0);
+    CHECK(r.nearContactPairs > 0);
+    CHECK(r.minNearContactDistance <= 0.1 * scale * (1 + 1e-9));  // turn-band faces may be a bit closer
+    CHECK(r.minNearContactDistance > 0.05 * scale);
+    CHECK(exitCodeFor(r) == ExitCode::Ok);
+  }
+}
+
+TEST_CASE("without a display the renderer says so instead of crashing", "[viz]") {
+  const char* old = std::getenv("DISPLAY");
+  const std::string saved = old ? old : "";
+  ::unsetenv("DISPLAY");
+  const TriangleSoup m = piercedSquare();
+  const ValidationResult r = validateMesh(m, optionsFor(1));
+  const fs::path dir = tempDir("nodisplay");
+  const RenderOutcome out = renderImages(m, r, RenderOptions{}, dir.string());
+  CHECK(out.status == "no_display");
+  CHECK(out.message.find("xvfb-run") != std::string::npos);
+  CHECK(out.images.empty());
+  std::string why;
+  CHECK_FALSE(displayAvailable(&why));
+  // The command line still writes the report, and keeps the checks' exit code.
+  writeText(dir / "bad.ply", plyAscii(m));
+  CHECK(runCli("\"" + (dir / "bad.ply").string() + "\" --report \"" + (dir / "report").string() + "\"") == 1);
+  std::ifstream in(dir / "report" / "report.json");
+  REQUIRE(in.good());
+  const nlohmann::json j = nlohmann::json::parse(in);
+  CHECK(j["render"]["status"] == "no_display");
+  if (!saved.empty()) ::setenv("DISPLAY", saved.c_str(), 1);
 }

@@ -36,6 +36,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <set>
+#include <thread>
 
 #include "trueseams/util/atomic_file.h"
 
@@ -442,7 +443,13 @@ RenderOutcome renderImages(const TriangleSoup& mesh, const ValidationResult& res
     out.message = "no X display: DISPLAY is not set (run under `xvfb-run -a` to render headless)";
     return out;
   }
-  Display* dpy = XOpenDisplay(nullptr);
+  // A freshly started Xvfb (or one shared by parallel jobs) sometimes refuses a
+  // connection for a moment: try a few times before giving up.
+  Display* dpy = nullptr;
+  for (int attempt = 0; attempt < 10 && !dpy; ++attempt) {
+    if (attempt) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    dpy = XOpenDisplay(nullptr);
+  }
   if (!dpy) {
     out.status = "no_display";
     out.message = std::string("no X display: cannot open DISPLAY=") + d + " (run under `xvfb-run -a`)";
