@@ -14,7 +14,7 @@ target_include_directories(trueseams_io_fuzz PUBLIC ${TS_CORE}/include)
 target_link_libraries(trueseams_io_fuzz PUBLIC OpenMeshCore PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(trueseams_io_fuzz PUBLIC _USE_MATH_DEFINES)
 target_compile_options(trueseams_io_fuzz PUBLIC -g -O1 -fno-omit-frame-pointer
-  -fsanitize=address,undefined -fsanitize=fuzzer-no-link)
+  -fsanitize=address,undefined -fno-sanitize-recover=all -fsanitize=fuzzer-no-link)
 target_link_options(trueseams_io_fuzz PUBLIC -fsanitize=address,undefined)
 
 foreach(reader obj ply garmentcode)

@@ -76,6 +76,24 @@ TEST_CASE("bad PLY input: header, short body, counts, indices, NaN", "[io]") {
   requireBad(readMem(kPlyHead + "0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n2 0 1\n", "n.ply"), "n.ply", "line 15", "at least 3");
 }
 
+TEST_CASE("regressions found by fuzzing: huge coordinates, counts and indices", "[io]") {
+  // Unwelded pieces whose bounding box overflows a double: no undefined grid arithmetic.
+  const std::string huge = "g a\nv 1e300 0 0\nv -1e300 0 0\nv 0 1e300 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n"
+                           "g b\nv 1e-300 0 0\nv 2 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 4/4 5/5 6/6\n";
+  requireBad(readMem(huge, "huge.obj"), "huge.obj", "", "too large");
+  // In mm, 1e308 cm overflows.
+  requireBad(readMem("# units: cm\nv 1e308 0 0\nv 0 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n", "cm.obj"), "cm.obj",
+             "line 8", "non-finite");
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  requireBad(readMem(head + "5.55556e+85 0 1 2\n", "count.ply"), "count.ply", "line 13", "runs past the end");
+  requireBad(readMem(head + "3 0 1 1e300\n", "index.ply"), "index.ply", "line 13", "vertex index 1e+300 out of range");
+  GarmentCodePattern p;
+  requireBad(parseGarmentCode(R"({"pattern": {"panels": {"p": {"vertices": [[0,0],[1e307,0],[0,1]], "edges": [{"endpoints": [0,1]}]}}}})",
+                              "big.json", p),
+             "big.json", "/pattern/panels/p/vertices/1", "too large");
+}
+
 TEST_CASE("bad garment files: unknown extension, missing file, directory", "[io]") {
   requireBad(readGarment("/tmp/garment.stl").status, "/tmp/garment.stl", "", "unknown garment file extension '.stl'");
   requireBad(readGarment("/tmp/noext").status, "/tmp/noext", "", "(none)");

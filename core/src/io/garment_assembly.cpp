@@ -70,12 +70,24 @@ struct CellKey {
 };
 struct CellHash {
   size_t operator()(const CellKey& k) const {
-    return static_cast<size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+    // Unsigned arithmetic: wrapping is intended here, not undefined.
+    return static_cast<size_t>(static_cast<uint64_t>(k.x) * 73856093u ^ static_cast<uint64_t>(k.y) * 19349663u ^
+                               static_cast<uint64_t>(k.z) * 83492791u);
   }
 };
 
 bool finite3(const Vec3d& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
 bool finite2(const Vec2d& p) { return std::isfinite(p[0]) && std::isfinite(p[1]); }
+
+// Grid cell of a coordinate, clamped so that far-out points share the edge cells rather
+// than overflow (the distance test, not the cell, decides what is sewn).
+int64_t cellOf(double x, double cell) {
+  const double q = std::floor(x / cell);
+  constexpr double kLimit = 4.0e18;
+  if (!(q > -kLimit)) return static_cast<int64_t>(-kLimit);
+  if (!(q < kLimit)) return static_cast<int64_t>(kLimit);
+  return static_cast<int64_t>(q);
+}
 
 }  // namespace
 
@@ -196,6 +208,8 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
     TRUESEAMS_ASSERT(s.faceVt.size() == s.faceV.size(), "soup faceVt and faceV differ in size");
     TRUESEAMS_ASSERT(s.faceGroup.empty() || s.faceGroup.size() == s.faceV.size(), "soup faceGroup has the wrong size");
     TRUESEAMS_ASSERT(opt.unitScale > 0 && std::isfinite(opt.unitScale), "unitScale must be positive");
+    if (!(opt.weldTolerance >= 0) || !std::isfinite(opt.weldTolerance))
+      throw InputError(file, "", "weld tolerance must be a finite length >= 0 mm");
     const size_t nf = s.faceV.size();
     if (nf == 0) throw InputError(file, "", "empty mesh: no faces");
     const int nv = static_cast<int>(s.positions.size());
@@ -214,8 +228,8 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
         if (t < 0) throw InputError(file, where(f), "face has no texture coordinates; a garment needs its 2D pattern as texture coordinates");
         if (t >= nt)
           throw InputError(file, where(f), "texture coordinate index " + std::to_string(t + 1) + " out of range (" + std::to_string(nt) + ")");
-        if (!finite3(s.positions[v])) throw InputError(file, where(f), "vertex " + std::to_string(v + 1) + " has a non-finite coordinate");
-        if (!finite2(s.texcoords[t])) throw InputError(file, where(f), "texture coordinate " + std::to_string(t + 1) + " is not finite");
+        if (!finite3(s.positions[v] * opt.unitScale)) throw InputError(file, where(f), "vertex " + std::to_string(v + 1) + " has a non-finite coordinate");
+        if (!finite2(s.texcoords[t] * opt.unitScale)) throw InputError(file, where(f), "texture coordinate " + std::to_string(t + 1) + " is not finite");
       }
       const auto& fv = s.faceV[f];
       if (fv[0] == fv[1] || fv[1] == fv[2] || fv[0] == fv[2]) { keep[f] = 0; ++repeated; continue; }
@@ -344,6 +358,16 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
       Piece& piece = g.pieces.back();
       piece.name = names[p];
       std::vector<int> touched;
+      {
+        // Exact vertex count first, so the mesh is allocated once (large garments).
+        int nVerts = 0;
+        for (int f : fl)
+          for (int c : faceCorner[f])
+            if (local[c] < 0) { local[c] = 0; ++nVerts; touched.push_back(c); }
+        for (int c : touched) local[c] = -1;
+        touched.clear();
+        piece.mesh.reserve(nVerts, nVerts + fl.size() + 8, fl.size());
+      }
       auto vertexFor = [&](int f, int k) {
         const int c = faceCorner[f][k];
         if (local[c] < 0) {
@@ -403,6 +427,8 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
         }
       }
       const double diag = (hi - lo).norm();
+      if (!std::isfinite(diag))
+        throw InputError(file, "", "coordinates too large: the bounding box diagonal overflows");
       tol = opt.weldTolerance > 0 ? opt.weldTolerance : 1e-3 * diag;
       UnionFind uf(offset.back());
       std::vector<int> bySource(nv, -1);
@@ -418,8 +444,7 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
           if (bySource[src] < 0) bySource[src] = id; else uf.unite(bySource[src], id);
           if (!pc.mesh.is_boundary(v) || tol <= 0) continue;
           const Vec3d& x = pos[id];
-          const CellKey k{static_cast<int64_t>(std::floor(x[0] / cell)), static_cast<int64_t>(std::floor(x[1] / cell)),
-                          static_cast<int64_t>(std::floor(x[2] / cell))};
+          const CellKey k{cellOf(x[0], cell), cellOf(x[1], cell), cellOf(x[2], cell)};
           for (int dx = -1; dx <= 1; ++dx)
             for (int dy = -1; dy <= 1; ++dy)
               for (int dz = -1; dz <= 1; ++dz) {

@@ -183,7 +183,13 @@ Status parseGarmentCode(std::string_view text, const std::string& filename, Garm
       GarmentCodePanel panel;
       panel.name = it.key();
       const Json& vs = c.array(c.member(pj, "vertices", base), base + "/vertices", 2);
-      for (size_t i = 0; i < vs.size(); ++i) panel.vertices.push_back(c.pair(vs[i], base + "/vertices/" + std::to_string(i)) * scale);
+      for (size_t i = 0; i < vs.size(); ++i) {
+        const std::string vp = base + "/vertices/" + std::to_string(i);
+        const Vec2d v = c.pair(vs[i], vp) * scale;
+        // Beyond this a product of two coordinates (areas, distances) would overflow.
+        if (!(std::abs(v[0]) < 1e100 && std::abs(v[1]) < 1e100)) c.fail(vp, "coordinate too large");
+        panel.vertices.push_back(v);
+      }
       auto vec3 = [&](const char* key, double s) {
         Vec3d r(0, 0, 0);
         if (!pj.contains(key)) return r;
@@ -232,8 +238,9 @@ Status parseGarmentCode(std::string_view text, const std::string& filename, Garm
           }
           const Vec2d a = panel.vertices[e.start], b = panel.vertices[e.end];
           for (const Vec2d& q : params) {
-            if (relative) e.controls.push_back(a + (b - a) * q[0] + perp(b - a) * q[1]);
-            else e.controls.push_back(q * scale);
+            const Vec2d ctl = relative ? Vec2d(a + (b - a) * q[0] + perp(b - a) * q[1]) : Vec2d(q * scale);
+            if (!(std::abs(ctl[0]) < 1e100 && std::abs(ctl[1]) < 1e100)) c.fail(cpath, "control point too large");
+            e.controls.push_back(ctl);
           }
         }
         panel.edges.push_back(std::move(e));
@@ -417,11 +424,12 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
         if (rms < bestRms) { bestRms = rms; bestT = static_cast<int>(t); bestOff = off; }
       }
       const double rel = bestRms / std::max(panelDiag[i], 1e-12);
-      if (rel > opt.tolerance) continue;
+      if (!(rel <= opt.tolerance)) continue;  // also drops NaN from degenerate outlines
       // Tie-break between mirror-identical panels by where they sit in 3D.
       double hint = 0;
       const Vec3d a = pattern.panels[i].translation - panelMean, b = pieceCentre[j] - pieceMean;
       if (a.norm() > 0 && b.norm() > 0) hint = 0.5 * (1 - (a | b) / (a.norm() * b.norm()));
+      if (!std::isfinite(hint)) hint = 0;
       cands.push_back({rel + 0.01 * hint, static_cast<int>(i), static_cast<int>(j), bestT, bestOff, bestRms});
     }
   }

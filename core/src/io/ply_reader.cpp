@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 #include "trueseams/io/obj_reader.h"  // unitFromComment
@@ -38,6 +39,14 @@ size_t typeSize(Type t) {
 }
 
 bool isFloatType(Type t) { return t == Type::Float32 || t == Type::Float64; }
+
+// An integer-valued double for messages, without casting values no integer type holds.
+std::string numText(double x) {
+  if (std::abs(x) < 9e15) return std::to_string(static_cast<long long>(x));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
 
 // What the reader does with a property's values.
 enum class Role {
@@ -338,10 +347,10 @@ void readBody(R& r, Header& h, const std::string& file, PlyData& d) {
       for (const Property& p : e.props) {
         if (p.isList) {
           const double c = r.value(p.countType);
-          if (c < 0) r.fail("negative list length " + std::to_string(static_cast<long long>(c)) + " for '" + p.name + "'");
+          if (c < 0) r.fail("negative list length " + numText(c) + " for '" + p.name + "'");
+          if (c > static_cast<double>(r.remaining() / R::minValueBytes(p.type)))
+            r.fail("list '" + p.name + "' of " + numText(c) + " values runs past the end of the file");
           const size_t n = static_cast<size_t>(c);
-          if (n > r.remaining() / R::minValueBytes(p.type))
-            r.fail("list '" + p.name + "' of " + std::to_string(n) + " values runs past the end of the file");
           const bool keep = (isFace && (p.role == Role::Indices || p.role == Role::WedgeUv));
           std::vector<double>& dst = p.role == Role::Indices ? indices : wedge;
           for (size_t k = 0; k < n; ++k) {
@@ -382,7 +391,7 @@ void readBody(R& r, Header& h, const std::string& file, PlyData& d) {
           if (!std::isfinite(wedge[k])) r.fail("texcoord value is not finite");
         for (size_t k = 0; k < n; ++k)
           if (indices[k] < 0 || indices[k] >= static_cast<double>(d.positions.size()) || !haveVertex)
-            r.fail("vertex index " + std::to_string(static_cast<long long>(indices[k])) + " out of range (" +
+            r.fail("vertex index " + numText(indices[k]) + " out of range (" +
                    std::to_string(d.positions.size()) + " vertices)");
         for (size_t k = 1; k + 1 < n; ++k) {
           d.triangles.push_back({static_cast<int>(indices[0]), static_cast<int>(indices[k]), static_cast<int>(indices[k + 1])});

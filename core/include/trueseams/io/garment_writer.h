@@ -21,8 +21,9 @@ Status writeGarmentObj(const Garment& garment, const std::string& path,
 
 struct PlyWriteOptions {
   bool binary = true;  ///< binary_little_endian, else ascii
-  /// Positions and texcoords as double (exact round trip) rather than float (what every
-  /// PLY tool reads; ~1e-4 mm on a metre-wide garment).
+  /// Positions and texcoords as double (exact round trip) rather than float (~1e-4 mm on
+  /// a metre-wide garment). MeshLab 2020.09 reads double positions but silently drops
+  /// double texcoords, so keep the default for files meant for MeshLab.
   bool doublePrecision = false;
 };
 
