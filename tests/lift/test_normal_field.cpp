@@ -145,17 +145,55 @@ TEST_CASE("a warm start from the previous frame's field converges to the same fi
 
 // Measurement, not a test of correctness: run with "[lift-bench]".
 TEST_CASE("normal field timing at about 10k and 50k constrained normals", "[.][lift-bench]") {
+  // A sheet zigzag-folded by 90 degrees every 10 mm (1 mm grid): every normal is within
+  // reach of a crease, so the solved region is the whole field. And a single crease, where
+  // it is a band along the crease.
+  auto zigzag = [](const Vec2d& q) {
+    const double L = 10.0, c = std::sqrt(0.5);
+    const double k = std::floor(q[0] / L), u = q[0] - k * L;
+    const double z = (int(k) % 2 == 0) ? u * c : (L - u) * c;
+    return Vec3d(q[0] * c, q[1], z);
+  };
   for (int side : {100, 224}) {
-    // A creased square sheet, every triangle constrained.
-    Garment g = singlePiece(side - 1, side - 1, 1.0, crease(0.5 * (side - 1)));
-    SeamedSurface s = buildSeamedSurface(g);
-    const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
-    const auto r = solveNormalField(problem, s);
-    std::printf("normal field: %d unknowns, %d constraints (%d violated by N-bar, worst %.3f rad), "
-                "%d active, worst violation %.2e rad, %d outer iterations, %d evaluations, %.2f s (cpu %.2f s), %s\n",
-                r.unknowns, r.constraints, r.violatedByReference, r.worstReferenceViolation,
-                r.activeConstraints, r.worstViolation, r.iterations, r.evaluations, r.seconds, r.cpuSeconds,
-                r.status.ok() ? "ok" : r.status.message.c_str());
-    CHECK(r.worstViolation >= 0);
+    for (int shape = 0; shape < 2; ++shape)
+      for (int rings : {3, 0}) {
+        Garment g = singlePiece(side - 1, side - 1, 1.0,
+                                shape == 0 ? Map3(zigzag) : crease(0.5 * (side - 1)));
+        SeamedSurface s = buildSeamedSurface(g);
+        const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+        NormalFieldOptions o;
+        o.regionRings = rings;
+        const auto r = solveNormalField(problem, s, o);
+        std::printf("normal field, %s, %s: %d unknowns (region %d), %d constraints (%d violated by "
+                    "N-bar, worst %.3f rad), %d active, worst violation %.2e rad, %d outer iterations, "
+                    "%d evaluations, %.2f s (cpu %.2f s), %s\n",
+                    shape == 0 ? "zigzag" : "one crease", rings > 0 ? "regions" : "whole field",
+                    r.unknowns, r.regionUnknowns, r.constraints, r.violatedByReference,
+                    r.worstReferenceViolation, r.activeConstraints, r.worstViolation, r.iterations,
+                    r.evaluations, r.seconds, r.cpuSeconds,
+                    r.status.ok() ? "ok" : r.status.message.c_str());
+        CHECK(r.worstViolation >= 0);
+      }
   }
+}
+
+TEST_CASE("solving around the violations gives the field of the whole problem", "[lift]") {
+  Garment g = singlePiece(40, 6, 1.0, crease(20.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+  NormalFieldOptions whole;
+  whole.regionRings = 0;
+  whole.tolerance = 1e-6;
+  NormalFieldOptions local = whole;
+  local.regionRings = 1;
+  const auto a = solveNormalField(problem, s, whole);
+  const auto b = solveNormalField(problem, s, local);
+  REQUIRE(a.status.ok());
+  REQUIRE(b.status.ok());
+  CHECK(a.regionUnknowns == a.unknowns);
+  CHECK(b.regionUnknowns < b.unknowns);
+  double worst = 0;
+  for (size_t i = 0; i < a.normals.size(); ++i) worst = std::max(worst, (a.normals[i] - b.normals[i]).norm());
+  CAPTURE(a.regionUnknowns, b.regionUnknowns, a.evaluations, b.evaluations);
+  CHECK(worst < 1e-3);
 }

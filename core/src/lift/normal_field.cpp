@@ -20,32 +20,36 @@ double angleBetween(const Vec3d& a, const Vec3d& b) {
 }
 
 /// Data shared with the nlopt callback: the augmented Lagrangian of the current outer
-/// iteration.
+/// iteration, over the unknowns of the current region (`vars`); the other unknowns keep
+/// their normals in `unit`.
 struct AugLag {
   const NormalFieldProblem* problem = nullptr;
   std::vector<Vec3d> reference;  // N̄ per unknown
   std::vector<double> chord;     // 2 sin(θ/2) per edge
   std::vector<double> scale;     // 1 / (2 max(chord, floor)) per edge
-  std::vector<double> lambda;    // multipliers
+  std::vector<int> vars;         // unknowns optimised now
+  std::vector<char> inRegion;    // per unknown
+  std::vector<int> edges;        // edges with an end in the region
+  std::vector<double> lambda;    // multipliers, per entry of `edges`
   double rho = 1;
   int evaluations = 0;
-  std::vector<Vec3d> unit;       // scratch: normalised unknowns
-  std::vector<double> norm;      // scratch: ‖x_i‖
-  std::vector<Vec3d> gradN;      // scratch: gradient wrt N_i
+  std::vector<Vec3d> unit;       // current unit normal per unknown
+  std::vector<double> norm;      // scratch: ‖x_k‖ per entry of vars
+  std::vector<Vec3d> gradN;      // scratch: gradient wrt N per unknown
 
   /// g_e in chord form, scaled so that near activity it reads like an angle (radians).
-  double constraint(int e, const std::vector<Vec3d>& n) const {
+  double constraint(int e) const {
     const auto& ed = problem->edges[e];
-    return ((n[ed[0]] - n[ed[1]]).sqrnorm() - chord[e] * chord[e]) * scale[e];
+    return ((unit[ed[0]] - unit[ed[1]]).sqrnorm() - chord[e] * chord[e]) * scale[e];
   }
 
   void normalise(const double* x) {
-    const size_t n = reference.size();
-    for (size_t i = 0; i < n; ++i) {
-      Vec3d v(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+    for (size_t k = 0; k < vars.size(); ++k) {
+      const int i = vars[k];
+      Vec3d v(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
       double l = v.norm();
       if (!(l > 1e-300)) { v = reference[i]; l = 1; }
-      norm[i] = l;
+      norm[k] = l;
       unit[i] = v / l;
     }
   }
@@ -53,30 +57,31 @@ struct AugLag {
   double value(const double* x, double* grad) {
     ++evaluations;
     normalise(x);
-    const size_t n = reference.size();
     double f = 0;
-    for (size_t i = 0; i < n; ++i) {
+    for (int i : vars) {
       const Vec3d d = unit[i] - reference[i];
       f += d.sqrnorm();
       gradN[i] = 2.0 * d;
     }
-    for (size_t e = 0; e < problem->edges.size(); ++e) {
-      const double s = lambda[e] + rho * constraint(int(e), unit);
+    for (size_t k = 0; k < edges.size(); ++k) {
+      const int e = edges[k];
+      const double s = lambda[k] + rho * constraint(e);
       if (s <= 0) continue;
       // (ρ/2)·max(0, g + λ/ρ)²: value s²/(2ρ), gradient s·∇g.
       f += 0.5 * s * s / rho;
       const auto& ed = problem->edges[e];
       const Vec3d dg = (2.0 * scale[e] * s) * (unit[ed[0]] - unit[ed[1]]);
-      gradN[ed[0]] += dg;
-      gradN[ed[1]] -= dg;
+      if (inRegion[ed[0]]) gradN[ed[0]] += dg;
+      if (inRegion[ed[1]]) gradN[ed[1]] -= dg;
     }
     if (grad) {
       // Chain rule through N = x/‖x‖: project out the radial part, divide by ‖x‖.
-      for (size_t i = 0; i < n; ++i) {
-        const Vec3d g = (gradN[i] - OpenMesh::dot(gradN[i], unit[i]) * unit[i]) / norm[i];
-        grad[3 * i] = g[0];
-        grad[3 * i + 1] = g[1];
-        grad[3 * i + 2] = g[2];
+      for (size_t k = 0; k < vars.size(); ++k) {
+        const int i = vars[k];
+        const Vec3d g = (gradN[i] - OpenMesh::dot(gradN[i], unit[i]) * unit[i]) / norm[k];
+        grad[3 * k] = g[0];
+        grad[3 * k + 1] = g[1];
+        grad[3 * k + 2] = g[2];
       }
     }
     return f;
@@ -144,7 +149,6 @@ NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
 std::vector<double> edgeAngleBounds(const NormalFieldProblem& problem, const SeamedSurface& surface,
                                     double angleFactor) {
   std::vector<double> theta(problem.edges.size(), M_PI);
-  std::unordered_map<int, double> triTheta;
   for (size_t e = 0; e < problem.edges.size(); ++e) {
     for (int k = problem.edgeTriangleStart[e]; k < problem.edgeTriangleStart[e + 1]; ++k) {
       const int t = problem.edgeTriangles[k];
@@ -202,53 +206,101 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   for (size_t i = 0; i < n; ++i) al.reference[i] = reference[problem.variableVertex[i]];
   al.chord.resize(m);
   al.scale.resize(m);
-  al.lambda.assign(m, 0.0);
   for (size_t e = 0; e < m; ++e) {
     al.chord[e] = 2 * std::sin(0.5 * theta[e]);
     al.scale[e] = 1.0 / (2 * std::max(al.chord[e], 1e-3));
   }
   al.unit.resize(n);
-  al.norm.resize(n);
   al.gradN.resize(n);
+  al.inRegion.assign(n, 0);
 
-  auto violations = [&](const std::vector<Vec3d>& unit, double* worst, int* active, int* violated) {
+  auto violations = [&](const std::vector<Vec3d>& unit, double* worst, int* active,
+                        std::vector<int>* violated) {
     *worst = 0;
     if (active) *active = 0;
-    if (violated) *violated = 0;
+    if (violated) violated->clear();
     for (size_t e = 0; e < m; ++e) {
       const double v = angleBetween(unit[problem.edges[e][0]], unit[problem.edges[e][1]]) - theta[e];
       *worst = std::max(*worst, v);
       if (active && v >= -options.tolerance) ++*active;
-      if (violated && v > options.tolerance) ++*violated;
+      if (violated && v > options.tolerance) violated->push_back(int(e));
     }
   };
-  violations(al.reference, &r.worstReferenceViolation, nullptr, &r.violatedByReference);
+  std::vector<int> violated;
+  violations(al.reference, &r.worstReferenceViolation, nullptr, &violated);
+  r.violatedByReference = static_cast<int>(violated.size());
 
-  std::vector<double> x(3 * n);
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3d& s = initial.empty() ? al.reference[i] : initial[problem.variableVertex[i]];
-    for (int k = 0; k < 3; ++k) x[3 * i + k] = s[k];
+  for (size_t i = 0; i < n; ++i)
+    al.unit[i] = initial.empty() ? al.reference[i] : initial[problem.variableVertex[i]];
+  for (auto& u : al.unit) {
+    const double l = u.norm();
+    u = l > 0 ? u / l : Vec3d(0, 0, 1);
   }
-  al.normalise(x.data());
   double worst = 0;
-  violations(al.unit, &worst, nullptr, nullptr);
+  violations(al.unit, &worst, nullptr, &violated);
 
-  if (n > 0 && worst > options.tolerance) {
-    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(3 * n));
+  // Unknown adjacency (through constrained edges), for growing regions ring by ring.
+  std::vector<int> adjStart(n + 1, 0), adj(2 * m);
+  for (const auto& e : problem.edges) { ++adjStart[e[0] + 1]; ++adjStart[e[1] + 1]; }
+  for (size_t i = 0; i < n; ++i) adjStart[i + 1] += adjStart[i];
+  {
+    std::vector<int> fill(adjStart.begin(), adjStart.end() - 1);
+    for (const auto& e : problem.edges) { adj[fill[e[0]]++] = e[1]; adj[fill[e[1]]++] = e[0]; }
+  }
+
+  // The objective is separable, so at the optimum every normal that no active constraint
+  // touches is exactly N̄: solving only around the violated edges, and growing the region
+  // while violations remain at or beyond its border, gives the same field as solving all
+  // unknowns at once, at the cost of the region only.
+  int rings = options.regionRings;
+  std::vector<int> grow = violated;  // edges to grow the region around
+  for (int growth = 0; growth < 30 && !grow.empty(); ++growth) {
+    const size_t before = al.vars.size();
+    if (rings <= 0) {
+      for (size_t i = 0; i < n; ++i)
+        if (!al.inRegion[i]) { al.inRegion[i] = 1; al.vars.push_back(int(i)); }
+    } else {
+      std::vector<int> frontier;
+      for (int e : grow)
+        for (int v : problem.edges[e]) frontier.push_back(v);
+      std::vector<char> seen(n, 0);
+      for (int v : frontier) seen[v] = 1;
+      for (int ring = 0; ring <= rings; ++ring) {
+        std::vector<int> next;
+        for (int v : frontier) {
+          if (!al.inRegion[v]) { al.inRegion[v] = 1; al.vars.push_back(v); }
+          if (ring == rings) continue;
+          for (int k = adjStart[v]; k < adjStart[v + 1]; ++k)
+            if (!seen[adj[k]]) { seen[adj[k]] = 1; next.push_back(adj[k]); }
+        }
+        frontier.swap(next);
+      }
+      rings *= 2;
+    }
+    if (al.vars.size() == before) break;  // nothing left to grow into: not converged
+    al.edges.clear();
+    for (size_t e = 0; e < m; ++e)
+      if (al.inRegion[problem.edges[e][0]] || al.inRegion[problem.edges[e][1]]) al.edges.push_back(int(e));
+    al.lambda.assign(al.edges.size(), 0.0);
+    al.norm.assign(al.vars.size(), 1.0);
+    std::vector<double> x(3 * al.vars.size());
+    for (size_t k = 0; k < al.vars.size(); ++k)
+      for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[al.vars[k]][c];
+
+    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
     opt.set_min_objective(nloptCallback, &al);
     opt.set_maxeval(options.maxInnerEvaluations);
     // nlopt sizes the L-BFGS history from a memory budget (hundreds of vectors at this
     // size), which makes each iteration cost O(history · unknowns); a short history is the
-    // usual choice and measured ~20x faster here.
+    // usual choice and measured several times faster here.
     opt.set_vector_storage(static_cast<unsigned>(options.lbfgsHistory));
     opt.set_ftol_rel(1e-12);
     opt.set_xtol_rel(1e-10);
-    // The penalty starts where a violation of the tolerance costs about as much as moving
-    // one normal by it; it grows only when the violation stalls.
+    // Penalty: starts moderate and grows only when the violation stalls.
     al.rho = 10.0;
-    double previous = worst;
+    double previous = worst, regionWorst = worst;
     for (int it = 0; it < options.maxIterations; ++it) {
-      r.iterations = it + 1;
+      ++r.iterations;
       double fval = 0;
       try {
         opt.optimize(x, fval);
@@ -257,16 +309,29 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       } catch (const std::runtime_error&) {
       }
       al.normalise(x.data());
-      for (size_t i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k) x[3 * i + k] = al.unit[i][k];  // keep ‖x‖ = 1
-      violations(al.unit, &worst, nullptr, nullptr);
-      for (size_t e = 0; e < m; ++e)
-        al.lambda[e] = std::max(0.0, al.lambda[e] + al.rho * al.constraint(int(e), al.unit));
-      if (worst <= options.tolerance) break;
-      if (worst > 0.25 * previous) al.rho = std::min(al.rho * 10, 1e12);
-      previous = worst;
+      for (size_t k = 0; k < al.vars.size(); ++k)
+        for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[al.vars[k]][c];  // keep ‖x‖ = 1
+      regionWorst = 0;
+      for (size_t k = 0; k < al.edges.size(); ++k) {
+        const int e = al.edges[k];
+        regionWorst = std::max(regionWorst, angleBetween(al.unit[problem.edges[e][0]],
+                                                         al.unit[problem.edges[e][1]]) - theta[e]);
+        al.lambda[k] = std::max(0.0, al.lambda[k] + al.rho * al.constraint(e));
+      }
+      if (regionWorst <= options.tolerance) break;
+      if (regionWorst > 0.25 * previous) al.rho = std::min(al.rho * 10, 1e12);
+      previous = regionWorst;
+    }
+    violations(al.unit, &worst, nullptr, &violated);
+    // Grow around violations, and around active constraints that reach a fixed normal:
+    // that normal would move at the global optimum.
+    grow = violated;
+    for (size_t k = 0; k < al.edges.size(); ++k) {
+      const auto& ed = problem.edges[al.edges[k]];
+      if (al.lambda[k] > 0 && !(al.inRegion[ed[0]] && al.inRegion[ed[1]])) grow.push_back(al.edges[k]);
     }
   }
+  r.regionUnknowns = static_cast<int>(al.vars.size());
   r.evaluations = al.evaluations;
   violations(al.unit, &r.worstViolation, &r.activeConstraints, nullptr);
   for (size_t i = 0; i < n; ++i) r.normals[problem.variableVertex[i]] = al.unit[i];

@@ -26,6 +26,10 @@
 // Constraints are evaluated in the chord form ‖N_v − N_w‖ ≤ 2 sin(θ_max/2), which is the
 // same set as the angle form and smooth where the normals agree.
 //
+// Only a region around the violated edges is solved: the objective is separable, so at the
+// optimum a normal that no active constraint touches is exactly N̄; the region grows while
+// violations remain at its border, so the result is the global one.
+//
 // Precompute / solve split: which edges are constrained and by which triangles depends
 // only on topology and the heights (the 2D work), prepared once; d_t, N̄ and the solve
 // depend on the 3D surface, redone per animation frame (optionally warm-started).
@@ -44,6 +48,10 @@ struct NormalFieldOptions {
   int maxIterations = 60;     ///< augmented Lagrangian outer iterations (>= 1)
   int maxInnerEvaluations = 2000;  ///< L-BFGS function evaluations per outer iteration
   int lbfgsHistory = 10;      ///< L-BFGS stored correction pairs (>= 1)
+  /// Solve only around the violated edges: the region starts `regionRings` rings of
+  /// constrained edges around them and doubles its growth while violations remain at its
+  /// border (exact, see the solver notes). <= 0 optimises every unknown at once.
+  int regionRings = 3;
 };
 
 struct NormalFieldResult {
@@ -54,8 +62,9 @@ struct NormalFieldResult {
   int violatedByReference = 0; ///< constraints the reference normals N̄ violate
   double worstViolation = 0;   ///< max(0, max over edges of acos(N_v·N_w) − θ_max), radians
   double worstReferenceViolation = 0;  ///< the same for N̄, radians
-  int unknowns = 0;            ///< optimised normals (vertices of constrained triangles)
-  int iterations = 0;          ///< augmented Lagrangian outer iterations
+  int unknowns = 0;            ///< vertices of constrained triangles (candidates to move)
+  int regionUnknowns = 0;      ///< of those, the ones in the solved region at the end
+  int iterations = 0;          ///< augmented Lagrangian outer iterations, all regions
   int evaluations = 0;         ///< objective + gradient evaluations, all L-BFGS runs
   double seconds = 0;          ///< wall time of the solve
   double cpuSeconds = 0;       ///< processor time of the solve (single-threaded)
