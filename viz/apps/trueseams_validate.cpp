@@ -140,9 +140,12 @@ int run(int argc, char** argv) {
     std::fprintf(stderr, "trueseams-validate: read %zu faces, %zu vertices in %.2f s\n", mesh.faces.size(),
                  mesh.points.size(), readSeconds);
     auto start = std::chrono::steady_clock::now();
-    opt.progress = [start](const char* stage, double) {
+    opt.progress = [start](const char* stage, double fraction) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "trueseams-validate: [%6.2f s] %s\n", s, stage);
+      if (fraction > 0 && fraction < 1)
+        std::fprintf(stderr, "trueseams-validate: [%6.2f s] %s %3.0f%%\n", s, stage, 100 * fraction);
+      else
+        std::fprintf(stderr, "trueseams-validate: [%6.2f s] %s\n", s, stage);
     };
   }
   const ValidationResult res = validateMesh(mesh, opt, threadsPath.empty() ? nullptr : &threads);

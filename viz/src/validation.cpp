@@ -193,7 +193,8 @@ bool boxesOverlap(const FaceBox& a, const FaceBox& b) {
 }
 
 template <typename Local, typename Test>
-void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vector<Local>& locals, Test&& test) {
+void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vector<Local>& locals, Test&& test,
+                    const std::function<void(double)>& tick = {}) {
   const std::size_t n = boxes.size();
   if (n < 2) return;
   // Cell size from the median box extent.
@@ -291,16 +292,35 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
       }
     }
   };
+  // Progress in tenths of the entries, from whichever worker crosses the mark.
+  std::atomic<std::size_t> done{0};
+  std::atomic<int> reported{0};
+  auto advance = [&](std::size_t count) {
+    if (!tick) return;
+    const std::size_t now = done += count;
+    const int tenth = static_cast<int>(10 * now / std::max<std::size_t>(m, 1));
+    int prev = reported.load();
+    while (tenth > prev && tenth < 10)
+      if (reported.compare_exchange_weak(prev, tenth)) {
+        tick(tenth / 10.0);
+        break;
+      }
+  };
 #ifdef TRUESEAMS_HAVE_TBB
   if (parallel) {
     tbb::enumerable_thread_specific<Local> tls;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tableSize, 4096),
-                      [&](const tbb::blocked_range<std::size_t>& r) { runBuckets(r.begin(), r.end(), tls.local()); });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tableSize, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
+      runBuckets(r.begin(), r.end(), tls.local());
+      advance(bucketStart[r.end()] - bucketStart[r.begin()]);
+    });
     for (auto& l : tls) locals.push_back(std::move(l));
   } else
 #endif
   {
-    runBuckets(0, tableSize, locals.front());
+    for (std::size_t b = 0; b < tableSize; b += 65536) {
+      runBuckets(b, std::min(tableSize, b + 65536), locals.front());
+      advance(bucketStart[std::min(tableSize, b + 65536)] - bucketStart[b]);
+    }
   }
   // Big boxes against everything (each big-big pair once).
   std::vector<std::uint8_t> isBig(n, 0);
@@ -701,7 +721,9 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
   PairHits hits;
   {
     std::vector<PairHits> locals;
-    forEachBoxPair(boxes, par, locals, testPair);
+    std::function<void(double)> tick;
+    if (opt.progress) tick = [&](double f) { opt.progress("intersections", f); };
+    forEachBoxPair(boxes, par, locals, testPair, tick);
     for (auto& l : locals) {
       hits.intersections.insert(hits.intersections.end(), l.intersections.begin(), l.intersections.end());
       hits.near.insert(hits.near.end(), l.near.begin(), l.near.end());
