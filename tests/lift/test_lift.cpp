@@ -238,3 +238,40 @@ TEST_CASE("collar refined to 1 mm at its neck seam: naive offsets cross, optimis
               field.worstReferenceViolation, field.activeConstraints, field.worstViolation,
               field.iterations, field.evaluations, field.seconds);
 }
+
+TEST_CASE("the seamed surface merges seam vertices and their normals; frames update in place", "[lift]") {
+  const double R = 40.0;
+  Garment g = twoPanels(5, 5, 3, 10.0, cylinder(R));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto normals = averagedVertexNormals(s);
+  // Seam vertices: one surface vertex for both pieces, normal ~ the cylinder's radial
+  // direction; a single piece alone would tilt it by about half a facet angle.
+  Garment alone;
+  alone.pieces.push_back(g.pieces[0]);
+  SeamedSurface sa = buildSeamedSurface(alone);
+  const auto na = averagedVertexNormals(sa);
+  int seamVertices = 0;
+  for (auto v : g.pieces[0].mesh.vertices()) {
+    const int sv = s.pieceVertex[0][v.idx()];
+    if (s.multiplicity[sv] != 2) continue;
+    ++seamVertices;
+    bool found = false;
+    for (auto w : g.pieces[1].mesh.vertices()) found |= s.pieceVertex[1][w.idx()] == sv;
+    CHECK(found);
+    const Vec3d p = s.points[sv];
+    const Vec3d radial = Vec3d(p[0], 0, p[2]).normalized();
+    const double merged = std::acos(std::min(1.0, OpenMesh::dot(normals[sv], radial)));
+    const double single = std::acos(std::min(1.0, OpenMesh::dot(na[sa.pieceVertex[0][v.idx()]], radial)));
+    CHECK(merged < 0.05);  // the alternating diagonals make the fans slightly uneven
+    CHECK(single > 0.1);
+  }
+  CHECK(seamVertices == 4);
+  // Next frame: same topology, new positions.
+  Garment moved = scaled(g, 1.0);
+  for (auto& p : moved.pieces)
+    for (auto v : p.mesh.vertices()) p.mesh.point(v) += Vec3d(0, 0, 5.0 + 0.1 * p.mesh.point(v)[1]);
+  updateSurfacePositions(s, moved);
+  const SeamedSurface fresh = buildSeamedSurface(moved);
+  REQUIRE(fresh.points.size() == s.points.size());
+  for (size_t i = 0; i < s.points.size(); ++i) CHECK(s.points[i] == fresh.points[i]);
+}
