@@ -28,7 +28,7 @@ int run(const InspectArgs& a) {
     if (!jr.status.ok()) return fail(static_cast<int>(jr.status.code), jr.status.message);
     Job& job = jr.job;
     job.garment.warnings = job.warnings;  // report reader + pattern + plan warnings together
-    report = inspectGarment(job.garment, &job.resolved);
+    report = inspectGarment(job.garment, &job.resolved, &job.correspondence);
   } else {
     io::GarmentReadOptions ro;
     if (!a.units.empty()) {

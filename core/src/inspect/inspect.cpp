@@ -45,7 +45,8 @@ const char* kindName(OperationKind k) {
 
 }  // namespace
 
-InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan, const InspectOptions& opt) {
+InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan,
+                                const std::vector<CorrespondenceResult>* correspondence, const InspectOptions& opt) {
   InspectionReport rep;
   rep.garment = g.source;
   rep.sourceUnit = unitName(g.sourceUnit);
@@ -96,8 +97,14 @@ InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan, cons
   };
 
   if (plan) {
-    for (const auto& ro : plan->operations) {
+    for (size_t oi = 0; oi < plan->operations.size(); ++oi) {
+      const auto& ro = plan->operations[oi];
       SeamReport sr;
+      if (correspondence && oi < correspondence->size()) {
+        sr.insertedA = (*correspondence)[oi].insertedA;
+        sr.insertedB = (*correspondence)[oi].insertedB;
+        sr.maxMove3d = (*correspondence)[oi].maxMove3d;
+      }
       sr.name = ro.op.name;
       sr.kind = kindName(ro.op.kind);
       sr.type = ro.op.seamType;
@@ -155,7 +162,8 @@ std::string inspectionText(const InspectionReport& r) {
     }
     if (s.sides.size() == 2)
       o << "    asymmetry: 2D " << fmt("%.2f", 100 * s.asymmetry2d) << "%, 3D " << fmt("%.2f", 100 * s.asymmetry3d)
-        << "%\n";
+        << "%; resampling added " << s.insertedA << " + " << s.insertedB << " vertices (largest 3D move "
+        << fmt("%.3g", s.maxMove3d) << " mm)\n";
   }
   o << "\n" << r.warnings.size() << " warning(s)\n";
   for (const auto& w : r.warnings) o << "  warning: " << w << "\n";
@@ -178,7 +186,8 @@ std::string inspectionJson(const InspectionReport& r) {
   for (const auto& s : r.seams) {
     nlohmann::json js = {{"name", s.name}, {"kind", s.kind}, {"type", s.type}, {"variation", s.variation},
                          {"stitch", s.stitch}, {"from_default", s.fromDefault}, {"asymmetry_2d", s.asymmetry2d},
-                         {"asymmetry_3d", s.asymmetry3d}};
+                         {"asymmetry_3d", s.asymmetry3d}, {"inserted_a", s.insertedA},
+                         {"inserted_b", s.insertedB}, {"max_move_3d", s.maxMove3d}};
     js["sides"] = nlohmann::json::array();
     for (const auto& sd : s.sides)
       js["sides"].push_back({{"pieces", sd.pieces}, {"chunks", sd.chunks}, {"segments", sd.segments},

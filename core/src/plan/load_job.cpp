@@ -1,12 +1,14 @@
 #include "trueseams/plan/load_job.h"
 
+#include <cstdlib>
+
 #include "trueseams/io/garment_reader.h"
 #include "trueseams/io/garmentcode.h"
 #include "trueseams/plan/plan_reader.h"
 
 namespace trueseams {
 
-JobLoadResult loadJob(const std::string& planPath) {
+JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options) {
   JobLoadResult out;
   PlanReadResult pr = readPlan(planPath);
   if (!pr.status.ok()) {
@@ -50,7 +52,6 @@ JobLoadResult loadJob(const std::string& planPath) {
       Piece& piece = job.garment.pieces[pm.piece];
       if (piece.name == panelName || job.garment.findPiece(panelName) >= 0) continue;
       if (job.plan.pieceFabric.count(piece.name)) continue;
-      job.warnings.push_back("piece \"" + piece.name + "\" is GarmentCode panel \"" + panelName + "\": renamed");
       piece.name = panelName;
     }
     for (const auto& s : match.stitches) {
@@ -80,6 +81,46 @@ JobLoadResult loadJob(const std::string& planPath) {
     return out;
   }
   for (const auto& w : job.resolved.warnings) job.warnings.push_back(w);
+
+  job.correspondence.resize(job.resolved.operations.size());
+  if (options.resample) {
+    std::vector<SeamSides> seams;
+    std::vector<size_t> seamOps;
+    for (size_t i = 0; i < job.resolved.operations.size(); ++i) {
+      const auto& ro = job.resolved.operations[i];
+      if (ro.op.kind != OperationKind::Seam) continue;
+      seams.push_back(SeamSides{ro.sides[0], ro.sides[1]});
+      seamOps.push_back(i);
+    }
+    AllCorrespondenceResult cr = resampleAllSeams(job.garment, seams);
+    if (!cr.status.ok()) {
+      // "seam <k>: ..." -> the operation's plan path.
+      std::string msg = cr.status.message;
+      const size_t colon = msg.find(": ");
+      int k = -1;
+      if (msg.rfind("seam ", 0) == 0 && colon != std::string::npos) k = std::atoi(msg.c_str() + 5);
+      const std::string where =
+          k >= 0 && k < static_cast<int>(seamOps.size()) ? job.resolved.operations[seamOps[k]].op.jsonPath : "";
+      out.status = Status::failure(ExitCode::BadInput,
+                                   formatLocated(job.plan.path, where,
+                                                 "cannot pair the seam's sides: " +
+                                                     (colon != std::string::npos ? msg.substr(colon + 2) : msg)));
+      return out;
+    }
+    for (size_t s = 0; s < seams.size(); ++s) {
+      auto& ro = job.resolved.operations[seamOps[s]];
+      ro.sides = {seams[s].a, seams[s].b};
+      job.correspondence[seamOps[s]] = cr.seams[s];
+    }
+    // Hems keep pointing at the same boundary edges through the seams' insertions.
+    for (auto& ro : job.resolved.operations) {
+      if (ro.op.kind == OperationKind::Seam) continue;
+      for (auto& side : ro.sides)
+        for (auto& r : side)
+          for (const auto& c : cr.seams)
+            for (const auto& ins : c.insertions) shiftRange(r, ins);
+    }
+  }
   out.job = std::move(job);
   return out;
 }

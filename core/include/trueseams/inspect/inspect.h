@@ -6,6 +6,7 @@
 
 #include "trueseams/garment/garment.h"
 #include "trueseams/plan/resolve.h"
+#include "trueseams/seam/correspondence.h"
 
 namespace trueseams {
 
@@ -39,6 +40,9 @@ struct SeamReport {
   std::vector<SeamSideReport> sides;  ///< 2 for seams, 1 for hems, 0 for folds
   double asymmetry2d = 0;  ///< |L2d(A) - L2d(B)| / max, seams only
   double asymmetry3d = 0;  ///< |L3d(A) - L3d(B)| / max, seams only (sewn sides: ~0)
+  int insertedA = 0;       ///< vertices the correspondence added to side A (§3.1)
+  int insertedB = 0;       ///< ... and to side B
+  double maxMove3d = 0;    ///< mm, largest 3D move to pair a vertex with its partner
 };
 
 struct InspectionReport {
@@ -61,7 +65,9 @@ struct InspectOptions {
 /// Inspects `garment` and, when given, the resolved plan (its operations become the seam
 /// list, and detected seams it leaves uncovered are warned about). Without a plan the
 /// detected seams are listed.
+/// `correspondence`, when given, holds one result per plan operation (plan/load_job.h).
 InspectionReport inspectGarment(const Garment& garment, const ResolvedPlan* plan = nullptr,
+                                const std::vector<CorrespondenceResult>* correspondence = nullptr,
                                 const InspectOptions& options = {});
 
 /// Human-readable multi-line text, as `trueseams inspect` prints it.

@@ -8,6 +8,7 @@
 #include "trueseams/garment/garment.h"
 #include "trueseams/plan/plan.h"
 #include "trueseams/plan/resolve.h"
+#include "trueseams/seam/correspondence.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams {
@@ -19,6 +20,14 @@ struct Job {
   PatternStitchRanges patternStitches;  ///< GarmentCode stitches on the garment, if a pattern was given
   std::vector<std::string> unmatchedPanels;  ///< GarmentCode panels that matched no piece
   std::vector<std::string> warnings;         ///< reader, pattern and resolution warnings, one line each
+  /// Per resolved operation, the side correspondence of a seam (§3.1) after resampling;
+  /// empty results for hems and folds. resolved.operations' ranges are the resampled ones.
+  std::vector<CorrespondenceResult> correspondence;
+};
+
+struct JobLoadOptions {
+  /// Resample both sides of every seam so each segment has a partner (seam/correspondence.h).
+  bool resample = true;
 };
 
 struct JobLoadResult {
@@ -28,7 +37,8 @@ struct JobLoadResult {
 
 /// Reads `planPath`, the garment mesh it names (units, layout, weld tolerance as the plan
 /// says), the GarmentCode pattern if any, and resolves the plan. Pieces named in the
-/// plan's /pieces must exist.
-JobLoadResult loadJob(const std::string& planPath);
+/// plan's /pieces must exist. Then, unless options.resample is off, resamples every seam's
+/// sides to matching segments, splitting edges in 2D and 3D together.
+JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options = {});
 
 }  // namespace trueseams
