@@ -76,3 +76,34 @@ TEST_CASE("self-intersections agree with CGAL Polygon_mesh_processing on crumple
     }
   }
 }
+
+TEST_CASE("huge triangles beside tiny ones are checked too (big-box path)", "[viz]") {
+  TriangleSoup m = crumpled(40, 0.2, 7, 1);
+  for (auto& p : m.points) p[0] *= 0.1, p[1] *= 0.1, p[2] *= 0.1;  // a 4 x 4 sheet of 0.1 cells
+  const auto b = static_cast<std::uint32_t>(m.points.size());
+  // Three big triangles, each far larger than 512 cells of the grid: two cross the sheet,
+  // one lies well above the sheet.
+  m.points.push_back({-10, 2.05, -10});
+  m.points.push_back({30, 2.05, -10});
+  m.points.push_back({-10, 2.05, 30});
+  m.points.push_back({1.55, -10, -10});
+  m.points.push_back({1.55, 30, -10});
+  m.points.push_back({1.55, -10, 30});
+  m.points.push_back({-10, -10, 5});
+  m.points.push_back({30, -10, 5});
+  m.points.push_back({-10, 30, 5});
+  m.faces.push_back({b, b + 1, b + 2});
+  m.faces.push_back({b + 3, b + 4, b + 5});
+  m.faces.push_back({b + 6, b + 7, b + 8});
+  const ValidationResult r = validateMesh(m, ValidationOptions{});
+  const auto expected = cgalPairs(m);
+  std::size_t withBig = 0;
+  for (const auto& [x, y] : expected) withBig += y >= m.faces.size() - 3;
+  CHECK(withBig > 40);
+  CHECK(r.intersectingPairs == expected.size());
+  // The third lies above the sheet: it meets only the other two big triangles.
+  for (const auto& [x, y] : expected)
+    if (y == m.faces.size() - 1) CHECK(x >= m.faces.size() - 3);
+  CHECK(r.faceIntersects[m.faces.size() - 2] == 1);
+  CHECK(r.faceIntersects[m.faces.size() - 3] == 1);
+}

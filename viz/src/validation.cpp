@@ -186,7 +186,7 @@ struct Timer {
 // for 2 M triangles here), so pairs are found by binning boxes into cells of about two
 // typical box sizes, counting-sorted by cell hash. A pair is reported once,
 // in the cell holding the low corner of the two boxes' overlap. Boxes spanning very many
-// cells (rare: huge triangles next to tiny ones) are tested against all boxes directly.
+// cells (rare: huge triangles next to tiny ones) go through CGAL's segment tree.
 bool boxesOverlap(const FaceBox& a, const FaceBox& b) {
   return a.lo[0] <= b.hi[0] && b.lo[0] <= a.hi[0] && a.lo[1] <= b.hi[1] && b.lo[1] <= a.hi[1] &&
          a.lo[2] <= b.hi[2] && b.lo[2] <= a.hi[2];
@@ -322,14 +322,20 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
       advance(bucketStart[std::min(tableSize, b + 65536)] - bucketStart[b]);
     }
   }
-  // Big boxes against everything (each big-big pair once).
-  std::vector<std::uint8_t> isBig(n, 0);
-  for (auto i : big) isBig[i] = 1;
-  for (auto i : big)
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i || (isBig[j] && j < i)) continue;
-      if (boxesOverlap(boxes[i], boxes[j])) test(boxes[i].fid, boxes[j].fid, locals.front());
-    }
+  // Big boxes (spanning many cells: huge triangles beside tiny ones) go through CGAL's
+  // segment tree instead, against the small ones and among themselves: its worst case
+  // (many equal coordinates) matters little for a minority of boxes, and it avoids a
+  // quadratic scan when there are many.
+  if (!big.empty()) {
+    std::vector<std::uint8_t> isBig(n, 0);
+    for (auto i : big) isBig[i] = 1;
+    std::vector<FaceBox> bigBoxes, smallBoxes;
+    for (std::size_t i = 0; i < n; ++i) (isBig[i] ? bigBoxes : smallBoxes).push_back(boxes[i]);
+    Local& out = locals.front();
+    auto cb = [&](const FaceBox& a, const FaceBox& b) { test(a.fid, b.fid, out); };
+    CGAL::box_intersection_d(bigBoxes.begin(), bigBoxes.end(), smallBoxes.begin(), smallBoxes.end(), cb);
+    CGAL::box_self_intersection_d(bigBoxes.begin(), bigBoxes.end(), cb);
+  }
 }
 
 // Query form of the same grid: calls f(query.fid, box.fid) once for every query box
