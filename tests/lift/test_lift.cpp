@@ -135,6 +135,20 @@ TEST_CASE("the lift keeps pattern lengths within the input's own stretch", "[lif
   }
 }
 
+TEST_CASE("triangle heights come from the nodes each triangle supports", "[lift]") {
+  Garment g = twoPanels(2, 2, 2, 10.0, cylinder(30.0));
+  SeamedSurface s = buildSeamedSurface(g);
+  std::vector<FabricNodeSupport> nodes = {{0, 1, {0.2, 0.3, 0.5}, -1.5}, {0, 1, {0.5, 0.3, 0.2}, 0.5},
+                                          {1, 3, {1, 0, 0}, 2.0}, {1, 99, {1, 0, 0}, 9.0}};
+  const auto h = triangleMaxHeights(s, nodes);
+  REQUIRE(h.size() == s.triangles.size());
+  for (size_t t = 0; t < h.size(); ++t) {
+    if (int(t) == s.triangleOf(0, 1)) CHECK(h[t] == 1.5);
+    else if (int(t) == s.triangleOf(1, 3)) CHECK(h[t] == 2.0);
+    else CHECK(h[t] == 0.0);
+  }
+}
+
 TEST_CASE("the lift rejects bad supports with the node's index and no output", "[lift]") {
   Garment g = twoPanels(2, 2, 2, 10.0, cylinder(30.0));
   SeamedSurface s = buildSeamedSurface(g);

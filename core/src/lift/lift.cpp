@@ -1,5 +1,6 @@
 #include "trueseams/lift/lift.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -50,6 +51,17 @@ LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& nor
   }
   r.positions = std::move(out);
   return r;
+}
+
+std::vector<double> triangleMaxHeights(const SeamedSurface& surface,
+                                       const std::vector<FabricNodeSupport>& nodes) {
+  std::vector<double> h(surface.triangles.size(), 0.0);
+  for (const auto& n : nodes) {
+    if (!validSupport(surface, n) || !std::isfinite(n.h)) continue;
+    double& t = h[surface.triangleOf(n.piece, n.face)];
+    t = std::max(t, std::abs(n.h));
+  }
+  return h;
 }
 
 Vec2d supportPatternPosition(const SeamedSurface& surface, const FabricNodeSupport& n) {

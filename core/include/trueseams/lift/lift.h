@@ -38,6 +38,12 @@ struct LiftResult {
 LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
                      const std::vector<FabricNodeSupport>& nodes);
 
+/// h_max per surface triangle for prepareNormalField (Appendix A.2): the largest |h| of the
+/// nodes each triangle supports, 0 for a triangle supporting none. Nodes naming no
+/// existing face are ignored (liftNodes reports them).
+std::vector<double> triangleMaxHeights(const SeamedSurface& surface,
+                                       const std::vector<FabricNodeSupport>& nodes);
+
 /// Pattern-space position of a node's support (the barycentric combination of the face's
 /// pattern corners), mm. Precondition: the support names an existing face.
 Vec2d supportPatternPosition(const SeamedSurface& surface, const FabricNodeSupport& node);
