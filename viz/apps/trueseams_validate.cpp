@@ -80,9 +80,12 @@ int run(int argc, char** argv) {
   app.add_option("--puncture-tolerance", opt.punctureTolerance,
                  "a thread may cross fabric this close to a declared puncture, mm (default = thickness)");
   app.add_option("--max-offenders", opt.maxOffenders, "worst offenders listed per check (default 20)");
-  app.add_option("--section", sections, "cross-section plane X,Y,Z,NX,NY,NZ (point and normal, mm); repeatable");
+  // One value per occurrence, so that `--section P MESH` does not swallow MESH.
+  app.add_option("--section", sections, "cross-section plane X,Y,Z,NX,NY,NZ (point and normal, mm); repeatable")
+      ->allow_extra_args(false);
   app.add_option("--section-face", sectionFaces,
-                 "cross-section through the centroid of face F, across the nearest boundary edge; repeatable");
+                 "cross-section through the centroid of face F, across the nearest boundary edge; repeatable")
+      ->allow_extra_args(false);
   app.add_option("--section-radius", ropt.sectionRadius, "half-width of the cross-section plots, mm (default 40 x thickness)");
   app.add_option("--closeups", ropt.closeups, "close-up pictures at the worst spots (default 4)");
   app.add_option("--image-size", ropt.width, "picture width in pixels (height = 3/4 of it; default 960)");
