@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <set>
 
 #include "lift/lift_test_support.h"
@@ -202,6 +203,10 @@ TEST_CASE("support refinement on the fixtures keeps every seam conforming", "[li
     INFO(r.status.message);
     REQUIRE(r.status.ok());
     CHECK(r.maxBandEdgeLength <= 2.0);
+    CHECK(r.minAngleDegrees > 5);
+    std::printf("[lift] refine %s: %d -> %d triangles, %d rounds, %d splits, min angle %.1f deg, %.3f s\n",
+                name.c_str(), r.trianglesBefore, r.trianglesAfter, r.rounds, r.splits,
+                r.minAngleDegrees, r.seconds);
     CHECK(g->seams.size() == seams);
     checkSeamsConforming(*g);
     for (size_t p = 0; p < areas.size(); ++p)
