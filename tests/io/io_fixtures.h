@@ -17,6 +17,8 @@ struct TubeOptions {
   int rows = 3;           ///< quads down each panel
   double cell = 10.0;     ///< pattern cell size, file units
   bool mirrorBackUv = false;  ///< export the back panel's UVs mirrored in x
+  double taper = 0.0;  ///< pattern top edge (1 + taper) times as wide as the bottom
+  double skew = 0.0;   ///< pattern shifted by skew * height in u, row by row
   const char* unitComment = "# This file uses millimeters as units";
 };
 
@@ -37,7 +39,8 @@ inline std::string weldedTubeObj(const TubeOptions& o = {}) {
   for (int panel = 0; panel < 2; ++panel)
     for (int j = 0; j <= o.rows; ++j)
       for (int i = 0; i <= o.cols; ++i) {
-        const double u = (panel == 1 && o.mirrorBackUv) ? -i * o.cell : i * o.cell;
+        const double w = i * o.cell * (1 + o.taper * j / o.rows) + o.skew * j * o.cell;
+        const double u = (panel == 1 && o.mirrorBackUv) ? -w : w;
         s << "vt " << u << " " << j * o.cell << "\n";
       }
   auto vIndex = [&](int panel, int i, int j) { return j * n + (panel * o.cols + i) % n + 1; };

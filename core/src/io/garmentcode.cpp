@@ -106,6 +106,20 @@ Vec2d centroid(const std::vector<Vec2d>& pts) {
   return pts.empty() ? c : c / static_cast<double>(pts.size());
 }
 
+// Arc-length centroid of a closed polyline: the same for any resampling of one outline.
+Vec2d lineCentroid(const std::vector<Vec2d>& p) {
+  Vec2d c(0, 0);
+  double total = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2d& a = p[i];
+    const Vec2d& b = p[(i + 1) % p.size()];
+    const double l = (b - a).norm();
+    c += (a + b) * (0.5 * l);
+    total += l;
+  }
+  return total > 0 ? c / total : centroid(p);
+}
+
 double polyArea(const std::vector<Vec2d>& p) {
   double a = 0;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -362,20 +376,23 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
   };
   std::vector<Candidate> cands;
   for (size_t i = 0; i < np; ++i) {
-    const double areaP = std::abs(polyArea(panelPoly[i])), perP = perimeter(panelPoly[i]);
+    const double signedAreaP = polyArea(panelPoly[i]);
+    const double areaP = std::abs(signedAreaP), perP = perimeter(panelPoly[i]);
     for (size_t j = 0; j < nq; ++j) {
       if (piecePoly[j].size() < 3) continue;
       const double areaQ = std::abs(polyArea(piecePoly[j])), perQ = perimeter(piecePoly[j]);
       // Cheap rejection: far different sizes cannot be the same panel.
       if (areaP <= 0 || areaQ <= 0 || std::abs(areaQ / areaP - 1) > 0.5 || std::abs(perQ / perP - 1) > 0.5) continue;
-      const Vec2d cq = centroid(pieceSamples[j]);
-      double bestRms = std::numeric_limits<double>::infinity();
+      const Vec2d cq = lineCentroid(piecePoly[j]);
+      double bestRms = std::numeric_limits<double>::infinity(), bestScore = bestRms;
       int bestT = 0;
       Vec2d bestOff(0, 0);
       for (size_t t = 0; t < transforms.size(); ++t) {
         std::vector<Vec2d> q(panelSamples[i].size());
         for (size_t k = 0; k < q.size(); ++k) q[k] = transformPoint(transforms[t], panelSamples[i][k]);
-        Vec2d off = cq - centroid(q);
+        std::vector<Vec2d> qPoly(panelPoly[i].size());
+        for (size_t k = 0; k < qPoly.size(); ++k) qPoly[k] = transformPoint(transforms[t], panelPoly[i][k]);
+        Vec2d off = cq - lineCentroid(qPoly);
         // Refine the translation (ICP, translation only, trimmed): sampled centroids
         // differ when the outlines do, and an edge the mesh lacks (a curve exported
         // straight) must not drag the rest out of place, so the worst 30% of
@@ -415,13 +432,19 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
         {
           // Symmetric distance once aligned: piece samples against the panel outline too,
           // so a panel matching only part of a larger piece does not score well.
-          std::vector<Vec2d> aligned(q.size());
-          for (size_t k = 0; k < q.size(); ++k) aligned[k] = q[k] + off;
+          // (Against the full outline, not its samples, which cut corners.)
+          std::vector<Vec2d> aligned(qPoly.size());
+          for (size_t k = 0; k < qPoly.size(); ++k) aligned[k] = qPoly[k] + off;
           double back2 = 0;
           for (const Vec2d& p : pieceSamples[j]) back2 += polyDist2(p, aligned, true);
           rms = std::sqrt(0.5 * (rms + back2 / pieceSamples[j].size()));
         }
-        if (rms < bestRms) { bestRms = rms; bestT = static_cast<int>(t); bestOff = off; }
+        // Near-symmetric panels fit a rotation and a mirror almost equally well; then the
+        // panel's own winding decides: pieces run counter-clockwise, so a clockwise panel
+        // (GarmentCode lists mirrored panels so) is a mirror of its piece.
+        const double det = transforms[t][0] * transforms[t][3] - transforms[t][1] * transforms[t][2];
+        const double score = rms / std::max(panelDiag[i], 1e-12) + ((det > 0) == (signedAreaP > 0) ? 0.0 : 1e-3);
+        if (score < bestScore) { bestScore = score; bestRms = rms; bestT = static_cast<int>(t); bestOff = off; }
       }
       const double rel = bestRms / std::max(panelDiag[i], 1e-12);
       if (!(rel <= opt.tolerance)) continue;  // also drops NaN from degenerate outlines
