@@ -34,15 +34,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-const char* kindName(OperationKind k) {
-  switch (k) {
-    case OperationKind::Seam: return "seam";
-    case OperationKind::EdgeFinish: return "hem";
-    case OperationKind::PieceFold: return "fold";
-  }
-  return "seam";
-}
-
 }  // namespace
 
 InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan,
@@ -106,7 +97,7 @@ InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan,
         sr.maxMove3d = (*correspondence)[oi].maxMove3d;
       }
       sr.name = ro.op.name;
-      sr.kind = kindName(ro.op.kind);
+      sr.kind = operationKindName(ro.op.kind);
       sr.type = ro.op.seamType;
       sr.variation = ro.op.variation;
       sr.stitch = ro.op.stitchType;

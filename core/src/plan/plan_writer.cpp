@@ -27,15 +27,6 @@ std::string relative(const std::string& path, const std::string& folder) {
   return rel.empty() ? path : rel.string();
 }
 
-const char* opName(OperationKind k) {
-  switch (k) {
-    case OperationKind::Seam: return "seam";
-    case OperationKind::EdgeFinish: return "hem";
-    case OperationKind::PieceFold: return "fold";
-  }
-  return "seam";
-}
-
 }  // namespace
 
 std::string planToJson(const Plan& plan, const std::string& planFolder) {
@@ -101,7 +92,7 @@ std::string planToJson(const Plan& plan, const std::string& planFolder) {
   j["operations"] = ordered_json::array();
   for (const auto& op : plan.operations) {
     ordered_json o;
-    o["op"] = opName(op.kind);
+    o["op"] = operationKindName(op.kind);
     o["name"] = op.name;
     seamFields(op, o);
     if (op.kind == OperationKind::Seam) {

@@ -41,6 +41,9 @@ enum class OperationKind {
   PieceFold    ///< a piece folded along a line (paper Fig. 15); cut-on-fold is the common case
 };
 
+/// "seam", "hem" or "fold": the plan's `op` word for `kind`.
+const char* operationKindName(OperationKind kind);
+
 struct Operation {
   OperationKind kind = OperationKind::Seam;
   std::string name;        ///< optional label; defaults to "<op> <index>"
