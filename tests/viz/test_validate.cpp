@@ -544,8 +544,12 @@ TEST_CASE("rendered pictures are written and not blank", "[viz][render]") {
   TriangleSoup m = piercedSquare();
   addGrid(m, 6, 6, 0.2, -0.6, -0.6, -0.05, 2);
   const ValidationOptions o = optionsFor(1);
-  const ValidationResult r = validateMesh(m, o);
+  ThreadSet t;
+  REQUIRE(parseThreadSet("t.obj", "v 0.8 0.6 1\nv 0.8 0.6 0\nv 0.8 0.6 -1\nl 1 2 3\nv 0.6 0.8 1\nv 0.6 0.8 -1\nl 4 5\np 2\n", t).ok());
+  const ValidationResult r = validateMesh(m, o, &t);
+  CHECK(r.threadFabricCrossings == 1);  // the second thread has no puncture
   RenderOptions ro;
+  ro.threads = &t;
   ro.width = 320;
   ro.height = 240;
   ro.closeups = 2;

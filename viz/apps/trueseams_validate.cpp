@@ -170,6 +170,7 @@ int run(int argc, char** argv) {
       in.render.message = "pictures not drawn (--no-render)";
     } else {
       if (showProgress) std::fprintf(stderr, "trueseams-validate: rendering pictures\n");
+      if (!threadsPath.empty()) ropt.threads = &threads;
       in.render = renderImages(mesh, res, ropt, reportDir);
       if (in.render.status == "no_display")
         std::cerr << "trueseams-validate: warning: " << in.render.message << "; the report has no pictures\n";

@@ -270,6 +270,57 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
   Scene s;
   s.window->SetDisplayId(dpy);
   buildScene(mesh, res, s, opt.width, opt.height);
+  // Threads: dark lines; declared punctures green; crossings (thread-fabric and
+  // thread-thread findings) red.
+  vtkNew<vtkPolyData> threadLines, punctures, crossings;
+  vtkNew<vtkActor> threadActor, punctureActor, crossingActor;
+  if (opt.threads && !opt.threads->polylines.empty()) {
+    const ThreadSet& ts = *opt.threads;
+    vtkNew<vtkPoints> tp;
+    tp->SetDataTypeToDouble();
+    for (const auto& p : ts.points) tp->InsertNextPoint(p.data());
+    vtkNew<vtkCellArray> lines;
+    for (const auto& pl : ts.polylines) {
+      lines->InsertNextCell(static_cast<vtkIdType>(pl.size()));
+      for (auto v : pl) lines->InsertCellPoint(v);
+    }
+    threadLines->SetPoints(tp);
+    threadLines->SetLines(lines);
+    vtkNew<vtkPolyDataMapper> tm;
+    tm->SetInputData(threadLines);
+    threadActor->SetMapper(tm);
+    threadActor->GetProperty()->SetColor(0.12, 0.12, 0.14);
+    threadActor->GetProperty()->SetLineWidth(3);
+    threadActor->GetProperty()->RenderLinesAsTubesOn();
+    s.renderer->AddActor(threadActor);
+    auto pointsActor = [&](vtkPolyData* pd, vtkActor* actor, const std::vector<V3>& where, double r, double g, double b,
+                           float size) {
+      if (where.empty()) return;
+      vtkNew<vtkPoints> pp;
+      pp->SetDataTypeToDouble();
+      vtkNew<vtkCellArray> verts;
+      for (const auto& q : where) {
+        const vtkIdType id = pp->InsertNextPoint(q.data());
+        verts->InsertNextCell(1, &id);
+      }
+      pd->SetPoints(pp);
+      pd->SetVerts(verts);
+      vtkNew<vtkPolyDataMapper> pm;
+      pm->SetInputData(pd);
+      actor->SetMapper(pm);
+      actor->GetProperty()->SetColor(r, g, b);
+      actor->GetProperty()->SetPointSize(size);
+      actor->GetProperty()->RenderPointsAsSpheresOn();
+      s.renderer->AddActor(actor);
+    };
+    std::vector<V3> punct, cross;
+    for (std::size_t v = 0; v < ts.points.size(); ++v)
+      if (ts.isPuncture[v]) punct.push_back(ts.points[v]);
+    for (const auto& t : res.threadFabric) cross.push_back(t.position);
+    for (const auto& t : res.threadThread) cross.push_back(t.position);
+    pointsActor(punctures, punctureActor, punct, 0.1, 0.7, 0.2, 9);
+    pointsActor(crossings, crossingActor, cross, 0.9, 0.05, 0.05, 14);
+  }
   const V3 centre{0.5 * (s.bounds[0] + s.bounds[1]), 0.5 * (s.bounds[2] + s.bounds[3]), 0.5 * (s.bounds[4] + s.bounds[5])};
   std::string summary = std::to_string(res.intersectingPairs) + " intersecting pairs (red), " +
                         std::to_string(res.nearContactPairs) + " near-contacts (orange)";

@@ -251,7 +251,7 @@ std::string reportHtml(const ReportInputs& in) {
     h << "<p class=\"warn\">No pictures: " << esc(in.render.message.empty() ? in.render.status : in.render.message) << "</p>\n";
   } else {
     h << "<p>Right side in the piece colour (or the file's colours), wrong side (back faces) a dark grey version of it; intersecting "
-         "faces red, near-contacts orange.</p>\n";
+         "faces red, near-contacts orange; threads dark, declared punctures green, thread crossings red dots.</p>\n";
     for (const char* kind : {"view", "closeup", "section"}) {
       bool any = false;
       for (const auto& im : in.render.images)

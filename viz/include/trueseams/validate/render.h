@@ -7,6 +7,7 @@
 
 #include "trueseams/validate/cross_section.h"
 #include "trueseams/validate/report.h"
+#include "trueseams/validate/thread_set.h"
 #include "trueseams/validate/validation.h"
 
 namespace trueseams::validate {
@@ -19,6 +20,8 @@ struct RenderOptions {
                                          ///< (worst spot, else the mesh centre) across the nearest boundary
   double sectionRadius = -1;             ///< half-width of a section plot, mm; < 0 means 40 x thickness
   double thickness = 0.5;                ///< fabric thickness, mm (sets the automatic section radius)
+  const ThreadSet* threads = nullptr;    ///< thread polylines to draw (dark lines; declared punctures
+                                         ///< green, crossings red); not owned, may be null
 };
 
 /// True if an X display can be opened (DISPLAY set and reachable). `reason` gets a
