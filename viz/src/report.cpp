@@ -246,7 +246,7 @@ std::string reportHtml(const ReportInputs& in) {
   edgeTable("Non-manifold edges", r.nonManifold);
   edgeTable("Inconsistently oriented neighbours", r.flipped);
 
-  h << "<h2>Pictures</h2>\n";
+  h << "<h2 id=\"pictures\">Pictures</h2>\n";
   if (in.render.images.empty()) {
     h << "<p class=\"warn\">No pictures: " << esc(in.render.message.empty() ? in.render.status : in.render.message) << "</p>\n";
   } else {
