@@ -277,7 +277,13 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
     return r;
   }
 
-  detectSeams(g);
+  {
+    // detectSeams appends its warnings; the input's were already reported once, and
+    // splitting only repeats them with larger counts.
+    const auto warnings = g.warnings;
+    detectSeams(g);
+    g.warnings = warnings;
+  }
   r.minAngleDegrees = 180;
   for (int p = 0; p < np; ++p) {
     const Piece& piece = g.pieces[p];
