@@ -67,8 +67,8 @@ struct SupportRefinementResult {
 /// Refines `garment` in place around `bands` (see above); then recomputes boundary loops
 /// and detected seams (detectSeams; garment.warnings are kept as they were). Existing
 /// vertices keep their indices and positions; new vertices are appended, with fresh world
-/// ids (shared by the copies of a seam edge's midpoint) and source index -1. Faces are
-/// renumbered where split, so fabric supports must be located after refinement.
+/// ids (shared by the copies of a seam edge's midpoint) and source index -1. A split face
+/// keeps its index but shrinks, so fabric supports must be located after refinement.
 /// On failure the garment is left untouched: BadInput for a band naming no range or bad
 /// options, NotConverged when edges are still too long after maxRounds.
 /// Precondition: world ids are set on every vertex; meshes are garbage collected.
