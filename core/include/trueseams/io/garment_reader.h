@@ -2,6 +2,7 @@
 // One call from a garment file (OBJ or PLY) to a Garment with its detected seams.
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "trueseams/garment/garment.h"
 #include "trueseams/io/garment_assembly.h"
