@@ -206,3 +206,21 @@ TEST_CASE("Auto layout: groups that share no vertex are pieces; a shared vertex 
   // vt 3 is shared by both faces: they form one island.
   CHECK(w.garment.pieces.size() == 1);
 }
+
+TEST_CASE("a CLO3D-style export (usemtl per piece, overlapping UVs, 3D/2D scale 1.02) reads as pieces", "[io]") {
+  auto r = readGarment(std::string(TRUESEAMS_TEST_DATA_DIR) + "/io/clo_style_pieces.obj");
+  REQUIRE(r.status.ok());
+  CHECK(r.info.layout == GarmentLayout::Pieces);
+  REQUIRE(r.garment.pieces.size() == 2);
+  CHECK(r.garment.pieces[0].name == "Body_Front");
+  CHECK(r.garment.pieces[1].name == "Body_Side");
+  REQUIRE(r.garment.seams.size() == 1);
+  const DetectedSeam& s = r.garment.seams[0];
+  CHECK(s.a.segments == 2);
+  const double l2 = rangeLength2d(r.garment.pieces[s.a.piece], s.a);
+  const double l3 = rangeLength3d(r.garment.pieces[s.a.piece], s.a);
+  CHECK(l2 == Approx(40.0));
+  CHECK(l3 == Approx(40.8).epsilon(1e-3));
+  // The 0.003 mm export noise is far inside the automatic tolerance (1e-3 of the diagonal).
+  CHECK(r.info.weldTolerance == Approx(1e-3 * std::sqrt(122.4 * 122.4 + 40.8 * 40.8)).epsilon(1e-6));
+}
