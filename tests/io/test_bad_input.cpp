@@ -74,6 +74,10 @@ TEST_CASE("bad PLY input: header, short body, counts, indices, NaN", "[io]") {
   requireBad(readMem("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                      "end_header\n0 0 0\n1 0 0\n0 1 0\n", "m.ply"), "m.ply", "", "empty mesh");
   requireBad(readMem(kPlyHead + "0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n2 0 1\n", "n.ply"), "n.ply", "line 15", "at least 3");
+  // Valid PLY, but no pattern: the face is named as the PLY parser counts (from 0).
+  requireBad(readMem("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                     "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "o.ply"),
+             "o.ply", "element 'face' 0", "no texture coordinates");
 }
 
 TEST_CASE("regressions found by fuzzing: huge coordinates, counts and indices", "[io]") {

@@ -139,11 +139,10 @@ GarmentSoup soupFromObj(const ObjData& obj, const std::string& source) {
 GarmentSoup soupFromPly(const PlyData& ply, const std::string& source) {
   GarmentSoup s;
   s.source = source;
-  s.faceSourceKind = "face";
+  s.faceSourceKind = "element 'face'";  // 0-based, as the PLY parser's messages count
   s.positions = ply.positions;
   s.faceV = ply.triangles;
-  s.faceSource.reserve(ply.triangles.size());
-  for (int i : ply.faceIndex) s.faceSource.push_back(i + 1);  // messages count faces from 1
+  s.faceSource = ply.faceIndex;
   // Piece labels → groups.
   std::vector<int> label;
   if (!ply.facePiece.empty()) {

@@ -37,8 +37,9 @@ struct GarmentSoup {
   std::vector<std::array<int, 3>> faceVt;  ///< 0-based into texcoords; -1 = none (an error)
   std::vector<int> faceGroup;     ///< per face, index into groupNames or -1; may be empty
   std::vector<std::string> groupNames;
-  std::vector<int> faceSource;    ///< per face, the line (OBJ) or face index (PLY) for messages
-  std::string faceSourceKind = "line";  ///< "line" or "face": how faceSource reads in messages
+  std::vector<int> faceSource;    ///< per face, the line (OBJ) or 0-based face index (PLY) for messages
+  /// How faceSource reads in messages: "line" (OBJ) or "element 'face'" (PLY).
+  std::string faceSourceKind = "line";
 };
 
 /// OBJ data as a soup. Groups are the finest of `g`, `o` and `usemtl` that actually
