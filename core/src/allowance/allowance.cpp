@@ -444,7 +444,7 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
     out.status = Status::failure(ExitCode::Internal, "allowance union produced no polygon");
     return out;
   }
-  const double tol = 1e-10 * diag;
+  const double tol = 1e-8 * diag;
   cut = cleanRounded(std::move(cut), tol);
   for (auto& h : cutHoles) h = cleanRounded(std::move(h), tol);
   seamOuter = cleanRounded(std::move(seamOuter), tol);

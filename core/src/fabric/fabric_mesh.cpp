@@ -1,0 +1,718 @@
+#include "trueseams/fabric/fabric_mesh.h"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <unordered_map>
+
+#include "trueseams/garment/boundary_range.h"
+#include "trueseams/garment/piece.h"
+
+namespace trueseams {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+/// Cached target edge length at a vertex (< 0: not computed yet). A struct because a bare
+/// double in the vertex base would be left uninitialised.
+struct SizeInfo {
+  double size = -1;
+};
+using Vb0 = CGAL::Triangulation_vertex_base_with_info_2<SizeInfo, K>;
+using Vb = CGAL::Delaunay_mesh_vertex_base_2<K, Vb0>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+using KPoint = K::Point_2;
+
+double cross(const Vec2d& a, const Vec2d& b) { return a[0] * b[1] - a[1] * b[0]; }
+
+/// Uniform bucket grid over segments (with an owner id each).
+class SegmentGrid {
+ public:
+  struct Seg {
+    Vec2d a, b;
+    int owner;
+  };
+  void build(std::vector<Seg> segs, double cell) {
+    segs_ = std::move(segs);
+    lo_ = Vec2d(std::numeric_limits<double>::max());
+    Vec2d hi(-std::numeric_limits<double>::max());
+    for (const auto& s : segs_) {
+      lo_.minimize(s.a);
+      lo_.minimize(s.b);
+      hi.maximize(s.a);
+      hi.maximize(s.b);
+    }
+    if (segs_.empty()) return;
+    const Vec2d ext = hi - lo_;
+    cell_ = std::max({cell, ext[0] / 2048, ext[1] / 2048, 1e-300});
+    nx_ = static_cast<int>(ext[0] / cell_) + 1;
+    ny_ = static_cast<int>(ext[1] / cell_) + 1;
+    cells_.assign(static_cast<size_t>(nx_) * ny_, {});
+    for (size_t i = 0; i < segs_.size(); ++i) {
+      // Walk the segment in steps of half a cell so only cells it crosses get it.
+      const Vec2d a = segs_[i].a, b = segs_[i].b;
+      const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * cell_))));
+      int lastCell = -1;
+      for (int k = 0; k <= steps; ++k) {
+        const Vec2d p = a + (b - a) * (static_cast<double>(k) / steps);
+        const int cx = std::clamp(static_cast<int>((p[0] - lo_[0]) / cell_), 0, nx_ - 1);
+        const int cy = std::clamp(static_cast<int>((p[1] - lo_[1]) / cell_), 0, ny_ - 1);
+        // The segment may clip a corner of a neighbouring cell between samples: add the
+        // 3 x 3 neighbourhood (queries scan by distance anyway).
+        for (int y = std::max(0, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y)
+          for (int x = std::max(0, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x) {
+            const int c = y * nx_ + x;
+            if (c == lastCell) continue;
+            auto& v = cells_[c];
+            if (v.empty() || v.back() != static_cast<int>(i)) v.push_back(static_cast<int>(i));
+          }
+        lastCell = cy * nx_ + cx;
+      }
+    }
+  }
+  /// Calls f(seg, distance, t) for every segment with a point within `radius` of p (and
+  /// some a little further).
+  template <class F>
+  void visit(const Vec2d& p, double radius, F&& f) const {
+    if (segs_.empty()) return;
+    const int x0 = std::max(0, static_cast<int>(std::floor((p[0] - radius - lo_[0]) / cell_)));
+    const int x1 = std::min(nx_ - 1, static_cast<int>(std::floor((p[0] + radius - lo_[0]) / cell_)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((p[1] - radius - lo_[1]) / cell_)));
+    const int y1 = std::min(ny_ - 1, static_cast<int>(std::floor((p[1] + radius - lo_[1]) / cell_)));
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        for (int i : cells_[static_cast<size_t>(y) * nx_ + x]) {
+          // A segment is listed in up to 9 cells per sample: de-duplicate cheaply per query.
+          const Seg& s = segs_[i];
+          const Vec2d d = s.b - s.a;
+          const double l2 = d.sqrnorm();
+          const double t = l2 > 0 ? std::clamp(((p - s.a) | d) / l2, 0.0, 1.0) : 0.0;
+          const double dist = (p - (s.a + d * t)).norm();
+          if (dist <= radius) f(s, dist, t);
+        }
+  }
+  bool empty() const { return segs_.empty(); }
+
+ private:
+  std::vector<Seg> segs_;
+  std::vector<std::vector<int>> cells_;
+  Vec2d lo_{0, 0};
+  double cell_ = 1;
+  int nx_ = 0, ny_ = 0;
+};
+
+/// Distance to the bands and the target edge length it implies.
+class SizeField {
+ public:
+  SizeField(const std::vector<SeamBand>& bands, double r, double coarse, double grading)
+      : bands_(bands), r_(r), coarse_(coarse), g_(grading) {
+    double cap = 0;
+    std::vector<SegmentGrid::Seg> segs;
+    for (size_t b = 0; b < bands.size(); ++b) {
+      cap = std::max({cap, bands[b].captureInside, bands[b].captureOutside});
+      for (size_t i = 0; i + 1 < bands[b].seamLine.size(); ++i)
+        segs.push_back({bands[b].seamLine[i], bands[b].seamLine[i + 1], static_cast<int>(b)});
+    }
+    reach_ = cap + (coarse_ - r_) / g_;
+    grid_.build(std::move(segs), std::max(reach_ / 2, 4 * r_));
+  }
+
+  /// Band capture distance on p's side of segment s.
+  double capture(const SegmentGrid::Seg& s, const Vec2d& p) const {
+    const SeamBand& b = bands_[s.owner];
+    // Left of the seam line (piece side) is inside.
+    return cross(s.b - s.a, p - s.a) >= 0 ? b.captureInside : b.captureOutside;
+  }
+
+  /// Target edge length at p.
+  double size(const Vec2d& p) const {
+    double excess = std::numeric_limits<double>::max();
+    grid_.visit(p, reach_, [&](const SegmentGrid::Seg& s, double dist, double) {
+      excess = std::min(excess, std::max(0.0, dist - capture(s, p)));
+    });
+    if (excess == std::numeric_limits<double>::max()) return coarse_;
+    return std::min(coarse_, r_ + g_ * excess);
+  }
+
+  /// The band (operation id) p lies in, or -1: the nearest band whose capture covers p.
+  int band(const Vec2d& p, double tol) const {
+    int best = -1;
+    double bestD = std::numeric_limits<double>::max();
+    double cap = 0;
+    for (const auto& b : bands_) cap = std::max({cap, b.captureInside, b.captureOutside});
+    grid_.visit(p, cap + tol, [&](const SegmentGrid::Seg& s, double dist, double) {
+      if (dist <= capture(s, p) + tol && dist < bestD) {
+        bestD = dist;
+        best = bands_[s.owner].operation;
+      }
+    });
+    return best;
+  }
+
+ private:
+  const std::vector<SeamBand>& bands_;
+  double r_, coarse_, g_, reach_ = 0;
+  SegmentGrid grid_;
+};
+
+/// Delaunay_mesher_2 criteria: CGAL's size criterion with a size field instead of a
+/// constant bound (squared longest edge over squared local size, as Delaunay_mesh_size_criteria_2).
+class GradedCriteria {
+ public:
+  using Quality = CGAL::Delaunay_mesh_size_criteria_2<CDT>::Quality;
+  GradedCriteria(double B, const SizeField* field) : B_(B), field_(field) {}
+
+  static double vertexSize(const CDT::Vertex_handle& v, const SizeField& f) {
+    if (v->info().size < 0) v->info().size = f.size(Vec2d(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y())));
+    return v->info().size;
+  }
+
+  class Is_bad {
+   public:
+    Is_bad(double B, const SizeField* f) : B_(B), f_(f) {}
+    CGAL::Mesh_2::Face_badness operator()(const Quality q) const {
+      if (q.size() > 1) return CGAL::Mesh_2::IMPERATIVELY_BAD;
+      if (q.sine() < B_) return CGAL::Mesh_2::BAD;
+      return CGAL::Mesh_2::NOT_BAD;
+    }
+    CGAL::Mesh_2::Face_badness operator()(const CDT::Face_handle& fh, Quality& q) const {
+      const KPoint& pa = fh->vertex(0)->point();
+      const KPoint& pb = fh->vertex(1)->point();
+      const KPoint& pc = fh->vertex(2)->point();
+      const Vec2d A(CGAL::to_double(pa.x()), CGAL::to_double(pa.y()));
+      const Vec2d Bp(CGAL::to_double(pb.x()), CGAL::to_double(pb.y()));
+      const Vec2d C(CGAL::to_double(pc.x()), CGAL::to_double(pc.y()));
+      const double a = (Bp - C).sqrnorm(), b = (C - A).sqrnorm(), c = (A - Bp).sqrnorm();
+      double mx = std::max({a, b, c});
+      double second = a + b + c - mx - std::min({a, b, c});
+      double s = std::min({vertexSize(fh->vertex(0), *f_), vertexSize(fh->vertex(1), *f_),
+                           vertexSize(fh->vertex(2), *f_)});
+      const Vec2d centroid = (A + Bp + C) / 3.0;
+      s = std::min(s, f_->size(centroid));
+      q.second = mx / (s * s);
+      if (q.size() > 1) {
+        q.first = 1;
+        return CGAL::Mesh_2::IMPERATIVELY_BAD;
+      }
+      const double area = orient2d(A, Bp, C);
+      q.first = (area * area) / (mx * second);
+      return q.sine() < B_ ? CGAL::Mesh_2::BAD : CGAL::Mesh_2::NOT_BAD;
+    }
+
+   private:
+    double B_;
+    const SizeField* f_;
+  };
+  Is_bad is_bad_object() const { return Is_bad(B_, field_); }
+
+ private:
+  double B_;
+  const SizeField* field_;
+};
+
+/// Point-in-polygon over many rings (even-odd), bucketed by rows for speed.
+class RingIndex {
+ public:
+  RingIndex(const std::vector<const std::vector<Vec2d>*>& rings, double rowHeight) {
+    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    for (auto* r : rings)
+      for (const auto& p : *r) {
+        lo = std::min(lo, p[1]);
+        hi = std::max(hi, p[1]);
+      }
+    lo_ = lo;
+    h_ = std::max(rowHeight, (hi - lo) / 65536 + 1e-300);
+    n_ = std::max(1, static_cast<int>((hi - lo) / h_) + 1);
+    rows_.assign(n_, {});
+    for (auto* r : rings)
+      for (size_t i = 0; i < r->size(); ++i) {
+        const Vec2d a = (*r)[i], b = (*r)[(i + 1) % r->size()];
+        edges_.push_back({a, b});
+        const int y0 = std::clamp(static_cast<int>((std::min(a[1], b[1]) - lo_) / h_), 0, n_ - 1);
+        const int y1 = std::clamp(static_cast<int>((std::max(a[1], b[1]) - lo_) / h_), 0, n_ - 1);
+        for (int y = y0; y <= y1; ++y) rows_[y].push_back(static_cast<int>(edges_.size() - 1));
+      }
+  }
+  bool inside(const Vec2d& p) const {
+    const int y = static_cast<int>(std::floor((p[1] - lo_) / h_));
+    if (y < 0 || y >= n_) return false;
+    bool in = false;
+    for (int e : rows_[y]) {
+      const Vec2d& a = edges_[e].first;
+      const Vec2d& b = edges_[e].second;
+      if ((a[1] > p[1]) != (b[1] > p[1]) && p[0] < (b[0] - a[0]) * (p[1] - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
+    }
+    return in;
+  }
+
+ private:
+  std::vector<std::pair<Vec2d, Vec2d>> edges_;
+  std::vector<std::vector<int>> rows_;
+  double lo_ = 0, h_ = 1;
+  int n_ = 1;
+};
+
+/// Hash grid that answers "is there an accepted point within `radius`?".
+class PointHash {
+ public:
+  explicit PointHash(double radius) : r_(radius) {}
+  bool near(const Vec2d& p) const {
+    const long long cx = static_cast<long long>(std::floor(p[0] / r_));
+    const long long cy = static_cast<long long>(std::floor(p[1] / r_));
+    for (long long y = cy - 1; y <= cy + 1; ++y)
+      for (long long x = cx - 1; x <= cx + 1; ++x) {
+        auto it = map_.find(key(x, y));
+        if (it == map_.end()) continue;
+        for (const auto& q : it->second)
+          if ((q - p).sqrnorm() < r_ * r_) return true;
+      }
+    return false;
+  }
+  void add(const Vec2d& p) {
+    map_[key(static_cast<long long>(std::floor(p[0] / r_)), static_cast<long long>(std::floor(p[1] / r_)))].push_back(p);
+  }
+
+ private:
+  static long long key(long long x, long long y) { return x * 73856093LL ^ y * 19349663LL; }
+  double r_;
+  std::unordered_map<long long, std::vector<Vec2d>> map_;
+};
+
+/// Splits polyline segment a-b recursively until every piece is no longer than the local
+/// target size; appends the interior split points and b.
+void splitSegment(const Vec2d& a, const Vec2d& b, const SizeField& f, std::vector<Vec2d>& out, int depth = 0) {
+  const double len = (b - a).norm();
+  const double s = std::min({f.size(a), f.size(b), f.size((a + b) * 0.5)});
+  if (len <= 0.97 * s || depth > 40) {
+    out.push_back(b);
+    return;
+  }
+  // Split into n equal parts at the finest size, then refine each if it still is too long.
+  const int n = std::max(2, static_cast<int>(std::ceil(len / (0.97 * s))));
+  Vec2d prev = a;
+  for (int k = 1; k <= n; ++k) {
+    const Vec2d q = a + (b - a) * (static_cast<double>(k) / n);
+    if ((q - prev).norm() <= 0.97 * std::min(f.size(prev), f.size(q)))
+      out.push_back(q);
+    else
+      splitSegment(prev, q, f, out, depth + 1);
+    prev = q;
+  }
+}
+
+double polylineLength(const std::vector<Vec2d>& p) {
+  double l = 0;
+  for (size_t i = 0; i + 1 < p.size(); ++i) l += (p[i + 1] - p[i]).norm();
+  return l;
+}
+
+Vec2d pointAt(const std::vector<Vec2d>& p, const std::vector<double>& cum, double s) {
+  auto it = std::upper_bound(cum.begin(), cum.end(), s);
+  size_t i = it == cum.begin() ? 0 : static_cast<size_t>(it - cum.begin()) - 1;
+  if (i + 1 >= p.size()) return p.back();
+  const double seg = cum[i + 1] - cum[i];
+  const double t = seg > 0 ? (s - cum[i]) / seg : 0.0;
+  return p[i] + (p[i + 1] - p[i]) * t;
+}
+
+double meanPatternEdge(const Piece& piece) {
+  double sum = 0;
+  size_t n = 0;
+  for (auto e : piece.mesh.edges()) {
+    const auto h = piece.mesh.halfedge_handle(e, 0);
+    sum += (piece.pattern(piece.mesh.to_vertex_handle(h)) - piece.pattern(piece.mesh.from_vertex_handle(h))).norm();
+    ++n;
+  }
+  return n ? sum / n : 0.0;
+}
+
+FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
+                    const FabricMeshOptions& opt) {
+  FabricMesh out;
+  out.piece = outline.piece;
+  if (!outline.status.ok()) {
+    out.status = outline.status;
+    return out;
+  }
+  const double r = opt.resolution;
+  if (!(r > 0) || !std::isfinite(r) || !(opt.grading > 0) || !std::isfinite(opt.grading) ||
+      !(opt.coarseSize >= 0) || !(opt.aspectBound >= 0 && opt.aspectBound <= 0.125 + 1e-12)) {
+    out.status = Status::failure(ExitCode::BadInput,
+                                 "fabric mesh: resolution and grading must be > 0, coarse size >= 0, aspect bound in [0, 0.125]");
+    return out;
+  }
+  if (outline.cut.size() < 3) {
+    out.status = Status::failure(ExitCode::BadInput, "fabric mesh: the cut outline has fewer than 3 points");
+    return out;
+  }
+  for (const auto& b : bands)
+    if (b.seamLine.size() < 2 || !(b.captureInside >= 0) || !(b.captureOutside >= 0) || b.operation < 0) {
+      out.status = Status::failure(ExitCode::BadInput,
+                                   "fabric mesh: a band needs >= 2 seam-line points, capture widths >= 0 and an operation >= 0");
+      return out;
+    }
+  double coarse = opt.coarseSize;
+  if (coarse <= 0 && piece) coarse = meanPatternEdge(*piece);
+  if (coarse <= 0) coarse = 20 * r;
+  coarse = std::max(coarse, r);
+
+  // Remove zero-length segments from the band lines.
+  std::vector<SeamBand> cleanBands;
+  for (const auto& b : bands) {
+    SeamBand c = b;
+    c.seamLine.clear();
+    for (const auto& p : b.seamLine)
+      if (c.seamLine.empty() || (p - c.seamLine.back()).norm() > 1e-9 * r) c.seamLine.push_back(p);
+    if (c.seamLine.size() >= 2) cleanBands.push_back(std::move(c));
+  }
+  if (outline.foldLine) {
+    // Cut on fold: the mirrored half carries the mirror image of every band (reversed so
+    // the piece stays on the left).
+    const size_t n = cleanBands.size();
+    for (size_t i = 0; i < n; ++i) {
+      SeamBand m = cleanBands[i];
+      for (auto& p : m.seamLine) p = reflectAcross(p, (*outline.foldLine)[0], (*outline.foldLine)[1]);
+      std::reverse(m.seamLine.begin(), m.seamLine.end());
+      cleanBands.push_back(std::move(m));
+    }
+  }
+  const SizeField field(cleanBands, r, coarse, opt.grading);
+
+  // Constraints: cut outline and holes, the seam line (where it is not the cut line) and the
+  // fold line, each split to the local size.
+  std::vector<std::vector<Vec2d>> rings;  // closed
+  rings.push_back(outline.cut);
+  for (const auto& h : outline.cutHoles) rings.push_back(h);
+  std::vector<SegmentGrid::Seg> cutSegs;
+  for (const auto& ring : rings)
+    for (size_t i = 0; i < ring.size(); ++i) cutSegs.push_back({ring[i], ring[(i + 1) % ring.size()], 0});
+  SegmentGrid cutGrid;
+  double diag = 0;
+  {
+    Vec2d lo(1e300), hi(-1e300);
+    for (const auto& p : outline.cut) {
+      lo.minimize(p);
+      hi.maximize(p);
+    }
+    diag = (hi - lo).norm();
+  }
+  cutGrid.build(cutSegs, std::max(coarse, diag / 256));
+  const double onTol = 1e-9 * std::max(diag, r);
+  std::vector<std::vector<Vec2d>> open;  // open polylines of interior constraints
+  auto addInterior = [&](const std::vector<Vec2d>& poly, bool closed) {
+    const size_t n = poly.size();
+    const size_t m = closed ? n : n - 1;
+    std::vector<Vec2d> cur;
+    for (size_t i = 0; i < m; ++i) {
+      const Vec2d a = poly[i], b = poly[(i + 1) % n];
+      bool onCut = false;
+      cutGrid.visit((a + b) * 0.5, onTol, [&](const SegmentGrid::Seg&, double, double) { onCut = true; });
+      if (onCut) {
+        bool aOn = false, bOn = false;
+        cutGrid.visit(a, onTol, [&](const SegmentGrid::Seg&, double, double) { aOn = true; });
+        cutGrid.visit(b, onTol, [&](const SegmentGrid::Seg&, double, double) { bOn = true; });
+        onCut = aOn && bOn;
+      }
+      if (onCut) {
+        if (cur.size() >= 2) open.push_back(cur);
+        cur.clear();
+        continue;
+      }
+      if (cur.empty()) cur.push_back(a);
+      cur.push_back(b);
+    }
+    if (cur.size() >= 2) open.push_back(cur);
+  };
+  addInterior(outline.seamLine, true);
+  for (const auto& h : outline.seamHoles) addInterior(h, true);
+  if (outline.foldLine) addInterior({(*outline.foldLine)[0], (*outline.foldLine)[1]}, false);
+
+  // Interior constraints that touch the cut line (seam ends on a free edge, the fold line's
+  // ends) must meet it exactly: a vertex a few ulps off a constraint makes the refinement
+  // cycle. Snap such points to a cut vertex, or make them cut vertices.
+  {
+    std::vector<std::pair<int, int>> segRef;  // cut segment -> (ring, position)
+    for (size_t ri = 0; ri < rings.size(); ++ri)
+      for (size_t i = 0; i < rings[ri].size(); ++i) segRef.emplace_back(static_cast<int>(ri), static_cast<int>(i));
+    std::vector<SegmentGrid::Seg> refSegs = cutSegs;
+    for (size_t i = 0; i < refSegs.size(); ++i) refSegs[i].owner = static_cast<int>(i);
+    SegmentGrid refGrid;
+    refGrid.build(refSegs, std::max(coarse, diag / 256));
+    std::vector<std::vector<std::vector<std::pair<double, Vec2d>>>> inserts(rings.size());
+    for (size_t ri = 0; ri < rings.size(); ++ri) inserts[ri].resize(rings[ri].size());
+    const double snapTol = std::max(onTol, 1e-6 * r);
+    for (auto& poly : open)
+      for (auto& q : poly) {
+        int bestSeg = -1;
+        double bestD = snapTol, bestT = 0;
+        refGrid.visit(q, snapTol, [&](const SegmentGrid::Seg& sg, double dist, double t) {
+          if (dist <= bestD) {
+            bestD = dist;
+            bestSeg = sg.owner;
+            bestT = t;
+          }
+        });
+        if (bestSeg < 0) continue;
+        const auto [ri, pos] = segRef[bestSeg];
+        const Vec2d a = rings[ri][pos], b = rings[ri][(pos + 1) % rings[ri].size()];
+        if ((q - a).norm() <= snapTol) q = a;
+        else if ((q - b).norm() <= snapTol) q = b;
+        else inserts[ri][pos].emplace_back(bestT, q);
+      }
+    for (size_t ri = 0; ri < rings.size(); ++ri) {
+      std::vector<Vec2d> ring;
+      for (size_t i = 0; i < rings[ri].size(); ++i) {
+        ring.push_back(rings[ri][i]);
+        auto& ins = inserts[ri][i];
+        std::sort(ins.begin(), ins.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (const auto& [t, q] : ins)
+          if ((q - ring.back()).norm() > 0) ring.push_back(q);
+      }
+      rings[ri] = std::move(ring);
+    }
+  }
+
+  CDT cdt;
+  PointHash accepted(0.55 * r);
+  std::vector<SegmentGrid::Seg> constraintSegs;
+  auto insertPolyline = [&](const std::vector<Vec2d>& poly, bool closed) {
+    std::vector<Vec2d> pts = {poly[0]};
+    const size_t n = poly.size();
+    const size_t m = closed ? n : n - 1;
+    for (size_t i = 0; i < m; ++i) splitSegment(poly[i], poly[(i + 1) % n], field, pts);
+    if (closed) pts.pop_back();  // the first point again
+    std::vector<CDT::Vertex_handle> vh;
+    vh.reserve(pts.size());
+    for (const auto& p : pts) {
+      vh.push_back(cdt.insert(KPoint(p[0], p[1])));
+      accepted.add(p);
+    }
+    const size_t k = vh.size();
+    const size_t segs = closed ? k : k - 1;
+    for (size_t i = 0; i < segs; ++i) {
+      if (vh[i] == vh[(i + 1) % k]) continue;
+      cdt.insert_constraint(vh[i], vh[(i + 1) % k]);
+      constraintSegs.push_back({pts[i], pts[(i + 1) % k], 0});
+    }
+  };
+  for (const auto& ring : rings) insertPolyline(ring, true);
+  for (const auto& o : open) insertPolyline(o, false);
+  SegmentGrid constraintGrid;
+  constraintGrid.build(constraintSegs, 2 * r);
+
+  // Strip points along every band (rows at constant μ, columns at constant α).
+  std::vector<const std::vector<Vec2d>*> ringPtrs;
+  for (const auto& ring : rings) ringPtrs.push_back(&ring);
+  const RingIndex inside(ringPtrs, 4 * r);
+  std::vector<KPoint> strip;
+  // Strip spacing a little under r: an exact lattice of edge r would put Delaunay edges at
+  // r·(1 ± ulps) and the refinement would split every one of them.
+  const double rs = 0.97 * r;
+  const double dr = rs * std::sqrt(3.0) / 2;
+  for (const auto& b : cleanBands) {
+    const auto& p = b.seamLine;
+    const size_t n = p.size();
+    std::vector<Vec2d> segN(n - 1), vn(n);
+    for (size_t i = 0; i + 1 < n; ++i) {
+      const Vec2d d = (p[i + 1] - p[i]).normalized();
+      segN[i] = Vec2d(d[1], -d[0]);  // right: the allowance side
+    }
+    for (size_t i = 0; i < n; ++i) {
+      if (i == 0) vn[i] = segN[0];
+      else if (i == n - 1) vn[i] = segN[n - 2];
+      else {
+        Vec2d m = segN[i - 1] + segN[i];
+        const double len = m.norm();
+        if (len < 1e-9) m = segN[i];
+        else {
+          m /= len;
+          // Mitre scaling keeps rows at constant distance from both segments (capped).
+          m *= std::min(2.0, 1.0 / std::max(0.5, m | segN[i]));
+        }
+        vn[i] = m;
+      }
+    }
+    const int kIn = static_cast<int>(std::floor(b.captureInside / dr)) + 1;
+    const int kOut = static_cast<int>(std::floor(b.captureOutside / dr)) + 1;
+    for (int k = -kIn; k <= kOut; ++k) {
+      if (k == 0) continue;  // the seam line itself is a constraint
+      const double mu = k * dr;
+      std::vector<Vec2d> row(n);
+      for (size_t i = 0; i < n; ++i) row[i] = p[i] + vn[i] * mu;
+      std::vector<double> cum(n, 0.0);
+      for (size_t i = 1; i < n; ++i) cum[i] = cum[i - 1] + (row[i] - row[i - 1]).norm();
+      const double L = cum.back();
+      if (L <= 0) continue;
+      const int m = std::max(1, static_cast<int>(std::ceil(L / rs)));
+      const double step = L / m;
+      const bool odd = (k % 2) != 0;
+      for (int j = 0; j <= m; ++j) {
+        const double s = (j + (odd ? 0.5 : 0.0)) * step;
+        if (s > L + 1e-12 * L) break;
+        const Vec2d q = pointAt(row, cum, s);
+        if (!inside.inside(q)) continue;
+        bool nearConstraint = false;
+        constraintGrid.visit(q, 0.35 * r, [&](const SegmentGrid::Seg&, double, double) { nearConstraint = true; });
+        if (nearConstraint || accepted.near(q)) continue;
+        accepted.add(q);
+        strip.emplace_back(q[0], q[1]);
+      }
+    }
+  }
+  cdt.insert(strip.begin(), strip.end());
+
+  // Seeds in the cut's holes keep them empty.
+  std::vector<KPoint> seeds;
+  for (const auto& h : outline.cutHoles) {
+    for (size_t i = 0; i < h.size(); ++i) {
+      const Vec2d a = h[i], bb = h[(i + 1) % h.size()];
+      const Vec2d d = bb - a;
+      if (d.norm() <= 0) continue;
+      const Vec2d nrm = Vec2d(d[1], -d[0]).normalized();  // right of a clockwise hole edge = the void
+      const Vec2d c = (a + bb) * 0.5;
+      bool found = false;
+      for (double e = 1e-3; e >= 1e-9 && !found; e *= 0.1) {
+        const Vec2d q = c + nrm * (e * d.norm());
+        if (!inside.inside(q)) {
+          seeds.emplace_back(q[0], q[1]);
+          found = true;
+        }
+      }
+      if (found) break;
+    }
+  }
+  CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, GradedCriteria(opt.aspectBound, &field));
+  mesher.set_seeds(seeds.begin(), seeds.end(), false);
+  mesher.init();
+  // Never hang: a mesh with edges >= r everywhere has fewer than ~2.4 A / r² nodes; far more
+  // means the refinement is fighting a degenerate input.
+  const double cap = 4.0 * std::abs(outline.area) / (r * r) + 10.0 * (cdt.number_of_vertices() + 100);
+  size_t steps = 0, lastCount = 0, stalled = 0;
+  bool capped = false;
+  while (!mesher.is_refinement_done()) {
+    mesher.try_one_step_refine_mesh();
+    // Delaunay_mesher_2 can cycle on a face it cannot improve (its refinement point is
+    // rejected every time); when the vertex count stops growing, stop.
+    const size_t count = cdt.number_of_vertices();
+    if (count == lastCount) {
+      if (++stalled > 100000) {
+        out.warnings.push_back("fabric mesh: refinement stalled at " + std::to_string(count) +
+                               " vertices (a near-degenerate outline vertex); some triangles may be poor");
+        break;
+      }
+    } else {
+      stalled = 0;
+      lastCount = count;
+    }
+    if ((++steps & 1023) == 0 && std::getenv("TRUESEAMS_DEBUG_FABRIC") && (steps & 0xfffff) == 0)
+      std::fprintf(stderr, "fabric: step %zu, %zu vertices\n", steps, static_cast<size_t>(cdt.number_of_vertices()));
+    if ((steps & 1023) == 0 && (static_cast<double>(cdt.number_of_vertices()) > cap || static_cast<double>(steps) > 20 * cap)) {
+      capped = true;
+      break;
+    }
+  }
+  if (std::getenv("TRUESEAMS_DEBUG_FABRIC"))
+    std::fprintf(stderr, "fabric: %zu strip points, %zu vertices after %zu steps%s\n", strip.size(),
+                 static_cast<size_t>(cdt.number_of_vertices()), steps, capped ? " (capped)" : "");
+  if (capped) {
+    out.status = Status::failure(ExitCode::NotConverged, "fabric mesh: refinement did not terminate (degenerate outline?)");
+    return out;
+  }
+
+  // Extract the domain.
+  std::unordered_map<CDT::Vertex_handle, int> index;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    std::array<int, 3> t{};
+    for (int k = 0; k < 3; ++k) {
+      auto v = f->vertex(k);
+      auto it = index.find(v);
+      if (it == index.end()) {
+        it = index.emplace(v, static_cast<int>(out.positions.size())).first;
+        out.positions.emplace_back(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()));
+        out.onSeamLine.push_back(cdt.are_there_incident_constraints(v) ? 1 : 0);
+      }
+      t[k] = it->second;
+    }
+    if (orient2d(out.positions[t[0]], out.positions[t[1]], out.positions[t[2]]) < 0) std::swap(t[1], t[2]);
+    out.triangles.push_back(t);
+  }
+  const size_t nv = out.positions.size();
+  out.height.assign(nv, 0.0);
+  out.band.resize(nv);
+  for (size_t i = 0; i < nv; ++i) out.band[i] = field.band(out.positions[i], 1e-9 * std::max(diag, r));
+  if (piece && opt.computeSupport && piece->mesh.n_faces() > 0) {
+    const SupportLocator locator(*piece, outline.piece, outline.foldLine);
+    out.support.reserve(nv);
+    for (const auto& p : out.positions) out.support.push_back(locator.locate(p));
+  }
+  return out;
+}
+
+}  // namespace
+
+FabricMesh meshFabric(const Piece& piece, const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
+                      const FabricMeshOptions& options) {
+  return meshImpl(&piece, outline, bands, options);
+}
+
+FabricMesh meshFabricOutline(const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
+                             const FabricMeshOptions& options) {
+  return meshImpl(nullptr, outline, bands, options);
+}
+
+FabricMeshStats fabricMeshStats(const FabricMesh& m) {
+  FabricMeshStats s;
+  s.nodes = m.positions.size();
+  s.triangles = m.triangles.size();
+  for (int b : m.band) s.bandNodes += b >= 0;
+  double minAngle = M_PI;
+  for (const auto& t : m.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+      const double len = (m.positions[b] - m.positions[a]).norm();
+      s.maxEdge = std::max(s.maxEdge, len);
+      if (!m.band.empty() && m.band[a] >= 0 && m.band[b] >= 0) s.maxBandEdge = std::max(s.maxBandEdge, len);
+      const Vec2d u = m.positions[b] - m.positions[a], v = m.positions[c] - m.positions[a];
+      const double nu = u.norm(), nv = v.norm();
+      if (nu > 0 && nv > 0) minAngle = std::min(minAngle, std::acos(std::clamp((u | v) / (nu * nv), -1.0, 1.0)));
+    }
+    s.area += 0.5 * orient2d(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
+  }
+  s.minAngleDeg = m.triangles.empty() ? 0 : minAngle * 180 / M_PI;
+  return s;
+}
+
+double referenceNodeCount(double cutArea, double bandArea, double resolution, double coarseSize) {
+  const double k = 2.0 / std::sqrt(3.0);
+  return k * bandArea / (resolution * resolution) + k * std::max(0.0, cutArea - bandArea) / (coarseSize * coarseSize);
+}
+
+std::vector<SeamBand> bandsFromSpecs(const Piece& piece, const std::vector<AllowanceSpec>& specs, double captureInside) {
+  std::vector<SeamBand> out;
+  for (size_t s = 0; s < specs.size(); ++s) {
+    const auto& sp = specs[s];
+    if (sp.range.loop < 0 || sp.range.loop >= static_cast<int>(piece.boundary.size())) continue;
+    if (sp.width <= 0 && captureInside <= 0) continue;
+    SeamBand b;
+    b.operation = static_cast<int>(s);
+    for (int v : rangeVertices(piece, sp.range)) b.seamLine.push_back(piece.pattern(v));
+    b.captureInside = captureInside;
+    b.captureOutside = sp.width;
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
+}  // namespace trueseams
