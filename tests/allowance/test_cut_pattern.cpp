@@ -9,6 +9,8 @@
 #include "trueseams/allowance/allowance_plan.h"
 #include "trueseams/allowance/cut_pattern.h"
 #include "trueseams/fabric/fabric_mesh.h"
+#include "trueseams/garment/boundary_range.h"
+#include "trueseams/garment/piece.h"
 #include "trueseams/plan/load_job.h"
 
 using namespace trueseams;
@@ -46,7 +48,7 @@ bool haveSkirt() { return fileExists(std::string(TRUESEAMS_SHARED_DATA_DIR) + "/
 
 }  // namespace
 
-TEST_CASE("skirt: allowance outlines are simple", "[allowance]") {
+TEST_CASE("skirt: allowance outlines are simple and fabric bands are fine", "[allowance][fabric]") {
   if (!haveSkirt()) {
     WARN("shared skirt data missing: skipped");
     return;
@@ -74,8 +76,35 @@ TEST_CASE("skirt: allowance outlines are simple", "[allowance]") {
         double sewn = 0;
         for (const auto& s : ap.pieces[i].allowance.specs) sewn += rangeLength2d(p, s.range);
         CHECK(o.area - std::abs(p.patternArea()) == Approx(sewn * 10).epsilon(0.05));
-        // Fabric meshing of the skirt at 1 mm is left out of the suite: see the report
-        // (it does not finish within a test's time budget yet).
+        // 2 mm bands on the sewn sides (1 mm is measured in the report; 2 mm keeps the
+        // suite fast). Reference: band area ≈ Σ length × (μ_int + μ_ext) for these
+        // straight side seams.
+        FabricMeshOptions fo;
+        fo.resolution = 2.0;
+        const auto m = meshFabric(p, o, ap.pieces[i].bands, fo);
+        REQUIRE(m.status.ok());
+        CHECK(m.warnings.empty());
+        const auto st = fabricMeshStats(m);
+        CHECK(st.maxBandEdge <= 2.0 + 1e-9);
+        CHECK(st.area == Approx(o.area).epsilon(1e-9));
+        double bandArea = 0;
+        for (const auto& b : ap.pieces[i].bands) {
+          double len = 0;
+          for (size_t k = 0; k + 1 < b.seamLine.size(); ++k) len += (b.seamLine[k + 1] - b.seamLine[k]).norm();
+          bandArea += len * (b.captureInside + b.captureOutside);
+        }
+        double coarse = 0;
+        size_t ne = 0;
+        for (auto e : p.mesh.edges()) {
+          const auto h = p.mesh.halfedge_handle(e, 0);
+          coarse += (p.pattern(p.mesh.to_vertex_handle(h)) - p.pattern(p.mesh.from_vertex_handle(h))).norm();
+          ++ne;
+        }
+        coarse /= ne;
+        const double ref = referenceNodeCount(o.area, bandArea, fo.resolution, coarse);
+        CHECK(st.nodes < 3 * ref);
+        CHECK(st.bandNodes > 0.8 * 2 * bandArea / (std::sqrt(3.0) * 4.0));
+        REQUIRE(m.support.size() == m.positions.size());
       }
     }
   }

@@ -138,7 +138,10 @@ std::vector<Vec2d> cleanRounded(std::vector<Vec2d> p, double tol) {
       const Vec2d& b = p[i];
       const Vec2d& c = p[(i + 1) % n];
       const double h = std::abs(cross(b - a, c - a)) / std::max((c - a).norm(), tol);
-      if (h <= tol && ((b - a) | (c - b)) < 0) {  // a hairline spike
+      // A hairline spike, or a vertex within tol of the chord of its neighbours (the
+      // near-collinear crumbs that mitres of almost straight corners leave; they would force
+      // the fabric mesher down to their size).
+      if (h <= tol) {
         p.erase(p.begin() + i);
         changed = true;
         break;
@@ -444,10 +447,21 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
     out.status = Status::failure(ExitCode::Internal, "allowance union produced no polygon");
     return out;
   }
-  const double tol = 1e-8 * diag;
-  cut = cleanRounded(std::move(cut), tol);
-  for (auto& h : cutHoles) h = cleanRounded(std::move(h), tol);
-  seamOuter = cleanRounded(std::move(seamOuter), tol);
+  // 1e-6 of the piece size (a few µm on a garment piece): far below cutting precision.
+  const double tol = 1e-6 * diag;
+  {
+    auto cleaned = cleanRounded(cut, tol);
+    if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) cut = std::move(cleaned);
+    else cut = cleanRounded(std::move(cut), 1e-12 * diag);
+  }
+  for (auto& h : cutHoles) {
+    auto cleaned = cleanRounded(h, tol);
+    if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) h = std::move(cleaned);
+  }
+  {
+    auto cleaned = cleanRounded(seamOuter, tol);
+    if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) seamOuter = std::move(cleaned);
+  }
   if (signedArea(cut) < 0) std::reverse(cut.begin(), cut.end());
   if (!isSimplePolygon(cut)) {
     out.cut = cut;
