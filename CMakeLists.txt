@@ -25,6 +25,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB QUIET)
 
+if(TRUESEAMS_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(core)
 
 if(TRUESEAMS_BUILD_VIZ)
@@ -36,7 +40,6 @@ if(TRUESEAMS_BUILD_PLUGIN)
 endif()
 
 if(TRUESEAMS_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 

@@ -9,7 +9,7 @@ out="${TRUESEAMS_DEMO_DIR:-$build/demo}"
 
 bash "$root/scripts/setup.sh"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$(nproc)" --target trueseams_cli
+cmake --build "$build" -j "$(nproc)" --target trueseams_cli trueseams_validate
 ts="$build/bin/trueseams"
 
 mkdir -p "$out"
@@ -18,3 +18,24 @@ echo "== generating the default garment (T-shape over a sphere cap)"
 echo
 echo "== trueseams inspect $out/t_shape.json"
 "$ts" inspect "$out/t_shape.json"
+
+echo
+echo "== trueseams allowance: the cut pattern"
+"$ts" allowance "$out/t_shape.json" -o "$out/cut.svg"
+
+echo
+echo "== trueseams apply: cut fabric meshed near seams and lifted onto the drape"
+"$ts" apply "$out/t_shape.json" -o "$out/apply"
+
+echo
+echo "== trueseams-validate: self-intersections, near-contacts, report"
+set +e
+xvfb-run -a "$build/bin/trueseams-validate" "$out/apply/fabric.ply" --report "$out/validate"
+rc=$?
+set -e
+case $rc in
+  0) echo "validation: clean" ;;
+  1) echo "validation: intersections found — expected until seams are folded: the cut allowances still lie flat across their neighbours" ;;
+  *) echo "validation failed with exit code $rc" >&2; exit "$rc" ;;
+esac
+echo "report: $out/validate/report.html"

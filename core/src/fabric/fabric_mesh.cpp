@@ -648,6 +648,27 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     if (orient2d(out.positions[t[0]], out.positions[t[1]], out.positions[t[2]]) < 0) std::swap(t[1], t[2]);
     out.triangles.push_back(t);
   }
+  // Delaunay_mesher_2 can run away from a domain it misreads (seen on a T-shape with 4 mm
+  // supports: points at 1e102 and NaN). Refuse such a mesh rather than hand it on.
+  {
+    double lo0 = std::numeric_limits<double>::max(), lo1 = lo0, hi0 = -lo0, hi1 = -lo0;
+    for (const auto& ring : rings)
+      for (const auto& q : ring) {
+        lo0 = std::min(lo0, q[0]); hi0 = std::max(hi0, q[0]);
+        lo1 = std::min(lo1, q[1]); hi1 = std::max(hi1, q[1]);
+      }
+    const double slack = 1e-6 * std::max(diag, r);
+    for (const Vec2d q : out.positions)
+      if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || q[0] < lo0 - slack || q[0] > hi0 + slack ||
+          q[1] < lo1 - slack || q[1] > hi1 + slack) {
+        out = FabricMesh{};
+        out.piece = outline.piece;
+        out.status = Status::failure(ExitCode::NotConverged,
+                                     "fabric mesh: the refinement left the cut outline (a node at (" +
+                                         std::to_string(q[0]) + ", " + std::to_string(q[1]) + ")); try another resolution");
+        return out;
+      }
+  }
   const size_t nv = out.positions.size();
   out.height.assign(nv, 0.0);
   out.band.resize(nv);

@@ -1,0 +1,77 @@
+#pragma once
+// `trueseams apply`: from a loaded job (plan/load_job.h) to the cut fabric lifted onto the
+// draped garment. Stages, in order (paper §):
+//   support refinement near seams (§9.3) -> allowance outlines (§3.3) -> fabric meshing
+//   with supports (§3.3, §9.3) -> [folding §4-5 and stitching §8: not yet; heights stay 0]
+//   -> world normal field (§7.1) -> lift (§7, Eq. 8).
+// Precompute / solve split: prepareFabric() is the 2D work, independent of the 3D drape;
+// liftFabric() is the per-frame 3D work.
+#include <string>
+#include <vector>
+
+#include "trueseams/allowance/allowance.h"
+#include "trueseams/allowance/allowance_plan.h"
+#include "trueseams/fabric/fabric_mesh.h"
+#include "trueseams/lift/lift.h"
+#include "trueseams/lift/normal_field.h"
+#include "trueseams/lift/support_refinement.h"
+#include "trueseams/lift/surface.h"
+#include "trueseams/plan/load_job.h"
+
+namespace trueseams {
+
+struct ApplyOptions {
+  /// Refine the garment's own triangles near seams before lifting (§9.3), so lifted
+  /// fabric follows a smooth surface instead of the coarse draped facets.
+  bool refineSupports = true;
+  /// mm, target support edge length in the seam bands; 0 = 2 × the plan's resolution (the
+  /// fabric mesh itself gets the plan's resolution).
+  double supportEdgeLength = 0;
+  AllowancePlanOptions allowance;   ///< free-edge width, capture widths
+  AllowanceOptions outline;         ///< mitre limit, notch length
+  FabricMeshOptions mesh;           ///< its resolution is replaced by the plan's
+  lift::NormalFieldOptions normals;
+};
+
+/// Wall time of one stage, for report.json.
+struct StageTiming {
+  std::string stage;
+  double seconds = 0;
+};
+
+/// The 2D work of a job: reusable across animation frames of the same garment.
+struct PreparedFabric {
+  Garment garment;                    ///< the job's garment after support refinement
+  ResolvedPlan resolved;              ///< the job's operations on the refined garment
+  std::vector<AllowanceOutline> outlines;  ///< one per garment piece
+  std::vector<FabricMesh> fabric;          ///< one per garment piece
+  std::vector<lift::FabricNodeSupport> nodes;  ///< every fabric node, piece after piece
+  std::vector<int> nodeOffset;             ///< index of each piece's first node in `nodes`
+  lift::SupportRefinementResult refinement;
+  std::vector<StageTiming> timings;
+  Status status;  ///< on failure the message names the plan and the operation or piece
+};
+
+/// Runs the 2D stages on a copy of job.garment. `job` is not modified.
+PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options = {});
+
+struct LiftedFabric {
+  std::vector<Vec3d> positions;          ///< per node of PreparedFabric::nodes, world mm
+  lift::NormalFieldResult normals;       ///< the optimised field and its diagnostics
+  std::vector<StageTiming> timings;
+  Status status;
+};
+
+/// The 3D work: normal field on the seamed surface (restricted to triangles that carry
+/// nodes with h != 0) and the lift of every node.
+LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options = {});
+
+/// Writes OUTDIR/fabric.ply (binary: x y z, s t pattern, int piece, float height,
+/// uchar red green blue = right side, wrong_red wrong_green wrong_blue = wrong side),
+/// OUTDIR/fabric.obj (one group per piece, `vt` = fabric pattern coordinates in mm, vertex
+/// colours = right side) and OUTDIR/report.json (counts, stage timings, normal field
+/// diagnostics). Each file is written atomically; creates OUTDIR.
+Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& prepared,
+                         const LiftedFabric& lifted, const std::vector<StageTiming>& extraTimings = {});
+
+}  // namespace trueseams

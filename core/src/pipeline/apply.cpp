@@ -1,0 +1,308 @@
+#include "trueseams/pipeline/apply.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "trueseams/util/atomic_file.h"
+
+namespace trueseams {
+namespace {
+
+class Stopwatch {
+ public:
+  Stopwatch() : t0_(std::chrono::steady_clock::now()) {}
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+};
+
+Status fail(const Job& job, const std::string& where, const std::string& message) {
+  return Status::failure(ExitCode::BadInput, formatLocated(job.plan.path, where, message));
+}
+
+}  // namespace
+
+PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
+  PreparedFabric out;
+  out.garment = job.garment;
+  out.resolved = job.resolved;
+  const double resolution = job.plan.resolution;
+
+  AllowancePlan cutPlan = allowanceSpecsFromPlan(out.garment, out.resolved, options.allowance);
+  if (!cutPlan.status.ok()) {
+    out.status = cutPlan.status;
+    return out;
+  }
+
+  if (options.refineSupports) {
+    Stopwatch sw;
+    // One band per chunk of every operation, as wide as the fabric band that will lie on
+    // it: the refined triangles are the supports of the fine fabric nodes.
+    std::vector<lift::RefinementBand> bands;
+    std::vector<std::pair<size_t, std::pair<size_t, size_t>>> owner;  // op, (side, chunk)
+    for (size_t oi = 0; oi < out.resolved.operations.size(); ++oi) {
+      const auto& ro = out.resolved.operations[oi];
+      for (size_t s = 0; s < ro.sides.size(); ++s)
+        for (size_t c = 0; c < ro.sides[s].size(); ++c) {
+          double capture = options.allowance.minCapture;
+          for (const auto& b : cutPlan.pieces[ro.sides[s][c].piece].bands)
+            if (b.operation == static_cast<int>(oi)) capture = std::max(capture, b.captureInside);
+          bands.push_back({ro.sides[s][c], capture});
+          owner.push_back({oi, {s, c}});
+        }
+    }
+    lift::SupportRefinementOptions ro;
+    ro.targetEdgeLength = options.supportEdgeLength > 0 ? options.supportEdgeLength : 2.0 * resolution;
+    out.refinement = lift::refineSupports(out.garment, bands, ro);
+    if (out.refinement.status.code == ExitCode::BadInput) {
+      out.status = out.refinement.status;
+      return out;
+    }
+    for (size_t k = 0; k < bands.size(); ++k)
+      out.resolved.operations[owner[k].first].sides[owner[k].second.first][owner[k].second.second] =
+          out.refinement.refinedBands[k];
+    // Bands moved with the refined loops: cut again on the refined pieces.
+    cutPlan = allowanceSpecsFromPlan(out.garment, out.resolved, options.allowance);
+    if (!cutPlan.status.ok()) {
+      out.status = cutPlan.status;
+      return out;
+    }
+    out.timings.push_back({"support refinement", sw.seconds()});
+  }
+
+  {
+    Stopwatch sw;
+    for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi) {
+      AllowanceOutline o =
+          computeAllowanceOutline(out.garment.pieces[pi], static_cast<int>(pi), cutPlan.pieces[pi].allowance, options.outline);
+      if (!o.status.ok()) {
+        out.status = fail(job, "", "piece \"" + out.garment.pieces[pi].name + "\": " + o.status.message);
+        return out;
+      }
+      out.outlines.push_back(std::move(o));
+    }
+    out.timings.push_back({"allowance outlines", sw.seconds()});
+  }
+
+  {
+    Stopwatch sw;
+    FabricMeshOptions mo = options.mesh;
+    mo.resolution = resolution;
+    mo.computeSupport = true;  // lifting needs every node's support
+    for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi) {
+      FabricMesh fm = meshFabric(out.garment.pieces[pi], out.outlines[pi], cutPlan.pieces[pi].bands, mo);
+      if (!fm.status.ok()) {
+        out.status = Status::failure(fm.status.code, formatLocated(job.plan.path, "", "piece \"" + out.garment.pieces[pi].name + "\": " + fm.status.message));
+        return out;
+      }
+      out.nodeOffset.push_back(static_cast<int>(out.nodes.size()));
+      for (size_t n = 0; n < fm.positions.size(); ++n) {
+        const NodeSupport& s = fm.support[n];
+        out.nodes.push_back(lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]});
+      }
+      out.fabric.push_back(std::move(fm));
+    }
+    out.timings.push_back({"fabric meshing", sw.seconds()});
+  }
+  return out;
+}
+
+LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options) {
+  LiftedFabric out;
+  Stopwatch sw;
+  const lift::SeamedSurface surface = lift::buildSeamedSurface(prepared.garment);
+  const std::vector<double> hmax = lift::triangleMaxHeights(surface, prepared.nodes);
+  const lift::NormalFieldProblem problem = lift::prepareNormalField(surface, hmax);
+  out.timings.push_back({"seamed surface", sw.seconds()});
+  Stopwatch sn;
+  out.normals = lift::solveNormalField(problem, surface, options.normals);
+  out.timings.push_back({"normal field", sn.seconds()});
+  if (out.normals.status.code == ExitCode::BadInput) {
+    out.status = out.normals.status;
+    return out;
+  }
+  Stopwatch sl;
+  lift::LiftResult lr = lift::liftNodes(surface, out.normals.normals, prepared.nodes);
+  out.timings.push_back({"lift", sl.seconds()});
+  if (!lr.status.ok()) {
+    out.status = lr.status;
+    return out;
+  }
+  out.positions = std::move(lr.positions);
+  return out;
+}
+
+namespace {
+
+void put(std::string& s, const void* p, size_t n) { s.append(static_cast<const char*>(p), n); }
+template <class T>
+void put(std::string& s, T v) { put(s, &v, sizeof v); }
+
+std::uint8_t byte(double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }
+
+std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf) {
+  size_t nv = 0, nf = 0;
+  for (const auto& m : pf.fabric) { nv += m.positions.size(); nf += m.triangles.size(); }
+  std::string h = "ply\nformat binary_little_endian 1.0\ncomment TrueSeams fabric, units mm\ncomment units mm\n";
+  for (size_t pi = 0; pi < pf.garment.pieces.size(); ++pi)
+    h += "comment trueseams piece " + std::to_string(pi) + " " + pf.garment.pieces[pi].name + "\n";
+  h += "element vertex " + std::to_string(nv) +
+       "\nproperty float x\nproperty float y\nproperty float z\nproperty float s\nproperty float t\n"
+       "property int piece\nproperty float height\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+       "property uchar wrong_red\nproperty uchar wrong_green\nproperty uchar wrong_blue\n"
+       "element face " + std::to_string(nf) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string s = h;
+  s.reserve(h.size() + nv * 35 + nf * 13);
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    const FabricMesh& m = pf.fabric[pi];
+    const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
+    for (size_t n = 0; n < m.positions.size(); ++n) {
+      const Vec3d& p = lf.positions[pf.nodeOffset[pi] + n];
+      put(s, float(p[0])); put(s, float(p[1])); put(s, float(p[2]));
+      put(s, float(m.positions[n][0])); put(s, float(m.positions[n][1]));
+      put(s, std::int32_t(pi));
+      put(s, float(m.height[n]));
+      for (double c : fab.right) put(s, byte(c));
+      for (double c : fab.wrong) put(s, byte(c));
+    }
+  }
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi)
+    for (const auto& t : pf.fabric[pi].triangles) {
+      put(s, std::uint8_t(3));
+      for (int k = 0; k < 3; ++k) put(s, std::int32_t(t[k] + pf.nodeOffset[pi]));
+    }
+  return s;
+}
+
+void appendNumber(std::string& s, double v) {
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf) {
+  std::string s = "# TrueSeams fabric: world positions and pattern coordinates (vt) in millimetres\n"
+                  "# This file uses millimeters as units for non-parametric coordinates.\n";
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    const FabricMesh& m = pf.fabric[pi];
+    const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
+    for (size_t n = 0; n < m.positions.size(); ++n) {
+      const Vec3d& p = lf.positions[pf.nodeOffset[pi] + n];
+      s += "v ";
+      for (int k = 0; k < 3; ++k) { appendNumber(s, p[k]); s += ' '; }
+      for (int k = 0; k < 3; ++k) { appendNumber(s, fab.right[k]); s += k < 2 ? ' ' : '\n'; }
+    }
+  }
+  for (const auto& m : pf.fabric)
+    for (const auto& q : m.positions) {
+      s += "vt ";
+      appendNumber(s, q[0]);
+      s += ' ';
+      appendNumber(s, q[1]);
+      s += '\n';
+    }
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    s += "g " + pf.garment.pieces[pi].name + "\n";
+    for (const auto& t : pf.fabric[pi].triangles) {
+      s += 'f';
+      for (int k = 0; k < 3; ++k) {
+        const std::string idx = std::to_string(t[k] + pf.nodeOffset[pi] + 1);
+        s += ' ' + idx + '/' + idx;
+      }
+      s += '\n';
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& pf,
+                         const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(outDir, ec);
+  if (ec) return Status::failure(ExitCode::WriteFailed, formatLocated(outDir, "", "cannot create folder: " + ec.message()));
+
+  Stopwatch sw;
+  const std::string ply = fabricPly(job, pf, lf);
+  const std::string obj = fabricObj(job, pf, lf);
+
+  nlohmann::ordered_json r;
+  r["format"] = "trueseams/apply-report/1";
+  r["plan"] = job.plan.path;
+  r["garment"] = job.garment.source;
+  r["unit"] = "mm";
+  r["resolution"] = job.plan.resolution;
+  r["stage"] = "cut fabric lifted to 3D (folding and stitching not yet applied: heights are 0)";
+  size_t nodes = 0, tris = 0, bandNodes = 0;
+  double maxBandEdge = 0;
+  nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    const FabricMeshStats st = fabricMeshStats(pf.fabric[pi]);
+    nodes += st.nodes;
+    tris += st.triangles;
+    bandNodes += st.bandNodes;
+    maxBandEdge = std::max(maxBandEdge, st.maxBandEdge);
+    pieces.push_back({{"name", pf.garment.pieces[pi].name},
+                      {"cut_area", pf.outlines[pi].area},
+                      {"pattern_area", pf.garment.pieces[pi].patternArea()},
+                      {"fabric_nodes", st.nodes},
+                      {"fabric_triangles", st.triangles},
+                      {"band_nodes", st.bandNodes},
+                      {"max_band_edge", st.maxBandEdge},
+                      {"min_angle_deg", st.minAngleDeg},
+                      {"notches", pf.outlines[pi].notches.size()}});
+  }
+  r["counts"] = {{"pieces", pf.garment.pieces.size()},
+                 {"operations", pf.resolved.operations.size()},
+                 {"fabric_nodes", nodes},
+                 {"fabric_triangles", tris},
+                 {"band_nodes", bandNodes},
+                 {"max_band_edge", maxBandEdge},
+                 {"support_vertices_before", pf.refinement.verticesBefore},
+                 {"support_vertices_after", pf.refinement.verticesAfter}};
+  r["pieces"] = pieces;
+  const auto& nf = lf.normals;
+  r["normal_field"] = {{"status", nf.status.ok() ? "ok" : nf.status.message},
+                       {"constraints", nf.constraints},
+                       {"active_constraints", nf.activeConstraints},
+                       {"violated_by_reference", nf.violatedByReference},
+                       {"worst_violation_rad", nf.worstViolation},
+                       {"worst_reference_violation_rad", nf.worstReferenceViolation},
+                       {"unknowns", nf.unknowns},
+                       {"iterations", nf.iterations}};
+  nlohmann::ordered_json timings = nlohmann::ordered_json::object();
+  double total = 0;
+  auto addTimings = [&](const std::vector<StageTiming>& ts) {
+    for (const auto& t : ts) { timings[t.stage] = t.seconds; total += t.seconds; }
+  };
+  addTimings(extraTimings);
+  addTimings(pf.timings);
+  addTimings(lf.timings);
+  timings["format outputs"] = sw.seconds();
+  total += sw.seconds();
+  timings["total"] = total;
+  r["timings_s"] = timings;
+  r["warnings"] = job.warnings;
+
+  const std::string dir = fs::path(outDir).string();
+  for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
+           {"fabric.ply", ply}, {"fabric.obj", obj}, {"report.json", r.dump(2) + "\n"}}) {
+    Status st = writeFileAtomic((fs::path(dir) / name).string(), content);
+    if (!st.ok()) return st;
+  }
+  return Status::success();
+}
+
+}  // namespace trueseams

@@ -1,0 +1,106 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "apps/cli_runner.h"
+#include "trueseams/fixtures/fixture_plan.h"
+#include "trueseams/io/garment_reader.h"
+#include "trueseams/io/garment_writer.h"
+#include "trueseams/pipeline/apply.h"
+#include "trueseams/plan/plan_writer.h"
+#include "trueseams/util/atomic_file.h"
+
+using namespace trueseams;
+
+namespace {
+
+/// Writes a fixture and its plan, loads the job as a user would.
+Job fixtureJob(const std::string& name, FixtureShape shape, const std::string& dir) {
+  FixtureOptions fo;
+  fo.shape = shape;
+  auto fx = buildFixture(name, fo);
+  REQUIRE(fx);
+  const std::string mesh = dir + "/" + name + ".obj";
+  REQUIRE(io::writeGarmentObj(fx->garment, mesh).ok());
+  FixturePlanOptions po;
+  po.resolution = 1.0;
+  const Plan plan = fixturePlan(*fx, mesh, po);
+  REQUIRE(writeFileAtomic(dir + "/" + name + ".json", planToJson(plan, dir)).ok());
+  JobLoadResult jr = loadJob(dir + "/" + name + ".json");
+  INFO(jr.status.message);
+  REQUIRE(jr.status.ok());
+  return jr.job;
+}
+
+}  // namespace
+
+TEST_CASE("apply cuts, meshes and lifts a curved garment: bands fine, lengths kept, nothing lost", "[pipeline]") {
+  const std::string dir = test::tempFolder("apply");
+  const Job job = fixtureJob("t_shape", FixtureShape::Cylinder, dir);
+  const PreparedFabric pf = prepareFabric(job);
+  INFO(pf.status.message);
+  REQUIRE(pf.status.ok());
+  REQUIRE(pf.fabric.size() == job.garment.pieces.size());
+  CHECK(pf.refinement.verticesAfter > pf.refinement.verticesBefore);
+
+  double cutArea = 0;
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    const FabricMeshStats st = fabricMeshStats(pf.fabric[pi]);
+    CHECK(st.maxBandEdge <= job.plan.resolution * (1 + 1e-9));
+    CHECK(st.area == Approx(pf.outlines[pi].area).epsilon(1e-6));
+    // The cut piece is the pattern plus its allowance.
+    CHECK(pf.outlines[pi].area > pf.garment.pieces[pi].patternArea());
+    cutArea += st.area;
+  }
+
+  const LiftedFabric lf = liftFabric(pf);
+  INFO(lf.status.message);
+  REQUIRE(lf.status.ok());
+  REQUIRE(lf.positions.size() == pf.nodes.size());
+  // The cylinder fixture is isometric: lifted fabric edges inside the pieces keep their
+  // pattern length up to the refined support's curvature (chords of a 10 mm faceting).
+  double worst = 0;
+  int checked = 0;
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    const FabricMesh& m = pf.fabric[pi];
+    for (const auto& t : m.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int a = t[k], b = t[(k + 1) % 3];
+        if (m.support[a].outside || m.support[b].outside) continue;
+        const double l2 = (m.positions[a] - m.positions[b]).norm();
+        const double l3 = (lf.positions[pf.nodeOffset[pi] + a] - lf.positions[pf.nodeOffset[pi] + b]).norm();
+        worst = std::max(worst, std::abs(l3 / l2 - 1));
+        ++checked;
+      }
+  }
+  CHECK(checked > 1000);
+  CHECK(worst < 0.03);
+
+  // The written fabric reads back as a garment: same pieces, same cut area.
+  REQUIRE(writeApplyOutputs(dir + "/out", job, pf, lf).ok());
+  for (const char* f : {"fabric.ply", "fabric.obj", "report.json"})
+    CHECK(std::filesystem::file_size(dir + "/out/" + f) > 100);
+  io::GarmentReadResult back = io::readGarment(dir + "/out/fabric.ply");
+  INFO(back.status.message);
+  REQUIRE(back.status.ok());
+  CHECK(back.garment.pieces.size() == pf.fabric.size());
+  double backArea = 0;
+  for (const auto& p : back.garment.pieces) backArea += p.patternArea();
+  CHECK(backArea == Approx(cutArea).epsilon(1e-5));
+}
+
+TEST_CASE("trueseams apply on a fixture writes its outputs; a bad plan writes nothing", "[pipeline][cli]") {
+  const std::string dir = test::tempFolder("apply_cli");
+  REQUIRE(test::runCli("fixture two_panels --shape sphere-cap -o " + dir).exitCode == 0);
+  const auto ok = test::runCli("apply " + dir + "/two_panels.json -o " + dir + "/out");
+  INFO(ok.err);
+  REQUIRE(ok.exitCode == 0);
+  const std::string report = test::slurp(dir + "/out/report.json");
+  CHECK(report.find("\"fabric_nodes\"") != std::string::npos);
+  test::writeText(dir + "/bad.json", R"({"format": "trueseams/1", "garment": {"mesh": "two_panels.obj"},
+    "operations": [{"op": "seam", "type": "SSa 1.01", "between": ["A", "Z"]}]})");
+  const auto bad = test::runCli("apply " + dir + "/bad.json -o " + dir + "/bad_out");
+  CHECK(bad.exitCode == 2);
+  CHECK_FALSE(std::filesystem::exists(dir + "/bad_out"));
+}
