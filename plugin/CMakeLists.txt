@@ -82,7 +82,7 @@ target_link_options(filter_trueseams PRIVATE "LINKER:--exclude-libs,ALL" "LINKER
 install(TARGETS filter_trueseams
   LIBRARY DESTINATION "${TRUESEAMS_MESHLAB_PLUGIN_INSTALL_DIR}" COMPONENT meshlab_plugin)
 install(FILES
-  ${PROJECT_SOURCE_DIR}/scripts/meshlab/inspect.mlx
+  ${PROJECT_SOURCE_DIR}/scripts/meshlab/inspect.mlx ${PROJECT_SOURCE_DIR}/scripts/meshlab/apply.mlx
   DESTINATION ${CMAKE_INSTALL_DATADIR}/trueseams/meshlab COMPONENT meshlab_plugin)
 
 # A private MeshLab for the tests, so nothing is installed to run them (DESIGN.md §2):
@@ -144,4 +144,15 @@ if(TRUESEAMS_BUILD_TESTS)
       ${PROJECT_SOURCE_DIR}/../shared/data)
   set_tests_properties(plugin_meshlabserver_cli_parity PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
+
+  foreach(_ts_case apply apply_bad_plan)
+    add_test(NAME plugin_meshlabserver_${_ts_case}
+      COMMAND bash ${_ts_driver} ${_ts_case}
+        ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlabserver
+        ${PROJECT_SOURCE_DIR}/scripts/meshlab
+        ${CMAKE_CURRENT_BINARY_DIR}/test-work/${_ts_case}
+        $<TARGET_FILE:trueseams_cli>)
+    set_tests_properties(plugin_meshlabserver_${_ts_case} PROPERTIES
+      SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
+  endforeach()
 endif()

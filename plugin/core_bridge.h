@@ -30,4 +30,14 @@ struct BridgeResult {
 /// Never throws: internal errors come back as ExitCode::Internal.
 BridgeResult inspectMeshArrays(const MeshArrays& mesh, Unit unit, const ProgressFn& progress = {});
 
+/// `trueseams apply PLAN -o OUTDIR` (pipeline/apply.h): loads the plan and the garment it
+/// names, cuts, meshes and lifts the fabric and writes OUTDIR/fabric.ply, fabric.obj and
+/// report.json, exactly as the CLI does. The log lines are the CLI's summary and
+/// warnings. When `fabric` is given and the run succeeds it receives the lifted fabric
+/// (world positions in mm, per-wedge texcoords = fabric pattern positions in mm), for a
+/// new MeshLab layer. On failure nothing is written and `fabric` is untouched.
+/// Never throws.
+BridgeResult applyPlanFile(const std::string& planPath, const std::string& outDir,
+                           MeshArrays* fabric = nullptr, const ProgressFn& progress = {});
+
 }  // namespace trueseams::plugin

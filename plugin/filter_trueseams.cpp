@@ -20,7 +20,7 @@ trueseams::plugin::ProgressFn progressFrom(vcg::CallBackPos* cb) {
 }  // namespace
 
 FilterTrueSeamsPlugin::FilterTrueSeamsPlugin() {
-  typeList << INSPECT_GARMENT;
+  typeList << INSPECT_GARMENT << APPLY_PLAN;
   for (FilterIDType tt : types()) actionList << new QAction(filterName(tt), this);
 }
 
@@ -29,6 +29,7 @@ QString FilterTrueSeamsPlugin::pluginName() const { return "FilterTrueSeams"; }
 QString FilterTrueSeamsPlugin::filterName(FilterIDType filter) const {
   switch (filter) {
     case INSPECT_GARMENT: return "TrueSeams: Inspect garment";
+    case APPLY_PLAN: return "TrueSeams: Apply construction plan";
     default: return QString();
   }
 }
@@ -44,6 +45,14 @@ QString FilterTrueSeamsPlugin::filterInfo(FilterIDType filter) const {
              "2D and 3D lengths and asymmetry, and every warning. Nothing is changed.<br>"
              "See: <i>Rodr&iacute;guez, Cirio</i>, <b>\"True Seams: Modeling Seams in Digital "
              "Garments\"</b>, ACM TOG 41(4), 2022.";
+    case APPLY_PLAN:
+      return "Runs a TrueSeams construction plan, as <tt>trueseams apply PLAN -o OUTDIR</tt> does: "
+             "reads the plan (a <tt>trueseams/1</tt> JSON, see docs/plan-format.md) and the garment "
+             "mesh it names, cuts each piece with its seam allowances, meshes the fabric finely near "
+             "the seams and lifts it onto the draped garment. Writes <tt>fabric.ply</tt>, "
+             "<tt>fabric.obj</tt> and <tt>report.json</tt> into the output folder and, if asked, "
+             "adds the lifted fabric as a new layer (texture coordinates = the fabric's pattern, mm). "
+             "The garment is read from the plan, not from the current layer.";
     default: return QString();
   }
 }
@@ -54,18 +63,20 @@ MeshFilterInterface::FilterClass FilterTrueSeamsPlugin::getClass(QAction* action
   // share the "TrueSeams:" name prefix instead, which also groups them in the search box.
   switch (ID(action)) {
     case INSPECT_GARMENT: return MeshFilterInterface::Measure;
+    case APPLY_PLAN: return MeshFilterInterface::MeshCreation;  // it adds the fabric layer
     default: return MeshFilterInterface::Measure;
   }
 }
 
-MeshFilterInterface::FILTER_ARITY FilterTrueSeamsPlugin::filterArity(QAction*) const {
-  return SINGLE_MESH;
+MeshFilterInterface::FILTER_ARITY FilterTrueSeamsPlugin::filterArity(QAction* action) const {
+  // Apply reads its garment from the plan: it needs no layer.
+  return ID(action) == APPLY_PLAN ? NONE : SINGLE_MESH;
 }
 
-int FilterTrueSeamsPlugin::getPreConditions(QAction*) const {
+int FilterTrueSeamsPlugin::getPreConditions(QAction* action) const {
   // Texture coordinates are checked in applyFilter rather than here, so a mesh without
   // them gets a message saying why instead of a silently greyed-out menu entry.
-  return MeshModel::MM_FACENUMBER;
+  return ID(action) == APPLY_PLAN ? int(MeshModel::MM_NONE) : int(MeshModel::MM_FACENUMBER);
 }
 
 int FilterTrueSeamsPlugin::postCondition(QAction*) const { return MeshModel::MM_NONE; }
@@ -76,6 +87,16 @@ void FilterTrueSeamsPlugin::initParameterSet(QAction* action, MeshModel&, RichPa
       parlst.addParam(RichEnum("units", 0, QStringList() << "mm" << "cm" << "m", "Units",
                                "The unit of the mesh coordinates and of the texture coordinates "
                                "(the pattern). Reports are in millimetres."));
+      break;
+    case APPLY_PLAN:
+      parlst.addParam(RichOpenFile("plan", "", QStringList() << "*.json", "Plan",
+                                   "The trueseams/1 construction plan (JSON). It names the garment "
+                                   "mesh, its units and the seams to build."));
+      parlst.addParam(RichString("outdir", "trueseams-out", "Output folder",
+                                 "Where fabric.ply, fabric.obj and report.json are written (created "
+                                 "if missing; relative to the working directory)."));
+      parlst.addParam(RichBool("load_fabric", true, "Add the fabric as a layer",
+                               "Show the lifted fabric as a new layer."));
       break;
     default: break;
   }
@@ -92,6 +113,7 @@ bool FilterTrueSeamsPlugin::applyFilter(QAction* action, MeshDocument& md,
   try {
     switch (ID(action)) {
       case INSPECT_GARMENT: return inspect(md, parlst, cb);
+      case APPLY_PLAN: return apply(md, parlst, cb);
       default: return fail("unknown filter '" + action->text() + "'");
     }
   } catch (const std::exception& e) {
@@ -118,5 +140,22 @@ bool FilterTrueSeamsPlugin::inspect(MeshDocument& md, const RichParameterList& p
   for (const std::string& line : r.lines)
     if (!line.empty()) Log(line);
   if (!r.status.ok()) return fail(QString::fromStdString(r.status.message));
+  return true;
+}
+
+bool FilterTrueSeamsPlugin::apply(MeshDocument& md, const RichParameterList& parlst, vcg::CallBackPos* cb) {
+  const std::string plan = parlst.getOpenFileName("plan").toStdString();
+  const std::string outDir = parlst.getString("outdir").toStdString();
+  const bool load = parlst.getBool("load_fabric");
+  trueseams::plugin::MeshArrays fabric;
+  const trueseams::plugin::BridgeResult r =
+      trueseams::plugin::applyPlanFile(plan, outDir, load ? &fabric : nullptr, progressFrom(cb));
+  for (const std::string& line : r.lines)
+    if (!line.empty()) Log(line);
+  if (!r.status.ok()) return fail(QString::fromStdString(r.status.message));
+  if (load && !fabric.triangles.empty()) {
+    MeshModel* layer = trueseams::plugin::addLayerFromArrays(md, fabric, "TrueSeams fabric");
+    Log("added layer 'TrueSeams fabric': %d vertices, %d faces", layer->cm.vn, layer->cm.fn);
+  }
   return true;
 }

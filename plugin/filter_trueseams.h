@@ -12,7 +12,7 @@ class FilterTrueSeamsPlugin : public QObject, public MeshFilterInterface {
   Q_INTERFACES(MeshFilterInterface)
 
  public:
-  enum { INSPECT_GARMENT };
+  enum { INSPECT_GARMENT, APPLY_PLAN };
 
   FilterTrueSeamsPlugin();
 
@@ -30,6 +30,7 @@ class FilterTrueSeamsPlugin : public QObject, public MeshFilterInterface {
 
  private:
   bool inspect(MeshDocument& md, const RichParameterList& parlst, vcg::CallBackPos* cb);
+  bool apply(MeshDocument& md, const RichParameterList& parlst, vcg::CallBackPos* cb);
   /// Sets errorMessage, logs it, returns false.
   bool fail(const QString& message);
 };

@@ -1,6 +1,7 @@
 #include "meshlab_conversion.h"
 
 #include <common/meshmodel.h>
+#include <vcg/complex/allocate.h>
 
 #include <cmath>
 #include <vector>
@@ -63,6 +64,31 @@ std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out) {
 
   out = std::move(arrays);
   return {};
+}
+
+MeshModel* addLayerFromArrays(MeshDocument& md, const MeshArrays& arrays, const std::string& label) {
+  MeshModel* mm = md.addNewMesh("", QString::fromStdString(label), true);
+  const bool wedge = arrays.wedgeTexcoords.size() == arrays.triangles.size() && !arrays.triangles.empty();
+  if (wedge) mm->updateDataMask(MeshModel::MM_WEDGTEXCOORD);
+  CMeshO& cm = mm->cm;
+  auto vi = vcg::tri::Allocator<CMeshO>::AddVertices(cm, arrays.positions.size());
+  for (size_t i = 0; i < arrays.positions.size(); ++i, ++vi)
+    vi->P() = Point3m(Scalarm(arrays.positions[i][0]), Scalarm(arrays.positions[i][1]),
+                      Scalarm(arrays.positions[i][2]));
+  auto fi = vcg::tri::Allocator<CMeshO>::AddFaces(cm, arrays.triangles.size());
+  for (size_t f = 0; f < arrays.triangles.size(); ++f, ++fi) {
+    for (int k = 0; k < 3; ++k) {
+      fi->V(k) = &cm.vert[static_cast<size_t>(arrays.triangles[f][k])];
+      if (wedge) {
+        fi->WT(k).U() = Scalarm(arrays.wedgeTexcoords[f][k][0]);
+        fi->WT(k).V() = Scalarm(arrays.wedgeTexcoords[f][k][1]);
+        fi->WT(k).N() = 0;
+      }
+    }
+  }
+  mm->UpdateBoxAndNormals();
+  md.setCurrentMesh(mm->id());
+  return mm;
 }
 
 }  // namespace trueseams::plugin

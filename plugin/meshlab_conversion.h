@@ -5,6 +5,7 @@
 
 #include "mesh_arrays.h"
 
+class MeshDocument;
 class MeshModel;
 
 namespace trueseams::plugin {
@@ -15,5 +16,10 @@ namespace trueseams::plugin {
 /// one-line message naming the layer and what is missing (no faces, no texture
 /// coordinates, a non-triangle face); `out` is then left untouched.
 std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out);
+
+/// Adds a new layer called `label` to `md` holding `arrays` (positions, triangles and,
+/// when present, per-wedge texcoords), with normals and bounding box updated, and makes
+/// it the current layer. Returns it.
+MeshModel* addLayerFromArrays(MeshDocument& md, const MeshArrays& arrays, const std::string& label);
 
 }  // namespace trueseams::plugin

@@ -21,6 +21,12 @@
 #                 inside MeshLab must equal `trueseams inspect` on the same PLY line for
 #                 line, piece names aside (MeshLab drops the PLY comments that carry them).
 #                 Extra arguments: <write_test_ply> <trueseams CLI> <shared data dir>.
+#   apply         "TrueSeams: Apply construction plan" via scripts/meshlab/apply.mlx on
+#                 the CLI's two_panels fixture (cylinder drape): fabric.ply and fabric.obj
+#                 must be byte-identical to `trueseams apply`'s, and the fabric layer
+#                 meshlabserver saves must have as many vertices as the CLI's fabric nodes.
+#   apply_bad_plan  a plan path that does not exist: exit 255 with our message, no output.
+#                 Extra argument for both: <trueseams CLI>.
 # Exit codes: 0 pass, 1 fail, 77 skip (xvfb-run missing: no display for meshlabserver).
 set -u
 
@@ -196,6 +202,36 @@ case "$case_name" in
         fail "$base: the plugin's report differs from trueseams inspect"
       echo "  $base: $(head -n1 "$work/$base.cli.norm")"
     done
+    ;;
+  apply|apply_bad_plan)
+    cli=${5:?trueseams CLI}
+    [ -f "$scripts/apply.mlx" ] || fail "no $scripts/apply.mlx"
+    "$cli" fixture two_panels --shape cylinder -o "$work/fx" >/dev/null || fail "trueseams fixture failed"
+    plan="$work/fx/two_panels.json"
+    [ "$case_name" = apply_bad_plan ] && plan="$work/fx/no_such_plan.json"
+    sed -e "s|name=\"plan\" value=\"[^\"]*\"|name=\"plan\" value=\"$plan\"|" \
+        -e "s|name=\"outdir\" value=\"[^\"]*\"|name=\"outdir\" value=\"$work/out\"|" \
+        "$scripts/apply.mlx" > "$work/apply.mlx" || fail "cannot write $work/apply.mlx"
+    grep -qF "$work/out" "$work/apply.mlx" || fail "could not set the paths in a copy of apply.mlx"
+    (cd "$work" && timeout 200 xvfb-run -a "$server" -s "$work/apply.mlx" -o "$work/layer.ply") >"$work/log.txt" 2>&1
+    rc=$?
+    if [ "$case_name" = apply_bad_plan ]; then
+      [ "$rc" = 255 ] || { cat "$work/log.txt" >&2; fail "expected exit 255, got $rc"; }
+      grep -qF "TrueSeams: $plan" "$work/log.txt" || { cat "$work/log.txt" >&2; fail "our error message naming the plan is missing"; }
+      [ -e "$work/out" ] && fail "an output folder was created for a failed run"
+    else
+      [ "$rc" = 0 ] || { cat "$work/log.txt" >&2; fail "meshlabserver exited with $rc"; }
+      "$cli" apply "$work/fx/two_panels.json" -o "$work/cli" > "$work/cli.txt" || fail "trueseams apply failed"
+      for f in fabric.ply fabric.obj; do
+        cmp -s "$work/cli/$f" "$work/out/$f" || fail "$f differs from trueseams apply's"
+      done
+      [ -s "$work/out/report.json" ] || fail "no report.json"
+      nodes=$(sed -nE 's/.* ([0-9]+) fabric nodes.*/\1/p' "$work/cli.txt")
+      [ -n "$nodes" ] || fail "no node count in the CLI's summary"
+      grep -qF "added layer 'TrueSeams fabric': $nodes vertices" "$work/log.txt" || { cat "$work/log.txt" >&2; fail "no fabric layer of $nodes vertices"; }
+      grep -qE "saved as .*layer.ply \($nodes vn" "$work/log.txt" || fail "meshlabserver did not save the fabric layer"
+      echo "  fabric: $nodes nodes, byte-identical to trueseams apply"
+    fi
     ;;
   *)
     fail "unknown case (inspect, units, no_texcoords)"

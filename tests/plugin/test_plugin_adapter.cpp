@@ -197,8 +197,9 @@ TEST_CASE("conversion: no texture coordinates or no faces is a message, output u
 
 TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a log line", "[plugin]") {
   FilterTrueSeamsPlugin plugin;
-  REQUIRE(plugin.actions().size() == 1);
+  REQUIRE(plugin.actions().size() == 2);
   QAction* inspect = plugin.actions().front();
+  CHECK(plugin.actions().back()->text() == "TrueSeams: Apply construction plan");
   CHECK(inspect->text() == "TrueSeams: Inspect garment");
   CHECK(plugin.getClass(inspect) != MeshFilterInterface::Generic);  // MeshLab rejects Generic
 
@@ -239,6 +240,19 @@ TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a
   bad.addParam(RichEnum("units", 7, QStringList() << "mm" << "cm" << "m"));
   CHECK_FALSE(plugin.applyFilter(inspect, md, bad, cb));
   CHECK(plugin.errorMsg().contains("parameter 'units'"));
+
+  // Apply without a plan, or with one that does not exist: false and a message, no layer.
+  QAction* apply = plugin.actions().back();
+  CHECK(plugin.getClass(apply) != MeshFilterInterface::Generic);
+  RichParameterList ap;
+  plugin.initParameterSet(apply, md, ap);
+  const int layers = md.size();
+  CHECK_FALSE(plugin.applyFilter(apply, md, ap, cb));
+  CHECK(plugin.errorMsg().contains("parameter 'plan'"));
+  ap.setValue("plan", FileValue("/nonexistent/plan.json"));
+  CHECK_FALSE(plugin.applyFilter(apply, md, ap, cb));
+  CHECK(plugin.errorMsg().contains("/nonexistent/plan.json"));
+  CHECK(md.size() == layers);
 }
 
 int main(int argc, char** argv) {
