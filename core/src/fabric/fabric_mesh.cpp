@@ -113,6 +113,36 @@ class SegmentGrid {
 };
 
 /// Distance to the bands and the target edge length it implies.
+/// Douglas-Peucker: the polyline with every dropped point within `tol` of the result.
+std::vector<Vec2d> simplifyPolyline(const std::vector<Vec2d>& p, double tol) {
+  if (p.size() < 3) return p;
+  std::vector<char> keep(p.size(), 0);
+  keep.front() = keep.back() = 1;
+  std::vector<std::pair<size_t, size_t>> stack{{0, p.size() - 1}};
+  while (!stack.empty()) {
+    auto [a, b] = stack.back();
+    stack.pop_back();
+    const Vec2d d = p[b] - p[a];
+    const double l2 = d.sqrnorm();
+    double worst = -1;
+    size_t wi = a;
+    for (size_t i = a + 1; i < b; ++i) {
+      const double t = l2 > 0 ? std::clamp(((p[i] - p[a]) | d) / l2, 0.0, 1.0) : 0.0;
+      const double dist = (p[i] - (p[a] + d * t)).norm();
+      if (dist > worst) { worst = dist; wi = i; }
+    }
+    if (worst > tol) {
+      keep[wi] = 1;
+      stack.push_back({a, wi});
+      stack.push_back({wi, b});
+    }
+  }
+  std::vector<Vec2d> out;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (keep[i]) out.push_back(p[i]);
+  return out;
+}
+
 class SizeField {
  public:
   SizeField(const std::vector<SeamBand>& bands, double r, double coarse, double grading)
@@ -125,7 +155,17 @@ class SizeField {
         segs.push_back({bands[b].seamLine[i], bands[b].seamLine[i + 1], static_cast<int>(b)});
     }
     reach_ = cap + (coarse_ - r_) / g_;
-    grid_.build(std::move(segs), std::max(reach_ / 2, 4 * r_));
+    // The size query looks reach_ (often 100+ mm) around a point; on seam lines taken from
+    // refined supports (2 mm segments) that visits hundreds of segments per query. The
+    // size field needs the line only to a tenth of r, so it gets a simplified copy;
+    // band membership keeps the exact line.
+    std::vector<SegmentGrid::Seg> coarseSegs;
+    for (size_t b = 0; b < bands.size(); ++b) {
+      const auto simple = simplifyPolyline(bands[b].seamLine, 0.1 * r_);
+      for (size_t i = 0; i + 1 < simple.size(); ++i) coarseSegs.push_back({simple[i], simple[i + 1], static_cast<int>(b)});
+    }
+    sizeGrid_.build(std::move(coarseSegs), std::max(reach_ / 2, 4 * r_));
+    grid_.build(std::move(segs), std::max(cap, 4 * r_));
   }
 
   /// Band capture distance on p's side of segment s.
@@ -138,7 +178,7 @@ class SizeField {
   /// Target edge length at p.
   double size(const Vec2d& p) const {
     double excess = std::numeric_limits<double>::max();
-    grid_.visit(p, reach_, [&](const SegmentGrid::Seg& s, double dist, double) {
+    sizeGrid_.visit(p, reach_, [&](const SegmentGrid::Seg& s, double dist, double) {
       excess = std::min(excess, std::max(0.0, dist - capture(s, p)));
     });
     if (excess == std::numeric_limits<double>::max()) return coarse_;
@@ -161,6 +201,7 @@ class SizeField {
   }
 
  private:
+  SegmentGrid sizeGrid_;  // simplified seam lines, for size()
   const std::vector<SeamBand>& bands_;
   double r_, coarse_, g_, reach_ = 0;
   SegmentGrid grid_;
@@ -309,12 +350,6 @@ void splitSegment(const Vec2d& a, const Vec2d& b, const SizeField& f, std::vecto
       splitSegment(prev, q, f, out, depth + 1);
     prev = q;
   }
-}
-
-double polylineLength(const std::vector<Vec2d>& p) {
-  double l = 0;
-  for (size_t i = 0; i + 1 < p.size(); ++i) l += (p[i + 1] - p[i]).norm();
-  return l;
 }
 
 Vec2d pointAt(const std::vector<Vec2d>& p, const std::vector<double>& cum, double s) {
