@@ -62,7 +62,7 @@ int run(const FixtureArgs& a) {
     return fail(2, "--stitch: expected an ISO 4915 number such as 301");
   }
   Plan plan = fixturePlan(*fx, std::filesystem::absolute(mesh).string(), po);
-  plan.layout = layout == io::GarmentLayout::Pieces ? GarmentLayout::Pieces : GarmentLayout::Welded;
+  plan.layout = layout;
 
   Status st = io::writeGarmentObj(fx->garment, mesh, layout, Unit::Millimetre);
   if (!st.ok()) return fail(static_cast<int>(st.code), st.message);

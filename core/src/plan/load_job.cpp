@@ -20,9 +20,7 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
 
   io::GarmentReadOptions ro;
   ro.unit = job.plan.meshUnit;
-  ro.layout = job.plan.layout == GarmentLayout::Welded   ? io::GarmentLayout::Welded
-              : job.plan.layout == GarmentLayout::Pieces ? io::GarmentLayout::Pieces
-                                                         : io::GarmentLayout::Auto;
+  ro.layout = job.plan.layout;
   ro.weldTolerance = job.plan.weldTolerance;
   io::GarmentReadResult gr = io::readGarment(job.plan.meshPath, ro);
   if (!gr.status.ok()) {

@@ -364,9 +364,9 @@ class Parser {
     }
     if (g.contains("layout")) {
       const std::string l = string(g["layout"], "/garment/layout");
-      if (l == "auto") plan.layout = GarmentLayout::Auto;
-      else if (l == "welded") plan.layout = GarmentLayout::Welded;
-      else if (l == "pieces") plan.layout = GarmentLayout::Pieces;
+      if (l == "auto") plan.layout = io::GarmentLayout::Auto;
+      else if (l == "welded") plan.layout = io::GarmentLayout::Welded;
+      else if (l == "pieces") plan.layout = io::GarmentLayout::Pieces;
       else fail("/garment/layout", "unknown layout \"" + l + "\" (expected auto, welded or pieces)");
     }
     if (g.contains("weld_tolerance")) plan.weldTolerance = length(g["weld_tolerance"], "/garment/weld_tolerance", false);

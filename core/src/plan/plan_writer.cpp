@@ -71,7 +71,7 @@ std::string planToJson(const Plan& plan, const std::string& planFolder) {
   ordered_json g;
   g["mesh"] = relative(plan.meshPath, planFolder);
   if (plan.meshUnit) g["mesh_units"] = unitName(*plan.meshUnit);
-  g["layout"] = plan.layout == GarmentLayout::Welded ? "welded" : plan.layout == GarmentLayout::Pieces ? "pieces" : "auto";
+  g["layout"] = io::layoutName(plan.layout);
   if (plan.weldTolerance > 0) g["weld_tolerance"] = plan.weldTolerance * s;
   if (!plan.patternPath.empty()) g["pattern"] = relative(plan.patternPath, planFolder);
   j["garment"] = g;

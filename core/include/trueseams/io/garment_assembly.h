@@ -12,20 +12,12 @@
 #include <vector>
 
 #include "trueseams/garment/garment.h"
+#include "trueseams/io/garment_layout.h"
 #include "trueseams/io/obj_reader.h"
 #include "trueseams/io/ply_reader.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams::io {
-
-enum class GarmentLayout {
-  Auto,    ///< Pieces when there are several groups and no v is shared between groups, else Welded
-  Welded,  ///< pieces are vt islands of one welded mesh; world id = source vertex
-  Pieces   ///< one group per piece; world ids from clustering coincident boundary vertices
-};
-
-/// "auto", "welded" or "pieces".
-const char* layoutName(GarmentLayout layout);
 
 /// Triangles with per-corner position and texture-coordinate indices, in the file's units:
 /// the common ground of the OBJ and PLY readers.

@@ -11,6 +11,7 @@
 
 #include "trueseams/garment/fabric.h"
 #include "trueseams/garment/mesh.h"
+#include "trueseams/io/garment_layout.h"
 #include "trueseams/util/units.h"
 
 namespace trueseams {
@@ -61,13 +62,11 @@ struct Operation {
   std::string jsonPath;     ///< "/operations/3" (for messages)
 };
 
-enum class GarmentLayout { Auto, Welded, Pieces };
-
 struct Plan {
   std::string path;        ///< the plan file
   std::string meshPath;    ///< garment mesh, resolved against the plan's folder
   std::optional<Unit> meshUnit;  ///< unit of the mesh file, if the plan says
-  GarmentLayout layout = GarmentLayout::Auto;
+  io::GarmentLayout layout = io::GarmentLayout::Auto;
   double weldTolerance = 0;      ///< mm; 0 = automatic
   std::string patternPath;       ///< optional GarmentCode pattern JSON, resolved; empty if none
   Unit unit = Unit::Millimetre;  ///< the unit lengths were written in (all stored values are mm)
