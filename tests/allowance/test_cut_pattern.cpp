@@ -93,14 +93,7 @@ TEST_CASE("skirt: allowance outlines are simple and fabric bands are fine", "[al
           for (size_t k = 0; k + 1 < b.seamLine.size(); ++k) len += (b.seamLine[k + 1] - b.seamLine[k]).norm();
           bandArea += len * (b.captureInside + b.captureOutside);
         }
-        double coarse = 0;
-        size_t ne = 0;
-        for (auto e : p.mesh.edges()) {
-          const auto h = p.mesh.halfedge_handle(e, 0);
-          coarse += (p.pattern(p.mesh.to_vertex_handle(h)) - p.pattern(p.mesh.from_vertex_handle(h))).norm();
-          ++ne;
-        }
-        coarse /= ne;
+        const double coarse = meanPatternEdgeLength(p);
         const double ref = referenceNodeCount(o.area, bandArea, fo.resolution, coarse);
         CHECK(st.nodes < 3 * ref);
         CHECK(st.bandNodes > 0.8 * 2 * bandArea / (std::sqrt(3.0) * 4.0));

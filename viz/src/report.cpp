@@ -1,3 +1,4 @@
+#include "trueseams/util/xml_escape.h"
 #include "trueseams/validate/report.h"
 
 #include <cmath>
@@ -53,20 +54,6 @@ json threadFindings(const std::vector<ThreadFinding>& v, bool fabric) {
     a.push_back(o);
   }
   return a;
-}
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 std::string fmt(double v, int prec = 4) {
@@ -162,21 +149,21 @@ std::string reportHtml(const ReportInputs& in) {
   std::ostringstream h;
   const bool bad = r.hasIntersections();
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>trueseams-validate: "
-    << esc(in.meshPath) << "</title>\n<style>\n"
+    << xmlEscape(in.meshPath) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:1.5em;max-width:1400px;color:#222}\n"
     << "table{border-collapse:collapse;margin:0.6em 0 1.4em}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}\n"
     << "th{background:#eee}.ok{background:#d8f5d0}.warn{background:#fff1c2}.err{background:#ffd0d0}\n"
     << "figure{display:inline-block;margin:6px;vertical-align:top}figure img{width:460px;border:1px solid #999}\n"
     << "figcaption{font-size:90%;max-width:460px}code{background:#f3f3f3}\n</style></head><body>\n";
-  h << "<h1>trueseams-validate</h1>\n<p>Mesh <code>" << esc(in.meshPath) << "</code> (" << esc(in.mesh->format) << ", "
+  h << "<h1>trueseams-validate</h1>\n<p>Mesh <code>" << xmlEscape(in.meshPath) << "</code> (" << xmlEscape(in.mesh->format) << ", "
     << r.faces << " faces, " << r.weldedVertices << " distinct vertices, " << r.components << " connected components, "
     << r.pieces << " pieces)";
-  if (!in.threadsPath.empty()) h << "; threads <code>" << esc(in.threadsPath) << "</code>";
+  if (!in.threadsPath.empty()) h << "; threads <code>" << xmlEscape(in.threadsPath) << "</code>";
   h << ".</p>\n<p style=\"font-size:130%\" class=\"" << (bad ? "err" : r.hasWarnings() ? "warn" : "ok") << "\"><b>"
     << (bad ? "Intersections found" : r.hasWarnings() ? "No intersections; warnings below" : "Clean: no intersections, no warnings")
     << "</b></p>\n";
   auto row = [&](const std::string& name, std::size_t count, bool error, const std::string& note) {
-    h << "<tr class=\"" << (count == 0 ? "ok" : error ? "err" : "warn") << "\"><td>" << esc(name) << "</td><td>" << count
+    h << "<tr class=\"" << (count == 0 ? "ok" : error ? "err" : "warn") << "\"><td>" << xmlEscape(name) << "</td><td>" << count
       << "</td><td>" << (count == 0 ? "ok" : error ? "error" : "warning") << "</td><td>" << note << "</td></tr>\n";
   };
   h << "<h2>Summary</h2>\n<table><tr><th>check</th><th>count</th><th>verdict</th><th>notes</th></tr>\n";
@@ -248,7 +235,7 @@ std::string reportHtml(const ReportInputs& in) {
 
   h << "<h2 id=\"pictures\">Pictures</h2>\n";
   if (in.render.images.empty()) {
-    h << "<p class=\"warn\">No pictures: " << esc(in.render.message.empty() ? in.render.status : in.render.message) << "</p>\n";
+    h << "<p class=\"warn\">No pictures: " << xmlEscape(in.render.message.empty() ? in.render.status : in.render.message) << "</p>\n";
   } else {
     h << "<p>Right side in the piece colour (or the file's colours), wrong side (back faces) a dark grey version of it; intersecting "
          "faces red, near-contacts orange; threads dark, declared punctures green, thread crossings red dots.</p>\n";
@@ -260,14 +247,14 @@ std::string reportHtml(const ReportInputs& in) {
             h << "<h3>" << (std::string(kind) == "view" ? "Whole mesh" : std::string(kind) == "closeup" ? "Close-ups" : "Cross-sections")
               << "</h3>\n";
           any = true;
-          h << "<figure><a href=\"" << esc(im.file) << "\"><img src=\"" << esc(im.file) << "\" alt=\"" << esc(im.caption)
-            << "\"></a><figcaption>" << esc(im.caption) << "</figcaption></figure>\n";
+          h << "<figure><a href=\"" << xmlEscape(im.file) << "\"><img src=\"" << xmlEscape(im.file) << "\" alt=\"" << xmlEscape(im.caption)
+            << "\"></a><figcaption>" << xmlEscape(im.caption) << "</figcaption></figure>\n";
         }
     }
   }
   h << "<h2>Timings</h2>\n<table><tr><th>stage</th><th>seconds</th></tr>\n<tr><td>read</td><td>" << fmt(in.readSeconds)
     << "</td></tr>\n";
-  for (const auto& [name, s] : r.timings) h << "<tr><td>" << esc(name) << "</td><td>" << fmt(s) << "</td></tr>\n";
+  for (const auto& [name, s] : r.timings) h << "<tr><td>" << xmlEscape(name) << "</td><td>" << fmt(s) << "</td></tr>\n";
   h << "<tr><td>render</td><td>" << fmt(in.render.seconds) << "</td></tr>\n</table>\n";
   h << "<p>Machine-readable: <a href=\"report.json\">report.json</a>.</p>\n</body></html>\n";
   return h.str();

@@ -1,3 +1,4 @@
+#include "trueseams/util/xml_escape.h"
 #include "trueseams/allowance/cut_pattern.h"
 
 #include <algorithm>
@@ -17,20 +18,6 @@ std::string num(double v) {
   if (!s.empty() && s.back() == '.') s.pop_back();
   if (s == "-0") s = "0";
   return s;
-}
-
-std::string xmlEscape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
 }
 
 Vec2d labelPoint(const AllowanceOutline& o) {

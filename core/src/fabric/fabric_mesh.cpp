@@ -361,17 +361,6 @@ Vec2d pointAt(const std::vector<Vec2d>& p, const std::vector<double>& cum, doubl
   return p[i] + (p[i + 1] - p[i]) * t;
 }
 
-double meanPatternEdge(const Piece& piece) {
-  double sum = 0;
-  size_t n = 0;
-  for (auto e : piece.mesh.edges()) {
-    const auto h = piece.mesh.halfedge_handle(e, 0);
-    sum += (piece.pattern(piece.mesh.to_vertex_handle(h)) - piece.pattern(piece.mesh.from_vertex_handle(h))).norm();
-    ++n;
-  }
-  return n ? sum / n : 0.0;
-}
-
 FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
                     const FabricMeshOptions& opt) {
   FabricMesh out;
@@ -398,7 +387,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
       return out;
     }
   double coarse = opt.coarseSize;
-  if (coarse <= 0 && piece) coarse = meanPatternEdge(*piece);
+  if (coarse <= 0 && piece) coarse = meanPatternEdgeLength(*piece);
   if (coarse <= 0) coarse = 20 * r;
   coarse = std::max(coarse, r);
 

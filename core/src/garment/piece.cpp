@@ -44,6 +44,17 @@ double Piece::worldArea() const {
   return a;
 }
 
+double meanPatternEdgeLength(const Piece& piece) {
+  double sum = 0;
+  size_t n = 0;
+  for (auto e : piece.mesh.edges()) {
+    const auto h = piece.mesh.halfedge_handle(e, 0);
+    sum += (piece.pattern(piece.mesh.to_vertex_handle(h)) - piece.pattern(piece.mesh.from_vertex_handle(h))).norm();
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
 void computeBoundaryLoops(Piece& piece) {
   const TriMesh& m = piece.mesh;
   piece.boundary.clear();

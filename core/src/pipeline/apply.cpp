@@ -26,17 +26,6 @@ class Stopwatch {
   std::chrono::steady_clock::time_point t0_;
 };
 
-double meanPatternEdge(const Piece& piece) {
-  double sum = 0;
-  size_t n = 0;
-  for (auto e : piece.mesh.edges()) {
-    const auto h = piece.mesh.halfedge_handle(e, 0);
-    sum += (piece.pattern(piece.mesh.to_vertex_handle(h)) - piece.pattern(piece.mesh.from_vertex_handle(h))).norm();
-    ++n;
-  }
-  return n ? sum / n : 0.0;
-}
-
 Status fail(const Job& job, const std::string& where, const std::string& message) {
   return Status::failure(ExitCode::BadInput, formatLocated(job.plan.path, where, message));
 }
@@ -113,7 +102,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi) {
       // Far from seams the fabric keeps the input's own resolution: the mean pattern edge
       // of the piece as read, not of its refined copy (whose seam bands are fine).
-      if (options.mesh.coarseSize <= 0) mo.coarseSize = meanPatternEdge(job.garment.pieces[pi]);
+      if (options.mesh.coarseSize <= 0) mo.coarseSize = meanPatternEdgeLength(job.garment.pieces[pi]);
       FabricMesh fm = meshFabric(out.garment.pieces[pi], out.outlines[pi], cutPlan.pieces[pi].bands, mo);
       if (!fm.status.ok()) {
         out.status = Status::failure(fm.status.code, formatLocated(job.plan.path, "", "piece \"" + out.garment.pieces[pi].name + "\": " + fm.status.message));

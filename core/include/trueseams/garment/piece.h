@@ -55,6 +55,10 @@ class Piece {
   OpenMesh::VPropHandleT<int> sourceHandle_;
 };
 
+/// Mean pattern-space edge length of the piece's mesh, mm (0 for a mesh without edges):
+/// the input's own resolution.
+double meanPatternEdgeLength(const Piece& piece);
+
 /// Recomputes `piece.boundary` from the mesh: every boundary loop, ordered with the piece
 /// on the left in pattern space. Precondition: the mesh is manifold along its boundary.
 void computeBoundaryLoops(Piece& piece);
