@@ -236,6 +236,33 @@ TEST_CASE("adjacent faces: touching at the shared element is fine, a real fold i
     CHECK(r.weldedVertices == 4);
     CHECK(r.components == 1);
   }
+  SECTION("two pieces meeting at coincident seam nodes: two sheets, manifold each, not touching") {
+    // Piece 0 lies in z = 0 across the seam line x = 0 (piece and allowance), piece 1 in the
+    // plane x = 0 across it: four faces on the seam edge, two per piece.
+    TriangleSoup m;
+    m.points = {{-1, 0, 0}, {-1, 1, 0}, {0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0},     // piece 0
+                {0, 0, -1}, {0, 1, -1}, {0, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 1, 1}};    // piece 1
+    m.faces = {{0, 2, 3}, {0, 3, 1}, {2, 4, 5}, {2, 5, 3}, {6, 8, 9}, {6, 9, 7}, {8, 10, 11}, {8, 11, 9}};
+    m.vertexPiece = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1};
+    for (double scale : {1e-3, 1.0, 1e3}) {
+      const ValidationResult r = validateMesh(scaled(m, scale), optionsFor(scale));
+      CHECK(r.components == 2);
+      CHECK(r.pieces == 2);
+      CHECK(r.nonManifoldEdges == 0);
+      CHECK(r.intersectingPairs == 0);
+      CHECK(r.weldedVertices == 10);
+    }
+    // Without piece labels the same file is one sheet with a four-face edge.
+    m.vertexPiece.clear();
+    const ValidationResult r = validateMesh(m, optionsFor(1));
+    CHECK(r.components == 1);
+    CHECK(r.nonManifoldEdges == 1);
+    // Per-face pieces say the same as per-vertex ones.
+    m.facePiece = {0, 0, 0, 0, 1, 1, 1, 1};
+    const ValidationResult rf = validateMesh(m, optionsFor(1));
+    CHECK(rf.components == 2);
+    CHECK(rf.nonManifoldEdges == 0);
+  }
 }
 
 TEST_CASE("degenerate, needle, non-manifold and flipped faces are found", "[viz]") {

@@ -536,7 +536,9 @@ std::vector<std::string> TriangleSoup::attributeNames() const {
   return n;
 }
 
-std::vector<std::uint32_t> weldExactDuplicates(const std::vector<std::array<double, 3>>& points) {
+std::vector<std::uint32_t> weldExactDuplicates(const std::vector<std::array<double, 3>>& points,
+                                               const std::vector<std::int32_t>* labels) {
+  TRUESEAMS_ASSERT(!labels || labels->size() == points.size(), "one label per point");
   const std::size_t n = points.size();
   std::vector<std::uint32_t> canon(n);
   std::size_t cap = 16;
@@ -553,6 +555,7 @@ std::vector<std::uint32_t> weldExactDuplicates(const std::vector<std::array<doub
     std::uint64_t h = bitsOf(q[0]) * 0x9E3779B97F4A7C15ull;
     h ^= bitsOf(q[1]) + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2);
     h ^= bitsOf(q[2]) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+    if (labels) h ^= static_cast<std::uint64_t>(static_cast<std::uint32_t>((*labels)[i])) * 0xD6E8FEB86659FD93ull;
     h ^= h >> 29;
     std::size_t slot = static_cast<std::size_t>(h) & (cap - 1);
     for (;;) {
@@ -563,7 +566,7 @@ std::vector<std::uint32_t> weldExactDuplicates(const std::vector<std::array<doub
         break;
       }
       const auto& r = points[t];
-      if (r[0] == q[0] && r[1] == q[1] && r[2] == q[2]) {
+      if (r[0] == q[0] && r[1] == q[1] && r[2] == q[2] && (!labels || (*labels)[t] == (*labels)[i])) {
         canon[i] = t;
         break;
       }

@@ -470,6 +470,26 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
   forRange(nf, par, [&](std::size_t f) {
     for (int k = 0; k < 3; ++k) F[f][k] = canon[mesh.faces[f][k]];
   });
+  // Two pieces of fabric whose seam nodes coincide are still two sheets: manifoldness and
+  // components are judged per piece (FP), adjacency for the pair tests on the full weld (F),
+  // so pieces touching exactly at a shared seam node are not a crossing.
+  std::vector<std::array<std::uint32_t, 3>> FPieces;
+  {
+    std::vector<std::int32_t> label = mesh.vertexPiece;
+    if (label.empty() && !mesh.facePiece.empty()) {
+      label.assign(nv, -1);
+      for (std::size_t f = nf; f-- > 0;)
+        for (int k = 0; k < 3; ++k) label[mesh.faces[f][k]] = mesh.facePiece[f];
+    }
+    if (!label.empty()) {
+      const std::vector<std::uint32_t> canonPiece = weldExactDuplicates(P, &label);
+      FPieces.resize(nf);
+      forRange(nf, par, [&](std::size_t f) {
+        for (int k = 0; k < 3; ++k) FPieces[f][k] = canonPiece[mesh.faces[f][k]];
+      });
+    }
+  }
+  const auto& FP = FPieces.empty() ? F : FPieces;
   {
     std::size_t w = 0;
     for (std::size_t v = 0; v < nv; ++v) w += canon[v] == v;
@@ -530,14 +550,14 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
   std::vector<std::uint32_t> start(nv + 1, 0), incident;
   for (std::size_t f = 0; f < nf; ++f)
     if (!degenerate[f])
-      for (int k = 0; k < 3; ++k) ++start[F[f][k] + 1];
+      for (int k = 0; k < 3; ++k) ++start[FP[f][k] + 1];
   for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   incident.resize(start[nv]);
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::size_t f = 0; f < nf; ++f)
       if (!degenerate[f])
-        for (int k = 0; k < 3; ++k) incident[fill[F[f][k]]++] = static_cast<std::uint32_t>(f);
+        for (int k = 0; k < 3; ++k) incident[fill[FP[f][k]]++] = static_cast<std::uint32_t>(f);
   }
   {
     std::atomic<std::size_t> boundary{0}, nonManifold{0}, flipped{0};
@@ -546,14 +566,14 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     forRange(nf, par, [&](std::size_t f) {
       if (degenerate[f]) return;
       for (int k = 0; k < 3; ++k) {
-        const std::uint32_t u = F[f][k], v = F[f][(k + 1) % 3];
+        const std::uint32_t u = FP[f][k], v = FP[f][(k + 1) % 3];
         // Faces around u that also hold v; the edge is handled by its smallest face.
         std::uint32_t owners[64];
         int n = 0, sameDir = 0;
         bool mine = true;
         for (std::uint32_t i = start[u]; i < start[u + 1]; ++i) {
           const std::uint32_t g = incident[i];
-          const auto& t = F[g];
+          const auto& t = FP[g];
           int iu = -1, iv = -1;
           for (int q = 0; q < 3; ++q) {
             if (t[q] == u) iu = q;
@@ -596,12 +616,13 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     res.nonManifold = std::move(nmList);
     res.flipped = std::move(flList);
   }
-  // Connected components over welded vertices.
-  std::vector<std::uint32_t> component(nf);
-  {
+  // Connected components: `component` per sheet of fabric (reported; stacked layers and
+  // separate pieces differ), `sheet` over the full weld (pieces joined at coincident seam
+  // nodes form one surface, whose side-by-side neighbours are not near-contacts).
+  auto components = [&](const std::vector<std::array<std::uint32_t, 3>>& faces, std::vector<std::uint32_t>& out) {
     std::vector<std::uint32_t> parent(nv);
     std::iota(parent.begin(), parent.end(), 0u);
-    for (const auto& t : F) {
+    for (const auto& t : faces) {
       std::uint32_t a = findRoot(parent, t[0]);
       for (int k = 1; k < 3; ++k) {
         std::uint32_t b = findRoot(parent, t[k]);
@@ -610,12 +631,19 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     }
     std::size_t comps = 0;
     std::vector<std::uint32_t> seen(nv, UINT32_MAX);
+    out.resize(nf);
     for (std::size_t f = 0; f < nf; ++f) {
-      const std::uint32_t r = findRoot(parent, F[f][0]);
+      const std::uint32_t r = findRoot(parent, faces[f][0]);
       if (seen[r] == UINT32_MAX) seen[r] = static_cast<std::uint32_t>(comps++);
-      component[f] = seen[r];
+      out[f] = seen[r];
     }
-    res.components = comps;
+    return comps;
+  };
+  std::vector<std::uint32_t> component, sheetOf;
+  {
+    res.components = components(FP, component);
+    if (FPieces.empty()) sheetOf = component;
+    else components(F, sheetOf);
     std::set<int> pieces;
     for (std::size_t f = 0; f < nf; ++f) pieces.insert(mesh.pieceOf(f));
     res.pieces = (pieces.size() == 1 && *pieces.begin() == -1) ? 0 : pieces.size();
@@ -695,8 +723,8 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
       return;
     }
     if (clearance <= 0) return;
-    const bool sameComponent = component[fa] == component[fb];
-    if (sameComponent && dot(normal[fa], normal[fb]) > cosFacing) {
+    const bool sameSheet = sheetOf[fa] == sheetOf[fb];
+    if (sameSheet && dot(normal[fa], normal[fb]) > cosFacing) {
       // Side-by-side neighbours on a smooth sheet: centroids apart in the tangent plane.
       const V3 dc = sub(centroid[fb], centroid[fa]);
       if (std::abs(dot(dc, normal[fa])) < cosFacing * norm(dc)) return;
@@ -715,7 +743,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     V3 ca{0, 0, 0}, cb{0, 0, 0};
     const double dist = triangleDistance(VA, VB, ca, cb);
     if (!(dist < clearance)) return;
-    if (sameComponent) {
+    if (sameSheet) {
       const V3 dir = sub(cb, ca);
       const double len = norm(dir);
       if (len > 0 && std::abs(dot(dir, normal[fa])) < cosFacing * len && std::abs(dot(dir, normal[fb])) < cosFacing * len)

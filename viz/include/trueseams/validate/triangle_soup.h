@@ -51,8 +51,11 @@ Status parseTriangleSoup(const std::string& name, const std::string& extension,
                          const std::string& bytes, TriangleSoup& out);
 
 /// Canonical vertex ids: `canon[v]` is the smallest index of a vertex with exactly the
-/// same coordinates as `v`. Adjacency in the checks uses these, so meshes written with
-/// duplicated seam vertices are not reported as touching at those vertices.
-std::vector<std::uint32_t> weldExactDuplicates(const std::vector<std::array<double, 3>>& points);
+/// same coordinates as `v` (and, when `labels` is given, the same label: labels[v] per
+/// vertex, e.g. its piece; precondition labels->size() == points.size()). Adjacency in the
+/// checks uses these, so meshes written with duplicated seam vertices are not reported as
+/// touching at those vertices.
+std::vector<std::uint32_t> weldExactDuplicates(const std::vector<std::array<double, 3>>& points,
+                                               const std::vector<std::int32_t>* labels = nullptr);
 
 }  // namespace trueseams::validate

@@ -69,6 +69,8 @@ struct ThreadFinding {
 /// hold at most ValidationOptions::maxOffenders entries; counts are complete.
 struct ValidationResult {
   Status status;                       ///< BadInput if the mesh is unusable (e.g. no faces)
+  /// weldedVertices: distinct positions; components: connected sheets, welded only within a
+  /// piece when the mesh carries pieces (TriangleSoup::vertexPiece / facePiece).
   std::size_t vertices = 0, faces = 0, weldedVertices = 0, components = 0, pieces = 0;
   double bboxMin[3] = {0, 0, 0}, bboxMax[3] = {0, 0, 0};
   double clearance = 0, punctureTolerance = 0;  ///< the values used, mm
