@@ -63,11 +63,14 @@ bool tooLongForBands(const std::vector<BandSegment>& segs, const Vec2d& p, const
   return false;
 }
 
-double bandDistance(const std::vector<BandSegment>& segs, const Vec2d& p, const Vec2d& q) {
-  // Signed by band: <= 0 when inside some band.
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& s : segs) best = std::min(best, segmentSegmentDistance(p, q, s.a, s.b) - s.distance);
-  return best;
+/// True when segment p–q comes within some band's distance of its polyline.
+bool inAnyBand(const std::vector<BandSegment>& segs, const Vec2d& p, const Vec2d& q) {
+  const Vec2d lo(std::min(p[0], q[0]), std::min(p[1], q[1]));
+  const Vec2d hi(std::max(p[0], q[0]), std::max(p[1], q[1]));
+  for (const auto& s : segs)
+    if (boxDistance(lo, hi, s.lo, s.hi) <= s.distance && segmentSegmentDistance(p, q, s.a, s.b) <= s.distance)
+      return true;
+  return false;
 }
 
 long long edgeKey(int a, int b) {
@@ -147,6 +150,15 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
     *l3 = (piece.mesh.point(a) - piece.mesh.point(b)).norm();
   };
 
+  // Old vertices never move and a split only replaces the edges around its new vertex, so
+  // an edge that was short enough stays so: after the first round only edges touching a
+  // vertex of the previous round need a look (vertices are appended, so "new" is an index).
+  std::vector<int> freshFrom(np, 0);
+  auto isFresh = [&](int p, EdgeHandle e) {
+    const auto& m = g.pieces[p].mesh;
+    const auto h = m.halfedge_handle(e, 0);
+    return m.from_vertex_handle(h).idx() >= freshFrom[p] || m.to_vertex_handle(h).idx() >= freshFrom[p];
+  };
   bool converged = false;
   for (int round = 0; round < o.maxRounds; ++round) {
     // Surface edges by world id pair: the copies of one seam edge on every piece.
@@ -154,6 +166,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
     for (int p = 0; p < np; ++p) {
       const Piece& piece = g.pieces[p];
       for (auto e : piece.mesh.edges()) {
+        if (!isFresh(p, e)) continue;
         const auto h = piece.mesh.halfedge_handle(e, 0);
         const int a = piece.worldId(piece.mesh.from_vertex_handle(h));
         const int b = piece.worldId(piece.mesh.to_vertex_handle(h));
@@ -171,6 +184,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
       if (segs[p].empty()) continue;
       const Piece& piece = g.pieces[p];
       for (auto e : piece.mesh.edges()) {
+        if (!isFresh(p, e)) continue;
         double l2, l3;
         edgeLengths(piece, e, &l2, &l3);
         const auto h = piece.mesh.halfedge_handle(e, 0);
@@ -255,6 +269,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
     }
     std::stable_sort(groups.begin(), groups.end(),
                      [](const Group& x, const Group& y) { return x.length > y.length; });
+    for (int p = 0; p < np; ++p) freshFrom[p] = int(g.pieces[p].mesh.n_vertices());
     for (const auto& grp : groups) {
       const int id = nextId++;
       for (const auto& in : grp.inst) {
@@ -293,7 +308,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
       if (segs[p].empty()) break;
       const auto h = piece.mesh.halfedge_handle(e, 0);
       const auto va = piece.mesh.from_vertex_handle(h), vb = piece.mesh.to_vertex_handle(h);
-      if (bandDistance(segs[p], piece.pattern(va), piece.pattern(vb)) > 0) continue;
+      if (!inAnyBand(segs[p], piece.pattern(va), piece.pattern(vb))) continue;
       double l2, l3;
       edgeLengths(piece, e, &l2, &l3);
       r.maxBandEdgeLength = std::max({r.maxBandEdgeLength, l2, l3});
