@@ -454,9 +454,19 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
     if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) cut = std::move(cleaned);
     else cut = cleanRounded(std::move(cut), 1e-12 * diag);
   }
-  for (auto& h : cutHoles) {
-    auto cleaned = cleanRounded(h, tol);
-    if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) h = std::move(cleaned);
+  {
+    // A hole that cleaning collapses (fewer than 3 vertices left) is a hairline gap, not a
+    // hole: two offset shapes whose common side was computed twice in doubles leave a slit
+    // a few ulps wide between them (seen on the collar yoke's neckline allowance: ~30 radial
+    // slits 8 mm long and 1e-13 mm wide). Nobody can cut it, and the fabric mesher would
+    // refine towards its width without end, so the cut piece fills it.
+    std::vector<std::vector<Vec2d>> kept;
+    for (auto& h : cutHoles) {
+      auto cleaned = cleanRounded(h, tol);
+      if (cleaned.size() < 3) continue;
+      kept.push_back(isSimplePolygon(cleaned) ? std::move(cleaned) : std::move(h));
+    }
+    cutHoles = std::move(kept);
   }
   {
     auto cleaned = cleanRounded(seamOuter, tol);

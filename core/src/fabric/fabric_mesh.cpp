@@ -434,7 +434,39 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   cutGrid.build(cutSegs, std::max(coarse, diag / 256));
   const double onTol = 1e-9 * std::max(diag, r);
   std::vector<std::vector<Vec2d>> open;  // open polylines of interior constraints
-  auto addInterior = [&](const std::vector<Vec2d>& poly, bool closed) {
+  // A seam-line segment can overlap the cut line over only part of its length: the
+  // outline's lines are simplified independently (collinear vertices dropped), so on a free
+  // edge cut on the seam line (width 0) next to an allowance the seam segment runs on past
+  // the cut vertex where the allowance starts. Kept whole, that segment would be a second,
+  // collinear constraint over the cut segment, split at other points, and
+  // Delaunay_mesher_2 runs away on the resulting slivers (T shape on a cylinder at 2 mm:
+  // nodes at 1e102 and NaN). So every interior segment is first split at the cut vertices
+  // lying on it; each sub-segment is then wholly on the cut line (dropped) or off it.
+  auto splitAtCutVertices = [&](const std::vector<Vec2d>& poly, bool closed) {
+    const size_t n = poly.size();
+    const size_t m = closed ? n : n - 1;
+    std::vector<SegmentGrid::Seg> segs;
+    for (size_t i = 0; i < m; ++i) segs.push_back({poly[i], poly[(i + 1) % n], static_cast<int>(i)});
+    SegmentGrid grid;
+    grid.build(segs, std::max(coarse, diag / 256));
+    std::vector<std::vector<std::pair<double, Vec2d>>> at(m);
+    for (const auto& ring : rings)
+      for (const auto& v : ring)
+        grid.visit(v, onTol, [&](const SegmentGrid::Seg& sg, double, double t) {
+          if ((v - sg.a).norm() > onTol && (v - sg.b).norm() > onTol) at[sg.owner].emplace_back(t, v);
+        });
+    std::vector<Vec2d> out;
+    for (size_t i = 0; i < m; ++i) {
+      out.push_back(poly[i]);
+      std::sort(at[i].begin(), at[i].end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (const auto& [t, v] : at[i])
+        if (!(v == out.back())) out.push_back(v);
+    }
+    if (!closed) out.push_back(poly.back());
+    return out;
+  };
+  auto addInterior = [&](const std::vector<Vec2d>& input, bool closed) {
+    const std::vector<Vec2d> poly = splitAtCutVertices(input, closed);
     const size_t n = poly.size();
     const size_t m = closed ? n : n - 1;
     std::vector<Vec2d> cur;
