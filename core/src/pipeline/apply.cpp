@@ -187,15 +187,29 @@ std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabr
   return s;
 }
 
+/// Fixed 5 decimals (10 nm on millimetres): far below any fabric feature, and half the
+/// characters and time of the shortest round-trip form.
 void appendNumber(std::string& s, double v) {
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 5);
+  if (r.ec != std::errc()) r = std::to_chars(buf, buf + sizeof buf, v);  // |v| beyond 1e50: never from a garment
+  s.append(buf, r.ptr);
+}
+
+void appendIndex(std::string& s, size_t i) {
+  char buf[24];
+  auto r = std::to_chars(buf, buf + sizeof buf, i);
   s.append(buf, r.ptr);
 }
 
 std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf) {
   std::string s = "# TrueSeams fabric: world positions and pattern coordinates (vt) in millimetres\n"
                   "# This file uses millimeters as units for non-parametric coordinates.\n";
+  {
+    size_t nv = 0, nf = 0;
+    for (const auto& m : pf.fabric) { nv += m.positions.size(); nf += m.triangles.size(); }
+    s.reserve(s.size() + nv * 90 + nf * 45);
+  }
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& m = pf.fabric[pi];
     const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
@@ -219,8 +233,11 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
     for (const auto& t : pf.fabric[pi].triangles) {
       s += 'f';
       for (int k = 0; k < 3; ++k) {
-        const std::string idx = std::to_string(t[k] + pf.nodeOffset[pi] + 1);
-        s += ' ' + idx + '/' + idx;
+        const size_t idx = t[k] + pf.nodeOffset[pi] + 1;
+        s += ' ';
+        appendIndex(s, idx);
+        s += '/';
+        appendIndex(s, idx);
       }
       s += '\n';
     }
