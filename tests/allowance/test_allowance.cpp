@@ -116,6 +116,49 @@ TEST_CASE("L shape: reflex corner trimmed, area formula holds, at every scale", 
   }
 }
 
+TEST_CASE("edges split at midpoints (refined supports) give the same outline as the unsplit piece", "[allowance]") {
+  for (double s : {1e-3, 1.0, 1e3}) {
+    const auto poly = lShape(s);
+    std::vector<Vec2d> split;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      // Three rounds of midpoint splits, as support refinement does (§9.3): 8 edges each.
+      std::vector<Vec2d> edge = {poly[i], poly[(i + 1) % poly.size()]};
+      for (int round = 0; round < 3; ++round) {
+        std::vector<Vec2d> finer = {edge[0]};
+        for (size_t k = 0; k + 1 < edge.size(); ++k) {
+          finer.push_back(0.5 * (edge[k] + edge[k + 1]));
+          finer.push_back(edge[k + 1]);
+        }
+        edge = finer;
+      }
+      split.insert(split.end(), edge.begin(), edge.end() - 1);
+    }
+    REQUIRE(split.size() == 8 * poly.size());
+    const double w = 7 * s;
+    const auto plain = computePolygonAllowance(uniform(poly, w));
+    const auto fine = computePolygonAllowance(uniform(split, w));
+    REQUIRE(plain.status.ok());
+    REQUIRE(fine.status.ok());
+    CHECK(isSimplePolygon(fine.cut));
+    CHECK(fine.cut.size() == plain.cut.size());
+    CHECK(fine.area == Approx(plain.area).epsilon(1e-12));
+    CHECK(fine.area == Approx(mitreArea(poly, w)).epsilon(1e-9));
+    // A width change in the middle of a straight edge is kept: the cut steps there.
+    auto stepped = uniform(split, w);
+    for (size_t k = 4; k < 8; ++k) stepped.width[k] = 2 * w;  // second half of the bottom edge
+    const auto st = computePolygonAllowance(stepped);
+    REQUIRE(st.status.ok());
+    CHECK(isSimplePolygon(st.cut));
+    bool low = false, high = false;
+    for (const auto& p : st.cut) {
+      low = low || (p - Vec2d(50 * s, -w)).norm() < 1e-9 * s;
+      high = high || (p - Vec2d(50 * s, -2 * w)).norm() < 1e-9 * s;
+    }
+    CHECK(low);
+    CHECK(high);
+  }
+}
+
 TEST_CASE("convex polygons: area within 1% of perimeter x width + corner terms", "[allowance]") {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(0, 1);

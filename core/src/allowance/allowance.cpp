@@ -188,7 +188,37 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
       e.n = rightNormal(e.d);
     }
   }
-  return edges;
+  // Runs of collinear edges with the same allowance are one edge: support refinement (§9.3)
+  // splits pattern edges at their midpoints, so a refined 2 m seam brings a thousand
+  // collinear 2 mm edges whose thousand quads would otherwise all go through the exact
+  // union. Every dropped vertex stays within `straight` of the merged edge.
+  const double straight = 1e3 * eps;
+  std::vector<Edge> merged;
+  std::vector<Vec2d> dropped;
+  for (auto& f : edges) {
+    if (!merged.empty()) {
+      Edge& e = merged.back();
+      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && e.clips.empty() && (e.d | f.d) > 0) {
+        const Vec2d chord = f.b - e.a;
+        const double cl = chord.norm();
+        bool ok = cl > eps;
+        dropped.push_back(e.b);
+        for (size_t k = 0; ok && k < dropped.size(); ++k) ok = std::abs(cross(chord, dropped[k] - e.a)) <= straight * cl;
+        if (ok) {
+          e.b = f.b;
+          e.len = cl;
+          e.d = chord / cl;
+          e.n = rightNormal(e.d);
+          e.endsRange = f.endsRange;
+          e.corner = f.corner;
+          continue;
+        }
+      }
+    }
+    dropped.clear();
+    merged.push_back(f);
+  }
+  return merged;
 }
 
 /// The corner shape between edge e (arriving at v) and edge f (leaving v), convex corners only.
