@@ -104,3 +104,31 @@ TEST_CASE("trueseams apply on a fixture writes its outputs; a bad plan writes no
   CHECK(bad.exitCode == 2);
   CHECK_FALSE(std::filesystem::exists(dir + "/bad_out"));
 }
+
+TEST_CASE("a resolution beyond the node budget is refused before any work", "[pipeline][cli]") {
+  const std::string dir = test::tempFolder("apply_budget");
+  Job job = fixtureJob("two_panels", FixtureShape::Flat, dir);
+  // The estimate is of the right size: actual band nodes within a factor 2 of it.
+  const PreparedFabric pf = prepareFabric(job);
+  REQUIRE(pf.status.ok());
+  size_t bandNodes = 0;
+  for (const auto& m : pf.fabric) bandNodes += fabricMeshStats(m).bandNodes;
+  const AllowancePlan cut = allowanceSpecsFromPlan(job.garment, job.resolved, ApplyOptions{}.allowance);
+  REQUIRE(cut.status.ok());
+  const double estimate = estimateBandNodes(cut, job.plan.resolution);
+  CHECK(estimate > 0.5 * bandNodes);
+  CHECK(estimate < 2.0 * bandNodes);
+
+  ApplyOptions tight;
+  tight.maxFabricNodes = 0.5 * estimate;
+  const PreparedFabric refused = prepareFabric(job, tight);
+  CHECK(refused.status.code == ExitCode::BadInput);
+  CHECK(refused.status.message.find("/resolution") != std::string::npos);
+  CHECK(refused.fabric.empty());
+
+  const auto cli = test::runCli("apply " + dir + "/two_panels.json -o " + dir + "/out --max-nodes " +
+                                std::to_string(static_cast<long long>(0.5 * estimate)));
+  CHECK(cli.exitCode == 2);
+  CHECK(cli.err.find("fabric nodes") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "/out"));
+}

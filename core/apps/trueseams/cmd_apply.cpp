@@ -15,6 +15,7 @@ struct ApplyArgs {
   bool noRefine = false;
   double supportEdge = 0;
   double freeEdge = 0;
+  double maxNodes = ApplyOptions{}.maxFabricNodes;
 };
 
 int run(const ApplyArgs& a) {
@@ -26,7 +27,9 @@ int run(const ApplyArgs& a) {
   opt.refineSupports = !a.noRefine;
   opt.supportEdgeLength = a.supportEdge;
   opt.allowance.freeEdgeWidth = a.freeEdge;
-  if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0)) return fail(2, "--support-edge and --free-edge must be >= 0");
+  opt.maxFabricNodes = a.maxNodes;
+  if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0))
+    return fail(2, "--support-edge, --free-edge and --max-nodes must be >= 0");
   PreparedFabric pf = prepareFabric(jr.job, opt);
   if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
   LiftedFabric lf = liftFabric(pf, opt);
@@ -51,6 +54,8 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_flag("--no-refine", args->noRefine, "Do not refine the garment's triangles near seams (§9.3)");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "Allowance of edges no operation names, mm")->capture_default_str();
+  sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")
+      ->capture_default_str();
   sub->callback([args, &exitCode] { exitCode = run(*args); });
 });
 

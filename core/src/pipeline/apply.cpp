@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -32,6 +33,17 @@ Status fail(const Job& job, const std::string& where, const std::string& message
 
 }  // namespace
 
+double estimateBandNodes(const AllowancePlan& plan, double resolution) {
+  double area = 0;
+  for (const auto& piece : plan.pieces)
+    for (const auto& b : piece.bands) {
+      double length = 0;
+      for (size_t i = 0; i + 1 < b.seamLine.size(); ++i) length += (b.seamLine[i + 1] - b.seamLine[i]).norm();
+      area += length * (b.captureInside + b.captureOutside);
+    }
+  return referenceNodeCount(area, area, resolution, resolution);
+}
+
 PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   PreparedFabric out;
   out.garment = job.garment;
@@ -42,6 +54,18 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   if (!cutPlan.status.ok()) {
     out.status = cutPlan.status;
     return out;
+  }
+  if (options.maxFabricNodes > 0) {
+    const double estimate = estimateBandNodes(cutPlan, resolution);
+    if (estimate > options.maxFabricNodes) {
+      char msg[256];
+      std::snprintf(msg, sizeof msg,
+                    "resolution %g mm would make about %.3g M fabric nodes in the seam bands, over the budget of "
+                    "%.3g M (about 1.3 KiB of memory each); use a coarser resolution or raise the budget (--max-nodes)",
+                    resolution, estimate / 1e6, options.maxFabricNodes / 1e6);
+      out.status = fail(job, "/resolution", msg);
+      return out;
+    }
   }
 
   if (options.refineSupports) {

@@ -27,6 +27,12 @@ struct ApplyOptions {
   /// mm, target support edge length in the seam bands; 0 = 2 × the plan's resolution (the
   /// fabric mesh itself gets the plan's resolution).
   double supportEdgeLength = 0;
+  /// Budget of fabric nodes, estimated from the seam bands before any work (an equilateral
+  /// mesh at the plan's resolution over every band); 0 = no limit. Measured ~1.3 KiB of
+  /// peak memory per node (skirt, 317 k nodes, 413 MiB), so the default 8 M keeps a job
+  /// near 10 GiB; a plan that asks for more (a resolution of 0.05 mm on a skirt would make
+  /// ~85 M) is refused with BadInput instead of running the machine out of memory.
+  double maxFabricNodes = 8e6;
   AllowancePlanOptions allowance;   ///< free-edge width, capture widths
   AllowanceOptions outline;         ///< mitre limit, notch length
   FabricMeshOptions mesh;           ///< its resolution is replaced by the plan's
@@ -52,7 +58,14 @@ struct PreparedFabric {
   Status status;  ///< on failure the message names the plan and the operation or piece
 };
 
-/// Runs the 2D stages on a copy of job.garment. `job` is not modified.
+/// Fabric nodes the seam bands of `plan` will get at `resolution`: Σ band length ×
+/// (captureInside + captureOutside) × 2 / (√3 r²) (fabric_mesh.h referenceNodeCount),
+/// not counting the graded and coarse regions. For the budget check.
+double estimateBandNodes(const AllowancePlan& plan, double resolution);
+
+/// Runs the 2D stages on a copy of job.garment. `job` is not modified. Refuses (BadInput,
+/// naming the plan's /resolution) a job whose estimated node count exceeds
+/// options.maxFabricNodes.
 PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options = {});
 
 struct LiftedFabric {
