@@ -6,9 +6,13 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +30,7 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 /// double in the vertex base would be left uninitialised.
 struct SizeInfo {
   double size = -1;
+  int index = -1;  ///< node index in the extracted mesh (-1: not extracted yet)
 };
 using Vb0 = CGAL::Triangulation_vertex_base_with_info_2<SizeInfo, K>;
 using Vb = CGAL::Delaunay_mesh_vertex_base_2<K, Vb0>;
@@ -60,24 +65,28 @@ class SegmentGrid {
     ny_ = static_cast<int>(ext[1] / cell_) + 1;
     cells_.assign(static_cast<size_t>(nx_) * ny_, {});
     for (size_t i = 0; i < segs_.size(); ++i) {
-      // Walk the segment in steps of half a cell so only cells it crosses get it.
+      // Walk the segment in pieces of at most half a cell; each piece lies in the (at most
+      // 2 x 2) cells of its bounding box, so every cell the segment crosses gets it and
+      // (unlike a 3 x 3 neighbourhood per sample) few others: a query then meets each
+      // segment about once instead of up to nine times.
       const Vec2d a = segs_[i].a, b = segs_[i].b;
       const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * cell_))));
-      int lastCell = -1;
-      for (int k = 0; k <= steps; ++k) {
-        const Vec2d p = a + (b - a) * (static_cast<double>(k) / steps);
-        const int cx = std::clamp(static_cast<int>((p[0] - lo_[0]) / cell_), 0, nx_ - 1);
-        const int cy = std::clamp(static_cast<int>((p[1] - lo_[1]) / cell_), 0, ny_ - 1);
-        // The segment may clip a corner of a neighbouring cell between samples: add the
-        // 3 x 3 neighbourhood (queries scan by distance anyway).
-        for (int y = std::max(0, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y)
-          for (int x = std::max(0, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x) {
-            const int c = y * nx_ + x;
-            if (c == lastCell) continue;
-            auto& v = cells_[c];
+      auto cellOf = [&](const Vec2d& p, int& cx, int& cy) {
+        cx = std::clamp(static_cast<int>((p[0] - lo_[0]) / cell_), 0, nx_ - 1);
+        cy = std::clamp(static_cast<int>((p[1] - lo_[1]) / cell_), 0, ny_ - 1);
+      };
+      int px, py;
+      cellOf(a, px, py);
+      for (int k = 1; k <= steps; ++k) {
+        int qx, qy;
+        cellOf(k == steps ? b : a + (b - a) * (static_cast<double>(k) / steps), qx, qy);
+        for (int y = std::min(py, qy); y <= std::max(py, qy); ++y)
+          for (int x = std::min(px, qx); x <= std::max(px, qx); ++x) {
+            auto& v = cells_[static_cast<size_t>(y) * nx_ + x];
             if (v.empty() || v.back() != static_cast<int>(i)) v.push_back(static_cast<int>(i));
           }
-        lastCell = cy * nx_ + cx;
+        px = qx;
+        py = qy;
       }
     }
   }
@@ -93,7 +102,7 @@ class SegmentGrid {
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x)
         for (int i : cells_[static_cast<size_t>(y) * nx_ + x]) {
-          // A segment is listed in up to 9 cells per sample: de-duplicate cheaply per query.
+          // A segment crossing several scanned cells is visited once per cell.
           const Seg& s = segs_[i];
           const Vec2d d = s.b - s.a;
           const double l2 = d.sqrnorm();
@@ -101,6 +110,38 @@ class SegmentGrid {
           const double dist = (p - (s.a + d * t)).norm();
           if (dist <= radius) f(s, dist, t);
         }
+  }
+  /// Calls f(seg, distance) for the segments around p, ring of cells after ring of cells
+  /// outwards from p's cell, until done(d) says that segments not visited yet (all at
+  /// distance >= d from p) no longer matter. Nearest-first order lets a search stop early.
+  template <class F, class Done>
+  void visitRings(const Vec2d& p, F&& f, Done&& done) const {
+    if (segs_.empty()) return;
+    const int cx = std::clamp(static_cast<int>(std::floor((p[0] - lo_[0]) / cell_)), 0, nx_ - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((p[1] - lo_[1]) / cell_)), 0, ny_ - 1);
+    auto scan = [&](int x, int y) {
+      for (int i : cells_[static_cast<size_t>(y) * nx_ + x]) {
+        const Seg& s = segs_[i];
+        const Vec2d d = s.b - s.a;
+        const double l2 = d.sqrnorm();
+        const double t = l2 > 0 ? std::clamp(((p - s.a) | d) / l2, 0.0, 1.0) : 0.0;
+        f(s, (p - (s.a + d * t)).norm());
+      }
+    };
+    const int maxRing = std::max({cx, cy, nx_ - 1 - cx, ny_ - 1 - cy});
+    for (int k = 0; k <= maxRing; ++k) {
+      // A cell k rings out is at least (k - 1) cells from any point of (or beyond, when p
+      // lies outside the grid) p's clamped cell.
+      if (k > 0 && done((k - 1) * cell_)) return;
+      for (int y = std::max(0, cy - k); y <= std::min(ny_ - 1, cy + k); ++y) {
+        if (y == cy - k || y == cy + k) {
+          for (int x = std::max(0, cx - k); x <= std::min(nx_ - 1, cx + k); ++x) scan(x, y);
+        } else {
+          if (cx - k >= 0) scan(cx - k, y);
+          if (cx + k <= nx_ - 1) scan(cx + k, y);
+        }
+      }
+    }
   }
   bool empty() const { return segs_.empty(); }
 
@@ -155,6 +196,7 @@ class SizeField {
         segs.push_back({bands[b].seamLine[i], bands[b].seamLine[i + 1], static_cast<int>(b)});
     }
     reach_ = cap + (coarse_ - r_) / g_;
+    capMax_ = cap;
     // The size query looks reach_ (often 100+ mm) around a point; on seam lines taken from
     // refined supports (2 mm segments) that visits hundreds of segments per query. The
     // size field needs the line only to a tenth of r, so it gets a simplified copy;
@@ -164,7 +206,7 @@ class SizeField {
       const auto simple = simplifyPolyline(bands[b].seamLine, 0.1 * r_);
       for (size_t i = 0; i + 1 < simple.size(); ++i) coarseSegs.push_back({simple[i], simple[i + 1], static_cast<int>(b)});
     }
-    sizeGrid_.build(std::move(coarseSegs), std::max(reach_ / 2, 4 * r_));
+    sizeGrid_.build(std::move(coarseSegs), std::max(reach_ / 8, 4 * r_));
     grid_.build(std::move(segs), std::max(cap, 4 * r_));
   }
 
@@ -178,12 +220,23 @@ class SizeField {
   /// Target edge length at p.
   double size(const Vec2d& p) const {
     double excess = std::numeric_limits<double>::max();
-    sizeGrid_.visit(p, reach_, [&](const SegmentGrid::Seg& s, double dist, double) {
-      excess = std::min(excess, std::max(0.0, dist - capture(s, p)));
-    });
+    // Nearest segments first; a segment at distance >= d has excess >= d − capMax, so the
+    // search stops once that cannot beat the best so far (0 inside a band: most queries),
+    // or cannot give less than the coarse size, or is beyond reach. Same result as
+    // scanning everything within reach.
+    const double saturate = (coarse_ - r_) / g_;
+    sizeGrid_.visitRings(
+        p,
+        [&](const SegmentGrid::Seg& s, double dist) {
+          if (dist <= reach_) excess = std::min(excess, std::max(0.0, dist - capture(s, p)));
+        },
+        [&](double d) { return d > reach_ || d - capMax_ >= std::min(excess, saturate); });
     if (excess == std::numeric_limits<double>::max()) return coarse_;
     return std::min(coarse_, r_ + g_ * excess);
   }
+
+  /// The least target edge length anywhere (the band resolution).
+  double minSize() const { return r_; }
 
   /// The band (operation id) p lies in, or -1: the nearest band whose capture covers p.
   int band(const Vec2d& p, double tol) const {
@@ -203,7 +256,7 @@ class SizeField {
  private:
   SegmentGrid sizeGrid_;  // simplified seam lines, for size()
   const std::vector<SeamBand>& bands_;
-  double r_, coarse_, g_, reach_ = 0;
+  double r_, coarse_, g_, reach_ = 0, capMax_ = 0;
   SegmentGrid grid_;
 };
 
@@ -239,8 +292,8 @@ class GradedCriteria {
       double second = a + b + c - mx - std::min({a, b, c});
       double s = std::min({vertexSize(fh->vertex(0), *f_), vertexSize(fh->vertex(1), *f_),
                            vertexSize(fh->vertex(2), *f_)});
-      const Vec2d centroid = (A + Bp + C) / 3.0;
-      s = std::min(s, f_->size(centroid));
+      // The centroid can only lower s if s is above the least size (band faces are not).
+      if (s > f_->minSize()) s = std::min(s, f_->size((A + Bp + C) / 3.0));
       q.second = mx / (s * s);
       if (q.size() > 1) {
         q.first = 1;
@@ -361,6 +414,22 @@ Vec2d pointAt(const std::vector<Vec2d>& p, const std::vector<double>& cum, doubl
   return p[i] + (p[i + 1] - p[i]) * t;
 }
 
+/// Wall time of the meshing phases, printed with TRUESEAMS_DEBUG_FABRIC (for profiling).
+class PhaseClock {
+ public:
+  PhaseClock() : on_(std::getenv("TRUESEAMS_DEBUG_FABRIC") != nullptr), t_(std::chrono::steady_clock::now()) {}
+  void lap(const char* phase) {
+    if (!on_) return;
+    const auto now = std::chrono::steady_clock::now();
+    std::fprintf(stderr, "fabric: %-26s %.3f s\n", phase, std::chrono::duration<double>(now - t_).count());
+    t_ = now;
+  }
+
+ private:
+  bool on_;
+  std::chrono::steady_clock::time_point t_;
+};
+
 FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
                     const FabricMeshOptions& opt) {
   FabricMesh out;
@@ -411,6 +480,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
       cleanBands.push_back(std::move(m));
     }
   }
+  PhaseClock clock;
   const SizeField field(cleanBands, r, coarse, opt.grading);
 
   // Constraints: cut outline and holes, the seam line (where it is not the cut line) and the
@@ -539,39 +609,51 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     }
   }
 
+  clock.lap("setup + constraint lines");
   CDT cdt;
   PointHash accepted(0.55 * r);
   std::vector<SegmentGrid::Seg> constraintSegs;
-  auto insertPolyline = [&](const std::vector<Vec2d>& poly, bool closed) {
+  // Every constraint polyline split to the local size. Its points are inserted later,
+  // together with the strip points, in one spatially sorted batch: inserted one after the
+  // other along a line they would keep the triangulation one-dimensional (or each new point
+  // outside the hull) for thousands of points, quadratic in the line length.
+  std::vector<std::pair<std::vector<Vec2d>, bool>> lines;  // split points, closed
+  auto splitPolyline = [&](const std::vector<Vec2d>& poly, bool closed) {
     std::vector<Vec2d> pts = {poly[0]};
     const size_t n = poly.size();
     const size_t m = closed ? n : n - 1;
     for (size_t i = 0; i < m; ++i) splitSegment(poly[i], poly[(i + 1) % n], field, pts);
     if (closed) pts.pop_back();  // the first point again
-    std::vector<CDT::Vertex_handle> vh;
-    vh.reserve(pts.size());
+    lines.emplace_back(std::move(pts), closed);
+  };
+  for (const auto& ring : rings) splitPolyline(ring, true);
+  for (const auto& o : open) splitPolyline(o, false);
+  std::vector<KPoint> points;  // constraint points first, then the strip points
+  std::vector<std::pair<size_t, size_t>> constraintIndex;
+  for (const auto& [pts, closed] : lines) {
+    const size_t base = points.size(), k = pts.size();
     for (const auto& p : pts) {
-      vh.push_back(cdt.insert(KPoint(p[0], p[1])));
+      points.emplace_back(p[0], p[1]);
       accepted.add(p);
     }
-    const size_t k = vh.size();
     const size_t segs = closed ? k : k - 1;
     for (size_t i = 0; i < segs; ++i) {
-      if (vh[i] == vh[(i + 1) % k]) continue;
-      cdt.insert_constraint(vh[i], vh[(i + 1) % k]);
-      constraintSegs.push_back({pts[i], pts[(i + 1) % k], 0});
+      const size_t a = i, b = (i + 1) % k;
+      if (pts[a] == pts[b]) continue;
+      constraintIndex.emplace_back(base + a, base + b);
+      constraintSegs.push_back({pts[a], pts[b], 0});
     }
-  };
-  for (const auto& ring : rings) insertPolyline(ring, true);
-  for (const auto& o : open) insertPolyline(o, false);
+  }
+  const size_t nConstraintPoints = points.size();
+  clock.lap("constraint split");
   SegmentGrid constraintGrid;
   constraintGrid.build(constraintSegs, 2 * r);
+  clock.lap("constraint grid");
 
   // Strip points along every band (rows at constant μ, columns at constant α).
   std::vector<const std::vector<Vec2d>*> ringPtrs;
   for (const auto& ring : rings) ringPtrs.push_back(&ring);
   const RingIndex inside(ringPtrs, 4 * r);
-  std::vector<KPoint> strip;
   // Strip spacing a little under r: an exact lattice of edge r would put Delaunay edges at
   // r·(1 ± ulps) and the refinement would split every one of them.
   const double rs = 0.97 * r;
@@ -622,11 +704,31 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
         constraintGrid.visit(q, 0.35 * r, [&](const SegmentGrid::Seg&, double, double) { nearConstraint = true; });
         if (nearConstraint || accepted.near(q)) continue;
         accepted.add(q);
-        strip.emplace_back(q[0], q[1]);
+        points.emplace_back(q[0], q[1]);
       }
     }
   }
-  cdt.insert(strip.begin(), strip.end());
+  clock.lap("strip points");
+  {
+    // Bulk insertion (CGAL's own insert(range) does the same: spatial sort, then each
+    // point located from the previous one's face), keeping the constraint points' handles.
+    std::vector<size_t> order(points.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    CGAL::Spatial_sort_traits_adapter_2<K, CGAL::Pointer_property_map<KPoint>::type> traits(
+        CGAL::make_property_map(points));
+    CGAL::spatial_sort(order.begin(), order.end(), traits);
+    std::vector<CDT::Vertex_handle> vh(nConstraintPoints);
+    CDT::Face_handle hint;
+    for (size_t i : order) {
+      const CDT::Vertex_handle v = cdt.insert(points[i], hint);
+      hint = v->face();
+      if (i < nConstraintPoints) vh[i] = v;
+    }
+    for (const auto& [a, b] : constraintIndex)
+      if (vh[a] != vh[b]) cdt.insert_constraint(vh[a], vh[b]);
+  }
+  const size_t stripPoints = points.size() - nConstraintPoints;
+  clock.lap("insertion");
 
   // Seeds in the cut's holes keep them empty.
   std::vector<KPoint> seeds;
@@ -651,6 +753,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   CGAL::Delaunay_mesher_2<CDT, GradedCriteria> mesher(cdt, GradedCriteria(opt.aspectBound, &field));
   mesher.set_seeds(seeds.begin(), seeds.end(), false);
   mesher.init();
+  clock.lap("mesher init");
   // Never hang: a mesh with edges >= r everywhere has fewer than ~2.4 A / r² nodes; far more
   // means the refinement is fighting a degenerate input.
   const double cap = 4.0 * std::abs(outline.area) / (r * r) + 10.0 * (cdt.number_of_vertices() + 100);
@@ -679,27 +782,30 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     }
   }
   if (std::getenv("TRUESEAMS_DEBUG_FABRIC"))
-    std::fprintf(stderr, "fabric: %zu strip points, %zu vertices after %zu steps%s\n", strip.size(),
+    std::fprintf(stderr, "fabric: %zu strip points, %zu vertices after %zu steps%s\n", stripPoints,
                  static_cast<size_t>(cdt.number_of_vertices()), steps, capped ? " (capped)" : "");
   if (capped) {
     out.status = Status::failure(ExitCode::NotConverged, "fabric mesh: refinement did not terminate (degenerate outline?)");
     return out;
   }
 
+  clock.lap("refinement");
   // Extract the domain.
-  std::unordered_map<CDT::Vertex_handle, int> index;
+  // (Node indices live in the vertex info: a hash map from handles cost a third of this.)
+  out.positions.reserve(cdt.number_of_vertices());
+  out.onSeamLine.reserve(cdt.number_of_vertices());
+  out.triangles.reserve(2 * cdt.number_of_vertices());
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (!f->is_in_domain()) continue;
     std::array<int, 3> t{};
     for (int k = 0; k < 3; ++k) {
       auto v = f->vertex(k);
-      auto it = index.find(v);
-      if (it == index.end()) {
-        it = index.emplace(v, static_cast<int>(out.positions.size())).first;
+      if (v->info().index < 0) {
+        v->info().index = static_cast<int>(out.positions.size());
         out.positions.emplace_back(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()));
         out.onSeamLine.push_back(cdt.are_there_incident_constraints(v) ? 1 : 0);
       }
-      t[k] = it->second;
+      t[k] = v->info().index;
     }
     if (orient2d(out.positions[t[0]], out.positions[t[1]], out.positions[t[2]]) < 0) std::swap(t[1], t[2]);
     out.triangles.push_back(t);
@@ -725,15 +831,18 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
         return out;
       }
   }
+  clock.lap("extraction");
   const size_t nv = out.positions.size();
   out.height.assign(nv, 0.0);
   out.band.resize(nv);
   for (size_t i = 0; i < nv; ++i) out.band[i] = field.band(out.positions[i], 1e-9 * std::max(diag, r));
+  clock.lap("band labels");
   if (piece && opt.computeSupport && piece->mesh.n_faces() > 0) {
     const SupportLocator locator(*piece, outline.piece, outline.foldLine);
     out.support.reserve(nv);
     for (const auto& p : out.positions) out.support.push_back(locator.locate(p));
   }
+  clock.lap("support");
   return out;
 }
 
