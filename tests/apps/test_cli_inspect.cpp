@@ -35,6 +35,11 @@ TEST_CASE("inspect on the GarmentCode skirt plan: 2 pieces, 2 seams within 1% in
     CHECK(std::abs(a - b) / std::max(a, b) < 0.01);
     CHECK(s["sides"][0]["pieces"][0] != s["sides"][1]["pieces"][0]);
   }
+  // apply makes 211 k band nodes on this plan at 1 mm (docs/benchmarks/apply.md).
+  REQUIRE(j.contains("fabric_estimate"));
+  CHECK(j["fabric_estimate"]["resolution"] == 1.0);
+  CHECK(j["fabric_estimate"]["band_nodes"].get<double>() > 211e3 / 2);
+  CHECK(j["fabric_estimate"]["band_nodes"].get<double>() < 211e3 * 2);
   for (const auto& p : j["pieces"]) {
     CHECK(p["area_ratio"].get<double>() > 0.95);
     CHECK(p["area_ratio"].get<double>() < 1.1);

@@ -4,6 +4,7 @@
 
 #include "command.h"
 #include "trueseams/inspect/inspect.h"
+#include "trueseams/pipeline/apply.h"
 #include "trueseams/io/garment_reader.h"
 #include "trueseams/plan/load_job.h"
 
@@ -29,6 +30,11 @@ int run(const InspectArgs& a) {
     Job& job = jr.job;
     job.garment.warnings = job.warnings;  // report reader + pattern + plan warnings together
     report = inspectGarment(job.garment, &job.resolved, &job.correspondence);
+    const AllowancePlan cut = allowanceSpecsFromPlan(job.garment, job.resolved, ApplyOptions{}.allowance);
+    if (cut.status.ok()) {
+      report.resolution = job.plan.resolution;
+      report.estimatedBandNodes = estimateBandNodes(cut, job.plan.resolution);
+    }
   } else {
     io::GarmentReadOptions ro;
     if (!a.units.empty()) {

@@ -156,6 +156,9 @@ std::string inspectionText(const InspectionReport& r) {
         << "%; resampling added " << s.insertedA << " + " << s.insertedB << " vertices (largest 3D move "
         << fmt("%.3g", s.maxMove3d) << " mm)\n";
   }
+  if (r.resolution > 0)
+    o << "\nfabric: about " << fmt("%.0f", r.estimatedBandNodes) << " nodes in the seam bands at the plan's "
+      << fmt("%g", r.resolution) << " mm resolution\n";
   o << "\n" << r.warnings.size() << " warning(s)\n";
   for (const auto& w : r.warnings) o << "  warning: " << w << "\n";
   return o.str();
@@ -185,6 +188,7 @@ std::string inspectionJson(const InspectionReport& r) {
                              {"length_2d", sd.length2d}, {"length_3d", sd.length3d}});
     j["seams"].push_back(std::move(js));
   }
+  if (r.resolution > 0) j["fabric_estimate"] = {{"resolution", r.resolution}, {"band_nodes", std::llround(r.estimatedBandNodes)}};
   j["warnings"] = r.warnings;
   return j.dump(2) + "\n";
 }

@@ -51,6 +51,10 @@ struct InspectionReport {
   std::vector<PieceReport> pieces;
   std::vector<SeamReport> seams;
   int detectedSeams = 0;
+  /// With a plan: its resolution (mm) and the fabric nodes `trueseams apply` will put in
+  /// the seam bands at it (pipeline/apply.h estimateBandNodes); 0 without a plan.
+  double resolution = 0;
+  double estimatedBandNodes = 0;
   std::vector<std::string> warnings;
 };
 
