@@ -235,6 +235,9 @@ class SizeField {
     return std::min(coarse_, r_ + g_ * excess);
   }
 
+  /// Distance beyond a band's capture at which the size reaches the coarse size, mm.
+  double gradedReach() const { return (coarse_ - r_) / g_; }
+
   /// The least target edge length anywhere (the band resolution).
   double minSize() const { return r_; }
 
@@ -381,6 +384,49 @@ class PointHash {
   static long long key(long long x, long long y) { return x * 73856093LL ^ y * 19349663LL; }
   double r_;
   std::unordered_map<long long, std::vector<Vec2d>> map_;
+};
+
+/// Points with their own exclusion radius (0.55 × local size) answering "is there a point
+/// p with |p − q| < min(radius(p), radius(q))?". Level L holds the points whose radius is in
+/// (cell(L−1), cell(L)], cell(L) = base·4^L, so a query scans 3 × 3 cells per level.
+class GradedHash {
+ public:
+  GradedHash(double baseRadius, double maxRadius) : base_(baseRadius) {
+    for (double c = baseRadius; ; c *= 4) {
+      levels_.emplace_back();
+      cells_.push_back(c);
+      if (c >= maxRadius) break;
+    }
+  }
+  bool near(const Vec2d& q, double radius) const {
+    for (size_t l = 0; l < levels_.size(); ++l) {
+      const double c = cells_[l];
+      const long long cx = static_cast<long long>(std::floor(q[0] / c));
+      const long long cy = static_cast<long long>(std::floor(q[1] / c));
+      for (long long y = cy - 1; y <= cy + 1; ++y)
+        for (long long x = cx - 1; x <= cx + 1; ++x) {
+          auto it = levels_[l].find(key(x, y));
+          if (it == levels_[l].end()) continue;
+          for (const auto& [p, rp] : it->second) {
+            const double m = std::min(rp, radius);
+            if ((p - q).sqrnorm() < m * m) return true;
+          }
+        }
+    }
+    return false;
+  }
+  void add(const Vec2d& p, double radius) {
+    size_t l = 0;
+    while (l + 1 < cells_.size() && radius > cells_[l]) ++l;
+    const double c = cells_[l];
+    levels_[l][key(static_cast<long long>(std::floor(p[0] / c)), static_cast<long long>(std::floor(p[1] / c)))].emplace_back(p, radius);
+  }
+
+ private:
+  static long long key(long long x, long long y) { return x * 73856093LL ^ y * 19349663LL; }
+  double base_;
+  std::vector<double> cells_;
+  std::vector<std::unordered_map<long long, std::vector<std::pair<Vec2d, double>>>> levels_;
 };
 
 /// Splits polyline segment a-b recursively until every piece is no longer than the local
@@ -654,6 +700,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   std::vector<const std::vector<Vec2d>*> ringPtrs;
   for (const auto& ring : rings) ringPtrs.push_back(&ring);
   const RingIndex inside(ringPtrs, 4 * r);
+  GradedHash graded(0.55 * r, 0.55 * coarse);
   // Strip spacing a little under r: an exact lattice of edge r would put Delaunay edges at
   // r·(1 ± ulps) and the refinement would split every one of them.
   const double rs = 0.97 * r;
@@ -681,30 +728,56 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
         vn[i] = m;
       }
     }
-    const int kIn = static_cast<int>(std::floor(b.captureInside / dr)) + 1;
-    const int kOut = static_cast<int>(std::floor(b.captureOutside / dr)) + 1;
-    for (int k = -kIn; k <= kOut; ++k) {
-      if (k == 0) continue;  // the seam line itself is a constraint
-      const double mu = k * dr;
+    // The points of the row at signed offset mu (> 0: allowance side) from the seam line,
+    // `spacing` apart along it (odd rows staggered by half), that lie in the cut piece.
+    auto seedRow = [&](double mu, double spacing, bool odd, auto&& accept) {
       std::vector<Vec2d> row(n);
       for (size_t i = 0; i < n; ++i) row[i] = p[i] + vn[i] * mu;
       std::vector<double> cum(n, 0.0);
       for (size_t i = 1; i < n; ++i) cum[i] = cum[i - 1] + (row[i] - row[i - 1]).norm();
       const double L = cum.back();
-      if (L <= 0) continue;
-      const int m = std::max(1, static_cast<int>(std::ceil(L / rs)));
+      if (L <= 0) return;
+      const int m = std::max(1, static_cast<int>(std::ceil(L / spacing)));
       const double step = L / m;
-      const bool odd = (k % 2) != 0;
       for (int j = 0; j <= m; ++j) {
         const double s = (j + (odd ? 0.5 : 0.0)) * step;
         if (s > L + 1e-12 * L) break;
         const Vec2d q = pointAt(row, cum, s);
-        if (!inside.inside(q)) continue;
+        if (inside.inside(q)) accept(q);
+      }
+    };
+    const int kIn = static_cast<int>(std::floor(b.captureInside / dr)) + 1;
+    const int kOut = static_cast<int>(std::floor(b.captureOutside / dr)) + 1;
+    for (int k = -kIn; k <= kOut; ++k) {
+      if (k == 0) continue;  // the seam line itself is a constraint
+      seedRow(k * dr, rs, (k % 2) != 0, [&](const Vec2d& q) {
         bool nearConstraint = false;
         constraintGrid.visit(q, 0.35 * r, [&](const SegmentGrid::Seg&, double, double) { nearConstraint = true; });
-        if (nearConstraint || accepted.near(q)) continue;
+        if (nearConstraint || accepted.near(q)) return;
         accepted.add(q);
         points.emplace_back(q[0], q[1]);
+      });
+    }
+    // Beyond the band, rows keep going with the size field's spacing (size r + g·(d − μ)
+    // up to the coarse size), so that the graded zone is seeded too and Delaunay_mesher_2
+    // (~20 µs per point it adds, against ~2 µs per bulk-inserted point) only repairs.
+    // Rows are accepted point by point against the local size, so where the graded zones
+    // of several bands or a corner overlap the first row wins.
+    for (int side : {-1, 1}) {
+      const double capture = side < 0 ? b.captureInside : b.captureOutside;
+      double d = (side < 0 ? kIn : kOut) * dr;
+      for (int k = 0; d <= capture + field.gradedReach(); ++k) {
+        const double size = std::min(coarse, r + opt.grading * std::max(0.0, d - capture));
+        d += 0.97 * size * std::sqrt(3.0) / 2;
+        const double rowSize = std::min(coarse, r + opt.grading * std::max(0.0, d - capture));
+        seedRow(side * d, 0.97 * rowSize, (k % 2) != 0, [&](const Vec2d& q) {
+          const double sq = field.size(q);
+          bool nearConstraint = false;
+          constraintGrid.visit(q, 0.35 * sq, [&](const SegmentGrid::Seg&, double, double) { nearConstraint = true; });
+          if (nearConstraint || accepted.near(q) || graded.near(q, 0.55 * sq)) return;
+          graded.add(q, 0.55 * sq);
+          points.emplace_back(q[0], q[1]);
+        });
       }
     }
   }

@@ -8,13 +8,15 @@
 // constant μ (offset distance from the seam line, row spacing r·√3/2, both inside the piece
 // and in the allowance) and columns at constant α (spacing <= r, odd rows staggered by half
 // a column), which Delaunay connects into near-equilateral triangles of edge ~r whose
-// row edges run parallel to the seam and fold lines — and bulk-inserted into a CGAL
-// constrained Delaunay triangulation (spatially sorted insertion, ~1 M points/s) whose
-// constraints are the cut outline, the seam line and the fold line. Delaunay_mesher_2 then
-// refines only what is left: the graded region away from the bands (size r + g·(d − capture)
-// up to the coarse size) and whatever strips left uncovered (corners where strips meet,
-// tight curves). Strip points closer than 0.55 r to an earlier one, or closer than 0.35 r
-// to a constraint, are dropped, so overlapping strips do not cram nodes.
+// row edges run parallel to the seam and fold lines. Beyond the band the rows go on with
+// the graded spacing (size r + g·(d − capture) up to the coarse size). All these points and
+// the constraint points (cut outline, seam line, fold line, split to the local size) are
+// bulk-inserted, spatially sorted, into a CGAL constrained Delaunay triangulation, then the
+// constraints. Delaunay_mesher_2 then only repairs what the rows left (corners where strips
+// meet, tight curves, overlapping graded zones) and enforces the size field and the angle
+// bound everywhere. A row point closer than 0.55 × its local size to an earlier one, or
+// closer than 0.35 × that size to a constraint, is dropped, so overlapping strips do not
+// cram nodes.
 #include <array>
 #include <optional>
 #include <string>
