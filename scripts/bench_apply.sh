@@ -20,7 +20,8 @@ for i in $(seq "$runs"); do
   /usr/bin/time -f "%e %U %S %M" -o "$out/time.txt" "$ts" apply "$plan" -o "$out/apply" >/dev/null
   read -r wall user sys maxkb < "$out/time.txt"
   cpu=$(python3 -c "print(round($user + $sys, 3))")
-  echo "run $i: wall ${wall} s, cpu ${cpu} s, max RSS $((maxkb / 1024)) MiB"
+  mesh=$(python3 -c "import json; print(round(json.load(open('$out/apply/report.json'))['timings_s']['fabric meshing'], 3))")
+  echo "run $i: wall ${wall} s, cpu ${cpu} s, max RSS $((maxkb / 1024)) MiB, fabric meshing ${mesh} s"
   if [ -z "$best" ] || python3 -c "import sys; sys.exit(0 if $wall < $best else 1)"; then best=$wall; fi
 done
 python3 - "$out/apply/report.json" "$best" <<'PY'
