@@ -211,8 +211,8 @@ std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabr
   return s;
 }
 
-/// Fixed 5 decimals (10 nm on millimetres): far below any fabric feature, and half the
-/// characters and time of the shortest round-trip form.
+/// Fixed 5 decimals (10 nm on millimetres): far below any fabric feature, and a third
+/// smaller than the shortest round-trip form (skirt fabric.obj 76 MB -> 52 MB).
 void appendNumber(std::string& s, double v) {
   char buf[64];
   auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 5);

@@ -30,8 +30,8 @@ struct ApplyOptions {
   /// Budget of fabric nodes, estimated from the seam bands before any work (an equilateral
   /// mesh at the plan's resolution over every band); 0 = no limit. Measured ~1.3 KiB of
   /// peak memory per node (skirt, 317 k nodes, 413 MiB), so the default 8 M keeps a job
-  /// near 10 GiB; a plan that asks for more (a resolution of 0.05 mm on a skirt would make
-  /// ~85 M) is refused with BadInput instead of running the machine out of memory.
+  /// near 10 GiB; a plan that asks for more (a resolution of 0.05 mm on the GarmentCode
+  /// skirt: ~72 M) is refused with BadInput instead of running the machine out of memory.
   double maxFabricNodes = 8e6;
   AllowancePlanOptions allowance;   ///< free-edge width, capture widths
   AllowanceOptions outline;         ///< mitre limit, notch length
