@@ -617,7 +617,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     res.flipped = std::move(flList);
   }
   // Connected components: `component` per sheet of fabric (reported; stacked layers and
-  // separate pieces differ), `sheet` over the full weld (pieces joined at coincident seam
+  // separate pieces differ), `sheetOf` over the full weld (pieces joined at coincident seam
   // nodes form one surface, whose side-by-side neighbours are not near-contacts).
   auto components = [&](const std::vector<std::array<std::uint32_t, 3>>& faces, std::vector<std::uint32_t>& out) {
     std::vector<std::uint32_t> parent(nv);
