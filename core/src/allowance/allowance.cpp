@@ -198,7 +198,7 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
   for (auto& f : edges) {
     if (!merged.empty()) {
       Edge& e = merged.back();
-      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && e.clips.empty() && (e.d | f.d) > 0) {
+      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && (e.d | f.d) > 0) {
         const Vec2d chord = f.b - e.a;
         const double cl = chord.norm();
         bool ok = cl > eps;

@@ -224,7 +224,7 @@ class SizeField {
     // search stops once that cannot beat the best so far (0 inside a band: most queries),
     // or cannot give less than the coarse size, or is beyond reach. Same result as
     // scanning everything within reach.
-    const double saturate = (coarse_ - r_) / g_;
+    const double saturate = gradedReach();
     sizeGrid_.visitRings(
         p,
         [&](const SegmentGrid::Seg& s, double dist) {
@@ -360,38 +360,13 @@ class RingIndex {
   int n_ = 1;
 };
 
-/// Hash grid that answers "is there an accepted point within `radius`?".
-class PointHash {
- public:
-  explicit PointHash(double radius) : r_(radius) {}
-  bool near(const Vec2d& p) const {
-    const long long cx = static_cast<long long>(std::floor(p[0] / r_));
-    const long long cy = static_cast<long long>(std::floor(p[1] / r_));
-    for (long long y = cy - 1; y <= cy + 1; ++y)
-      for (long long x = cx - 1; x <= cx + 1; ++x) {
-        auto it = map_.find(key(x, y));
-        if (it == map_.end()) continue;
-        for (const auto& q : it->second)
-          if ((q - p).sqrnorm() < r_ * r_) return true;
-      }
-    return false;
-  }
-  void add(const Vec2d& p) {
-    map_[key(static_cast<long long>(std::floor(p[0] / r_)), static_cast<long long>(std::floor(p[1] / r_)))].push_back(p);
-  }
-
- private:
-  static long long key(long long x, long long y) { return x * 73856093LL ^ y * 19349663LL; }
-  double r_;
-  std::unordered_map<long long, std::vector<Vec2d>> map_;
-};
-
 /// Points with their own exclusion radius (0.55 × local size) answering "is there a point
 /// p with |p − q| < min(radius(p), radius(q))?". Level L holds the points whose radius is in
-/// (cell(L−1), cell(L)], cell(L) = base·4^L, so a query scans 3 × 3 cells per level.
+/// (cell(L−1), cell(L)], cell(L) = base·4^L, so a query scans 3 × 3 cells per level. With
+/// baseRadius = maxRadius it is a plain hash grid of one radius.
 class GradedHash {
  public:
-  GradedHash(double baseRadius, double maxRadius) : base_(baseRadius) {
+  GradedHash(double baseRadius, double maxRadius) {
     for (double c = baseRadius; ; c *= 4) {
       levels_.emplace_back();
       cells_.push_back(c);
@@ -424,7 +399,6 @@ class GradedHash {
 
  private:
   static long long key(long long x, long long y) { return x * 73856093LL ^ y * 19349663LL; }
-  double base_;
   std::vector<double> cells_;
   std::vector<std::unordered_map<long long, std::vector<std::pair<Vec2d, double>>>> levels_;
 };
@@ -464,6 +438,7 @@ Vec2d pointAt(const std::vector<Vec2d>& p, const std::vector<double>& cum, doubl
 class PhaseClock {
  public:
   PhaseClock() : on_(std::getenv("TRUESEAMS_DEBUG_FABRIC") != nullptr), t_(std::chrono::steady_clock::now()) {}
+  bool on() const { return on_; }
   void lap(const char* phase) {
     if (!on_) return;
     const auto now = std::chrono::steady_clock::now();
@@ -657,7 +632,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
 
   clock.lap("setup + constraint lines");
   CDT cdt;
-  PointHash accepted(0.55 * r);
+  GradedHash accepted(0.55 * r, 0.55 * r);  // band and constraint points, radius 0.55 r
   std::vector<SegmentGrid::Seg> constraintSegs;
   // Every constraint polyline split to the local size. Its points are inserted later,
   // together with the strip points, in one spatially sorted batch: inserted one after the
@@ -680,7 +655,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     const size_t base = points.size(), k = pts.size();
     for (const auto& p : pts) {
       points.emplace_back(p[0], p[1]);
-      accepted.add(p);
+      accepted.add(p, 0.55 * r);
     }
     const size_t segs = closed ? k : k - 1;
     for (size_t i = 0; i < segs; ++i) {
@@ -753,8 +728,8 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
       seedRow(k * dr, rs, (k % 2) != 0, [&](const Vec2d& q) {
         bool nearConstraint = false;
         constraintGrid.visit(q, 0.35 * r, [&](const SegmentGrid::Seg&, double, double) { nearConstraint = true; });
-        if (nearConstraint || accepted.near(q)) return;
-        accepted.add(q);
+        if (nearConstraint || accepted.near(q, 0.55 * r)) return;
+        accepted.add(q, 0.55 * r);
         points.emplace_back(q[0], q[1]);
       });
     }
@@ -774,7 +749,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
           const double sq = field.size(q);
           bool nearConstraint = false;
           constraintGrid.visit(q, 0.35 * sq, [&](const SegmentGrid::Seg&, double, double) { nearConstraint = true; });
-          if (nearConstraint || accepted.near(q) || graded.near(q, 0.55 * sq)) return;
+          if (nearConstraint || accepted.near(q, 0.55 * r) || graded.near(q, 0.55 * sq)) return;
           graded.add(q, 0.55 * sq);
           points.emplace_back(q[0], q[1]);
         });
@@ -847,14 +822,14 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
       stalled = 0;
       lastCount = count;
     }
-    if ((++steps & 1023) == 0 && std::getenv("TRUESEAMS_DEBUG_FABRIC") && (steps & 0xfffff) == 0)
+    if ((++steps & 0xfffff) == 0 && clock.on())
       std::fprintf(stderr, "fabric: step %zu, %zu vertices\n", steps, static_cast<size_t>(cdt.number_of_vertices()));
     if ((steps & 1023) == 0 && (static_cast<double>(cdt.number_of_vertices()) > cap || static_cast<double>(steps) > 20 * cap)) {
       capped = true;
       break;
     }
   }
-  if (std::getenv("TRUESEAMS_DEBUG_FABRIC"))
+  if (clock.on())
     std::fprintf(stderr, "fabric: %zu strip points, %zu vertices after %zu steps%s\n", stripPoints,
                  static_cast<size_t>(cdt.number_of_vertices()), steps, capped ? " (capped)" : "");
   if (capped) {
