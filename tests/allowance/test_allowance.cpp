@@ -135,16 +135,25 @@ TEST_CASE("edges split at midpoints (refined supports) give the same outline as 
     }
     REQUIRE(split.size() == 8 * poly.size());
     const double w = 7 * s;
+    // One range per original edge, as the plan gives them: only the original corners end a
+    // range, so the split edges between them may be merged.
+    auto ranged = [&](double width) {
+      PolygonAllowanceInput in = uniform(split, width);
+      in.endsRange.assign(split.size(), 0);
+      for (size_t k = 7; k < split.size(); k += 8) in.endsRange[k] = 1;
+      return in;
+    };
     const auto plain = computePolygonAllowance(uniform(poly, w));
-    const auto fine = computePolygonAllowance(uniform(split, w));
+    const auto fine = computePolygonAllowance(ranged(w));
     REQUIRE(plain.status.ok());
     REQUIRE(fine.status.ok());
     CHECK(isSimplePolygon(fine.cut));
     CHECK(fine.cut.size() == plain.cut.size());
     CHECK(fine.area == Approx(plain.area).epsilon(1e-12));
     CHECK(fine.area == Approx(mitreArea(poly, w)).epsilon(1e-9));
-    // A width change in the middle of a straight edge is kept: the cut steps there.
-    auto stepped = uniform(split, w);
+    // A width change in the middle of a straight edge, even inside one range, is kept: the
+    // cut steps there.
+    auto stepped = ranged(w);
     for (size_t k = 4; k < 8; ++k) stepped.width[k] = 2 * w;  // second half of the bottom edge
     const auto st = computePolygonAllowance(stepped);
     REQUIRE(st.status.ok());
