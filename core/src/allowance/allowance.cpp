@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <string>
 
 #include "trueseams/garment/piece.h"
@@ -36,9 +37,11 @@ struct Edge {
   bool foldsBack = false;
   bool endsRange = true;
   std::vector<std::pair<Vec2d, Vec2d>> clips;  // (point, normal)
+  std::vector<Vec2d> via;  // boundary vertices between a and b of a merged edge, in order
 };
 
-/// Sutherland–Hodgman clip of a convex polygon by the half-plane (x - p)·n <= 0.
+/// Sutherland–Hodgman clip of a convex (or nearly convex: a merged edge's quad) polygon by
+/// the half-plane (x - p)·n <= 0.
 std::vector<Vec2d> clipHalfPlane(const std::vector<Vec2d>& poly, const Vec2d& p, const Vec2d& n) {
   std::vector<Vec2d> out;
   const size_t m = poly.size();
@@ -115,18 +118,31 @@ std::vector<Vec2d> toDouble(const EPolygon& p0) {
   return out;
 }
 
+/// Exact points, for telling which vertices two loops share.
+using PointSet = std::set<std::pair<double, double>>;
+bool contains(const PointSet* set, const Vec2d& p) { return set && set->count({p[0], p[1]}) != 0; }
+
 /// Rounding exact intersection points to doubles can leave clusters of vertices a few ulps
 /// apart (where several offset lines cross almost at one point) and hairline spikes.
 /// Collapses vertices closer than `tol` and drops spikes (|turn area| tiny with a reversal).
-std::vector<Vec2d> cleanRounded(std::vector<Vec2d> p, double tol) {
+/// Vertices in `keep` are never dropped.
+std::vector<Vec2d> cleanRounded(std::vector<Vec2d> p, double tol, const PointSet* keep = nullptr) {
   bool changed = true;
   while (changed && p.size() >= 3) {
     changed = false;
     std::vector<Vec2d> q;
     for (const auto& v : p)
-      if (q.empty() || (v - q.back()).norm() > tol) q.push_back(v);
-      else changed = true;
-    while (q.size() > 1 && (q.front() - q.back()).norm() <= tol) {
+      if (q.empty() || (v - q.back()).norm() > tol) {
+        q.push_back(v);
+      } else if (!contains(keep, q.back()) || !contains(keep, v)) {
+        if (contains(keep, v)) q.back() = v;
+        changed = true;
+      } else {
+        q.push_back(v);
+      }
+    while (q.size() > 1 && (q.front() - q.back()).norm() <= tol &&
+           !(contains(keep, q.front()) && contains(keep, q.back()))) {
+      if (contains(keep, q.back())) q.front() = q.back();
       q.pop_back();
       changed = true;
     }
@@ -137,6 +153,7 @@ std::vector<Vec2d> cleanRounded(std::vector<Vec2d> p, double tol) {
       const Vec2d& a = p[(i + n - 1) % n];
       const Vec2d& b = p[i];
       const Vec2d& c = p[(i + 1) % n];
+      if (contains(keep, b)) continue;
       const double h = std::abs(cross(b - a, c - a)) / std::max((c - a).norm(), tol);
       // A hairline spike, or a vertex within tol of the chord of its neighbours (the
       // near-collinear crumbs that mitres of almost straight corners leave; they would force
@@ -156,7 +173,7 @@ std::vector<Vec2d> cleanRounded(std::vector<Vec2d> p, double tol) {
 std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<double>& width,
                             const std::vector<AllowanceCorner>& corner,
                             const std::vector<char>& foldsBack, const std::vector<char>& endsRange,
-                            double eps) {
+                            double eps, double straight) {
   std::vector<Edge> edges;
   const size_t n = poly.size();
   for (size_t i = 0; i < n; ++i) {
@@ -188,22 +205,35 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
       e.n = rightNormal(e.d);
     }
   }
-  // Runs of collinear edges with the same allowance are one edge: support refinement (§9.3)
-  // splits pattern edges at their midpoints, so a refined 2 m seam brings a thousand
-  // collinear 2 mm edges whose thousand quads would otherwise all go through the exact
-  // union. Every dropped vertex stays within `straight` of the merged edge.
-  const double straight = 1e3 * eps;
+  // Runs of nearly collinear edges with the same allowance are one edge, every dropped
+  // vertex within `straight` of it. Support refinement (§9.3) splits pattern edges at their
+  // midpoints, so a refined 2 m seam brings a thousand collinear 2 mm edges whose thousand
+  // quads would otherwise all go through the exact union; and a near-duplicate vertex (a
+  // 0.05 mm edge pointing anywhere, as simulators' exports have) would tilt the mitre or
+  // the mirrored corner next to it into a hook.
   std::vector<Edge> merged;
-  std::vector<Vec2d> dropped;
   for (auto& f : edges) {
     if (!merged.empty()) {
       Edge& e = merged.back();
-      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && (e.d | f.d) > 0) {
+      // The quad of a merged edge follows the boundary through `via` on its inner side, so
+      // there `via` must run monotonically along the chord and stay well inside the
+      // allowance; a free edge has no quad, only its direction matters.
+      const bool quad = e.w > 0;
+      const double tol = quad ? std::min(straight, 0.25 * e.w) : straight;
+      // At most 256 edges per merge: each merge re-checks every vertex it dropped.
+      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && e.via.size() < 256) {
         const Vec2d chord = f.b - e.a;
         const double cl = chord.norm();
+        std::vector<Vec2d> via = e.via;
+        via.push_back(e.b);
         bool ok = cl > eps;
-        dropped.push_back(e.b);
-        for (size_t k = 0; ok && k < dropped.size(); ++k) ok = std::abs(cross(chord, dropped[k] - e.a)) <= straight * cl;
+        double lastT = 0;
+        for (size_t k = 0; ok && k < via.size(); ++k) {
+          const double t = ((via[k] - e.a) | chord) / (cl * cl);
+          ok = quad ? t > lastT && t < 1 && std::abs(cross(chord, via[k] - e.a)) / cl <= tol
+                    : (via[k] - (e.a + chord * std::clamp(t, 0.0, 1.0))).norm() <= tol;
+          lastT = t;
+        }
         if (ok) {
           e.b = f.b;
           e.len = cl;
@@ -211,11 +241,11 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
           e.n = rightNormal(e.d);
           e.endsRange = f.endsRange;
           e.corner = f.corner;
+          e.via = std::move(via);
           continue;
         }
       }
     }
-    dropped.clear();
     merged.push_back(f);
   }
   return merged;
@@ -247,7 +277,10 @@ void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const Allowanc
     auto mirror = [&](const Vec2d& y) { return g.d * (2.0 * (y | g.d)) - y; };
     const Vec2d m = mirror(o.n);  // mirrored neighbour cut line: (x - v)·m <= o.w
     const double sm = m | ahead;  // = sin θ > 0
-    const double reach = (o.w + g.w * std::abs(m | g.n)) / std::max(sm, 1e-12) + g.w + o.w;
+    // Beyond the mitre limit the mirrored corner is cut square like a mitre: a neighbour
+    // leaving almost straight on would mirror into a long thin spur.
+    const double limit = std::max(1.0, opt.mitreLimit) * std::max(g.w, o.w);
+    const double reach = std::min((o.w + g.w * std::abs(m | g.n)) / std::max(sm, 1e-12) + g.w + o.w, limit);
     std::vector<Vec2d> region = {v, v + g.n * g.w, v + g.n * g.w + ahead * reach, v + ahead * reach};
     region = clipHalfPlane(region, v + m * o.w, m);
     addShape(shapes, region, minArea);
@@ -316,6 +349,7 @@ void addLoopShapes(std::vector<EPolygonWH>& shapes, std::vector<Edge>& edges,
   for (const auto& e : edges) {
     if (e.w <= 0) continue;
     std::vector<Vec2d> quad = {e.a, e.a + e.n * e.w, e.b + e.n * e.w, e.b};
+    quad.insert(quad.end(), e.via.rbegin(), e.via.rend());
     for (const auto& [p, n] : e.clips) quad = clipHalfPlane(quad, p, n);
     addShape(shapes, quad, minArea);
   }
@@ -412,11 +446,18 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
     }
     shapes.push_back(pwh);
   }
-  auto outerEdges = makeEdges(in.polygon, in.width, in.corner, in.foldsBack, in.endsRange, eps);
+  // Corner directions see through wiggles below a hundredth of the allowance (0.1 mm at
+  // 10 mm: far below cutting precision).
+  auto straightFor = [&](const std::vector<double>& w) {
+    double wmax = 0;
+    for (double x : w) wmax = std::max(wmax, x);
+    return std::max(1e3 * eps, std::max(0.0, opt.simplify) * wmax);
+  };
+  auto outerEdges = makeEdges(in.polygon, in.width, in.corner, in.foldsBack, in.endsRange, eps, straightFor(in.width));
   addLoopShapes(shapes, outerEdges, opt, minArea);
   for (size_t h = 0; h < in.holes.size(); ++h) {
     const std::vector<double> w = h < in.holeWidth.size() ? in.holeWidth[h] : std::vector<double>();
-    auto holeEdges = makeEdges(in.holes[h], w, {}, {}, {}, eps);
+    auto holeEdges = makeEdges(in.holes[h], w, {}, {}, {}, eps, straightFor(w));
     addLoopShapes(shapes, holeEdges, opt, minArea);
   }
 
@@ -479,10 +520,29 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
   }
   // 1e-6 of the piece size (a few µm on a garment piece): far below cutting precision.
   const double tol = 1e-6 * diag;
+  // The seam line is cleaned first and the cut keeps its vertices; then the seam line gets
+  // back the piece vertices the cut kept. So where the cut runs on the seam line (free
+  // edges cut on the line) both have the same vertices. Cleaned independently they
+  // differed by up to `tol` there: two constraints a hair apart, which fabric meshing
+  // resolved with millions of nodes (a tee-like panel turned by 33°, 1 µm input noise).
+  const std::vector<Vec2d> rawSeam = seamOuter;
+  const std::vector<std::vector<Vec2d>> rawSeamHoles = seamHoles;
   {
-    auto cleaned = cleanRounded(cut, tol);
+    auto cleaned = cleanRounded(seamOuter, tol);
+    if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) seamOuter = std::move(cleaned);
+    for (auto& h : seamHoles) {
+      auto c = cleanRounded(h, tol);
+      if (c.size() >= 3 && isSimplePolygon(c)) h = std::move(c);
+    }
+  }
+  PointSet onSeam;
+  for (const auto& q : seamOuter) onSeam.insert({q[0], q[1]});
+  for (const auto& h : seamHoles)
+    for (const auto& q : h) onSeam.insert({q[0], q[1]});
+  {
+    auto cleaned = cleanRounded(cut, tol, &onSeam);
     if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) cut = std::move(cleaned);
-    else cut = cleanRounded(std::move(cut), 1e-12 * diag);
+    else cut = cleanRounded(std::move(cut), 1e-12 * diag, &onSeam);
   }
   {
     // A hole that cleaning collapses (fewer than 3 vertices left) is a hairline gap, not a
@@ -490,17 +550,40 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
     // a few ulps wide between them (seen on the collar yoke's neckline allowance: ~30 radial
     // slits 8 mm long and 1e-13 mm wide). Nobody can cut it, and the fabric mesher would
     // refine towards its width without end, so the cut piece fills it.
+    // A hole that holds no hole of the piece is a pocket enclosed by allowances (or the
+    // thin gap between a merged edge's quad and its boundary): no cutter cuts it either.
+    std::vector<EPolygon> pieceHoles;
+    for (const auto& h : seamHoles) pieceHoles.push_back(toExact(h));
+    auto holdsPieceHole = [&](const std::vector<Vec2d>& h) {
+      const EPoint p(h[0][0], h[0][1]);
+      for (const auto& ph : pieceHoles)
+        if (ph.size() >= 3 && ph.is_simple() && ph.bounded_side(p) != CGAL::ON_UNBOUNDED_SIDE) return true;
+      return false;
+    };
     std::vector<std::vector<Vec2d>> kept;
     for (auto& h : cutHoles) {
-      auto cleaned = cleanRounded(h, tol);
-      if (cleaned.size() < 3) continue;
+      auto cleaned = cleanRounded(h, tol, &onSeam);
+      if (cleaned.size() < 3 || !holdsPieceHole(cleaned)) continue;
       kept.push_back(isSimplePolygon(cleaned) ? std::move(cleaned) : std::move(h));
     }
     cutHoles = std::move(kept);
   }
   {
-    auto cleaned = cleanRounded(seamOuter, tol);
-    if (cleaned.size() >= 3 && isSimplePolygon(cleaned)) seamOuter = std::move(cleaned);
+    PointSet onCut;
+    for (const auto& q : cut) onCut.insert({q[0], q[1]});
+    for (const auto& h : cutHoles)
+      for (const auto& q : h) onCut.insert({q[0], q[1]});
+    auto restore = [&](const std::vector<Vec2d>& raw, std::vector<Vec2d>& cleaned) {
+      if (raw.size() == cleaned.size()) return;
+      PointSet have;
+      for (const auto& q : cleaned) have.insert({q[0], q[1]});
+      std::vector<Vec2d> back;
+      for (const auto& q : raw)
+        if (contains(&have, q) || contains(&onCut, q)) back.push_back(q);
+      if (back.size() != cleaned.size() && isSimplePolygon(back)) cleaned = std::move(back);
+    };
+    restore(rawSeam, seamOuter);
+    for (size_t h = 0; h < seamHoles.size(); ++h) restore(rawSeamHoles[h], seamHoles[h]);
   }
   if (signedArea(cut) < 0) std::reverse(cut.begin(), cut.end());
   if (!isSimplePolygon(cut)) {

@@ -416,7 +416,9 @@ void splitSegment(const Vec2d& a, const Vec2d& b, const SizeField& f, std::vecto
   const int n = std::max(2, static_cast<int>(std::ceil(len / (0.97 * s))));
   Vec2d prev = a;
   for (int k = 1; k <= n; ++k) {
-    const Vec2d q = a + (b - a) * (static_cast<double>(k) / n);
+    // b itself at the end: a + (b − a) can miss b by an ulp, and b may be where another
+    // constraint ends (a seam line snapped onto the cut), which would then meet a twin.
+    const Vec2d q = k == n ? b : a + (b - a) * (static_cast<double>(k) / n);
     if ((q - prev).norm() <= 0.97 * std::min(f.size(prev), f.size(q)))
       out.push_back(q);
     else
@@ -451,6 +453,55 @@ class PhaseClock {
   std::chrono::steady_clock::time_point t_;
 };
 
+/// Where a runaway refinement piled its vertices up (the most crowded cell of side 8 r),
+/// named by the nearest cut-line corner and, with a piece, its nearest boundary vertex.
+std::string runawayMessage(const CDT& cdt, const std::vector<std::vector<Vec2d>>& rings, const Piece* piece,
+                           double budget, double estimate, double r) {
+  std::unordered_map<long long, std::pair<size_t, Vec2d>> cells;
+  const double cell = 8 * r;
+  std::pair<size_t, Vec2d> best{0, Vec2d(0, 0)};
+  for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+    const Vec2d p(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()));
+    auto& c = cells[static_cast<long long>(std::floor(p[0] / cell)) * 73856093LL ^
+                    static_cast<long long>(std::floor(p[1] / cell)) * 19349663LL];
+    ++c.first;
+    c.second += p;
+    if (c.first > best.first) best = c;
+  }
+  const Vec2d hot = best.first ? best.second / static_cast<double>(best.first) : Vec2d(0, 0);
+  size_t ring = 0, corner = 0;
+  double bd = std::numeric_limits<double>::max();
+  for (size_t ri = 0; ri < rings.size(); ++ri)
+    for (size_t i = 0; i < rings[ri].size(); ++i)
+      if ((rings[ri][i] - hot).norm() < bd) {
+        bd = (rings[ri][i] - hot).norm();
+        ring = ri;
+        corner = i;
+      }
+  const Vec2d c = rings.empty() || rings[ring].empty() ? hot : rings[ring][corner];
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fabric mesh: refinement stopped at its budget of %.0f nodes (%.2g x the %.0f the seam bands and "
+                "the coarse fill need) near the cut-line corner at (%.3f, %.3f) mm in pattern space (%s %zu of %zu)",
+                budget, budget / estimate, estimate, c[0], c[1], ring == 0 ? "outer cut corner" : "hole corner",
+                corner, rings.empty() ? size_t(0) : rings[ring].size());
+  std::string msg = buf;
+  if (piece) {
+    int bv = -1;
+    double bvd = std::numeric_limits<double>::max();
+    for (const auto& loop : piece->boundary)
+      for (int v : loop.vertices)
+        if ((piece->pattern(v) - c).norm() < bvd) {
+          bvd = (piece->pattern(v) - c).norm();
+          bv = v;
+        }
+    if (bv >= 0 && piece->sourceIndex(VertexHandle(bv)) > 0)
+      msg += ", next to the piece's boundary vertex " + std::to_string(piece->sourceIndex(VertexHandle(bv))) +
+             " of the mesh file";
+  }
+  return msg + "; the outline is degenerate there (a sliver, hook or near-duplicate vertices)";
+}
+
 FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
                     const FabricMeshOptions& opt) {
   FabricMesh out;
@@ -461,9 +512,11 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   }
   const double r = opt.resolution;
   if (!(r > 0) || !std::isfinite(r) || !(opt.grading > 0) || !std::isfinite(opt.grading) ||
-      !(opt.coarseSize >= 0) || !(opt.aspectBound >= 0 && opt.aspectBound <= 0.125 + 1e-12)) {
+      !(opt.coarseSize >= 0) || !(opt.aspectBound >= 0 && opt.aspectBound <= 0.125 + 1e-12) ||
+      !(opt.featureTolerance >= 0 && opt.featureTolerance < 0.1) || !(opt.budgetFactor > 1)) {
     out.status = Status::failure(ExitCode::BadInput,
-                                 "fabric mesh: resolution and grading must be > 0, coarse size >= 0, aspect bound in [0, 0.125]");
+                                 "fabric mesh: resolution and grading must be > 0, coarse size >= 0, aspect bound in [0, 0.125], "
+                                 "feature tolerance in [0, 0.1), budget factor > 1");
     return out;
   }
   if (outline.cut.size() < 3) {
@@ -523,7 +576,12 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     diag = (hi - lo).norm();
   }
   cutGrid.build(cutSegs, std::max(coarse, diag / 256));
-  const double onTol = 1e-9 * std::max(diag, r);
+  // Constraint features closer than this are one feature. Delaunay refinement resolves any
+  // gap between two constraints with triangles as thin as the gap, so a seam segment a
+  // fraction of a micron off a 10 mm cut segment (a tee-like panel rotated by 33° with
+  // 1 µm input noise) made millions of nodes. Twice the allowance outline's own cleaning
+  // tolerance (1e-6 of the piece size), and never below a thousandth of the resolution.
+  const double onTol = std::max({2e-6 * diag, opt.featureTolerance * r, 1e-9 * r});
   std::vector<std::vector<Vec2d>> open;  // open polylines of interior constraints
   // A seam-line segment can overlap the cut line over only part of its length: the
   // outline's lines are simplified independently (collinear vertices dropped), so on a free
@@ -577,7 +635,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
         continue;
       }
       if (cur.empty()) cur.push_back(a);
-      cur.push_back(b);
+      if ((b - cur.back()).norm() > onTol) cur.push_back(b);
     }
     if (cur.size() >= 2) open.push_back(cur);
   };
@@ -598,7 +656,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     refGrid.build(refSegs, std::max(coarse, diag / 256));
     std::vector<std::vector<std::vector<std::pair<double, Vec2d>>>> inserts(rings.size());
     for (size_t ri = 0; ri < rings.size(); ++ri) inserts[ri].resize(rings[ri].size());
-    const double snapTol = std::max(onTol, 1e-6 * r);
+    const double snapTol = onTol;
     for (auto& poly : open)
       for (auto& q : poly) {
         int bestSeg = -1;
@@ -613,9 +671,15 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
         if (bestSeg < 0) continue;
         const auto [ri, pos] = segRef[bestSeg];
         const Vec2d a = rings[ri][pos], b = rings[ri][(pos + 1) % rings[ri].size()];
-        if ((q - a).norm() <= snapTol) q = a;
-        else if ((q - b).norm() <= snapTol) q = b;
-        else inserts[ri][pos].emplace_back(bestT, q);
+        if ((q - a).norm() <= snapTol) {
+          q = a;
+        } else if ((q - b).norm() <= snapTol) {
+          q = b;
+        } else {
+          // Onto the cut line (its foot, an ulp off at most), which stays where it is.
+          q = a + (b - a) * bestT;
+          inserts[ri][pos].emplace_back(bestT, q);
+        }
       }
     for (size_t ri = 0; ri < rings.size(); ++ri) {
       std::vector<Vec2d> ring;
@@ -802,9 +866,12 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   mesher.set_seeds(seeds.begin(), seeds.end(), false);
   mesher.init();
   clock.lap("mesher init");
-  // Never hang: a mesh with edges >= r everywhere has fewer than ~2.4 A / r² nodes; far more
-  // means the refinement is fighting a degenerate input.
-  const double cap = 4.0 * std::abs(outline.area) / (r * r) + 10.0 * (cdt.number_of_vertices() + 100);
+  // Work budget. The seeding already holds the bands and graded zones, and the coarse fill
+  // adds about 2 A / (√3 c²) nodes, so a healthy refinement ends below ~2x that estimate
+  // (fixtures and the skirt: see docs/benchmarks); far more means it is fighting a
+  // degenerate outline, and is stopped within seconds rather than exhausting memory.
+  const double estimate = static_cast<double>(cdt.number_of_vertices()) + referenceNodeCount(std::abs(outline.area), 0, r, coarse);
+  const double budget = opt.budgetFactor * estimate + 10000;
   size_t steps = 0, lastCount = 0, stalled = 0;
   bool capped = false;
   while (!mesher.is_refinement_done()) {
@@ -824,16 +891,17 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
     }
     if ((++steps & 0xfffff) == 0 && clock.on())
       std::fprintf(stderr, "fabric: step %zu, %zu vertices\n", steps, static_cast<size_t>(cdt.number_of_vertices()));
-    if ((steps & 1023) == 0 && (static_cast<double>(cdt.number_of_vertices()) > cap || static_cast<double>(steps) > 20 * cap)) {
+    if ((steps & 1023) == 0 && (static_cast<double>(cdt.number_of_vertices()) > budget || static_cast<double>(steps) > 20 * budget)) {
       capped = true;
       break;
     }
   }
   if (clock.on())
-    std::fprintf(stderr, "fabric: %zu strip points, %zu vertices after %zu steps%s\n", stripPoints,
-                 static_cast<size_t>(cdt.number_of_vertices()), steps, capped ? " (capped)" : "");
+    std::fprintf(stderr, "fabric: %zu strip points, %zu vertices after %zu steps (%.2f x estimate)%s\n", stripPoints,
+                 static_cast<size_t>(cdt.number_of_vertices()), steps, cdt.number_of_vertices() / estimate,
+                 capped ? " (capped)" : "");
   if (capped) {
-    out.status = Status::failure(ExitCode::NotConverged, "fabric mesh: refinement did not terminate (degenerate outline?)");
+    out.status = Status::failure(ExitCode::BadInput, runawayMessage(cdt, rings, piece, budget, estimate, r));
     return out;
   }
 

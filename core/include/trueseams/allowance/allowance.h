@@ -57,8 +57,15 @@ struct PieceAllowanceInput {
 
 struct AllowanceOptions {
   /// A mitre longer than mitreLimit × (larger width) from the corner vertex is cut square
-  /// (perpendicular to the corner's bisector) at that distance. >= 1. Default 4 (as SVG).
+  /// (perpendicular to the corner's bisector) at that distance; a mirrored corner reaching
+  /// further than that beyond its corner along the seam line is cut square there
+  /// (perpendicular to the seam line). >= 1. Default 4 (as SVG).
   double mitreLimit = 4.0;
+  /// Consecutive edges of one run (same width and fold-back) are offset as one edge while
+  /// the vertices between them stay within simplify × (largest width of the loop) of it
+  /// (dimensionless, >= 0; default 0.01: 0.1 mm at 10 mm). So near-duplicate and nearly
+  /// collinear vertices do not tilt corners into hooks. The seam line keeps every vertex.
+  double simplify = 0.01;
   double notchLength = 5.0;    ///< mm, depth of a notch cut into the allowance, clamped to the width
   double roundTolerance = 0.1; ///< mm, max chord error of Round corners
 };

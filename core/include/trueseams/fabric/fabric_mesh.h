@@ -53,6 +53,15 @@ struct FabricMeshOptions {
   /// 0.125 ≈ 20.7°, CGAL's default, which always terminates.
   double aspectBound = 0.125;
   bool computeSupport = true;  ///< fill FabricMesh::support (needs the piece)
+  /// Constraint features (cut line, seam line, fold line vertices and segments) closer than
+  /// max(featureTolerance × resolution, 2e-6 × the cut's diagonal) are merged before
+  /// meshing (dimensionless, >= 0; default 1e-3: 1 µm at 1 mm). Two distinct constraints a
+  /// hair apart would make the refinement resolve the hair.
+  double featureTolerance = 1e-3;
+  /// Work budget of the refinement: it stops with BadInput once the mesh has more than
+  /// budgetFactor × (seeded nodes + coarse fill 2A / (√3 c²)) + 10 000 nodes (dimensionless,
+  /// > 1; default 4). Healthy meshes end below 2x.
+  double budgetFactor = 4.0;
 };
 
 /// The fabric nodes of one cut piece (§3.3).
@@ -85,7 +94,10 @@ struct FabricMeshStats {
 /// `bands` (in the piece's pattern space; for a cut-on-fold outline their mirror images are
 /// added on the mirrored half automatically). `piece` is only used for the coarse size and for support (pass the piece the
 /// outline was cut from). Bad options (resolution <= 0, NaN, bands with < 2 points or
-/// negative widths) give BadInput; an outline with a bad status is passed through.
+/// negative widths) give BadInput; an outline with a bad status is passed through. A
+/// refinement that exceeds its work budget (FabricMeshOptions::budgetFactor) stops within
+/// seconds with BadInput naming the cut-line corner where it piled up its nodes (and, with
+/// a piece, the nearest boundary vertex's number in the mesh file).
 FabricMesh meshFabric(const Piece& piece, const AllowanceOutline& outline,
                       const std::vector<SeamBand>& bands, const FabricMeshOptions& options = {});
 
