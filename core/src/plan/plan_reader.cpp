@@ -1,6 +1,7 @@
 #include "trueseams/plan/plan_reader.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -388,6 +389,13 @@ class Parser {
         if (!names.insert(f.name).second) fail(p + "/name", "duplicate fabric name \"" + f.name + "\"");
         if (!fs[i].contains("thickness")) fail(p + "/thickness", "missing (one layer's thickness)");
         f.thickness = length(fs[i]["thickness"], p + "/thickness", true);
+        // Felts, battings and foam laminates stay below ~30 mm; more is a unit slip.
+        if (f.thickness > kMaxFabricThickness) {
+          char buf[128];
+          std::snprintf(buf, sizeof buf, "\" would be %g mm thick, more than any sewn fabric (at most %g mm; check /units)",
+                        f.thickness, kMaxFabricThickness);
+          fail(p + "/thickness", "fabric \"" + f.name + buf);
+        }
         if (fs[i].contains("right")) f.right = color(fs[i]["right"], p + "/right");
         if (fs[i].contains("wrong")) f.wrong = color(fs[i]["wrong"], p + "/wrong");
         plan.fabrics.push_back(f);

@@ -1,7 +1,9 @@
 #include "trueseams/plan/resolve.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <set>
@@ -173,10 +175,10 @@ class Resolver {
       }
       if (op.kind == OperationKind::PieceFold) ro.foldPiece = piece(op.foldPiece, op.jsonPath + "/piece");
       checkSides(ro);
-      if (op.kind == OperationKind::Seam)
-        for (const auto& side : ro.sides)
-          for (const auto& r : side)
-            for (const auto& e : rangeEdges(g_, r)) listed.insert(e);
+      // Seams and hems alike take their edges out of the default seam's reach.
+      for (const auto& side : ro.sides)
+        for (const auto& r : side)
+          for (const auto& e : rangeEdges(g_, r)) listed.insert(e);
       listedOps.push_back(std::move(ro));
     }
     for (int si = 0; si < static_cast<int>(g_.seams.size()); ++si) {
@@ -198,7 +200,66 @@ class Resolver {
       out.operations.push_back(std::move(ro));
     }
     for (auto& ro : listedOps) out.operations.push_back(std::move(ro));
+    checkSewnOnce(out.operations);
+    checkThickness(out.operations);
     return out;
+  }
+
+  static std::string describe(const ResolvedOperation& ro) {
+    return ro.op.jsonPath + (ro.op.name.empty() ? "" : " (\"" + ro.op.name + "\")");
+  }
+
+  /// A boundary edge takes one operation: a second one (a repeated operation, overlapping
+  /// seams, a hem on a sewn edge) would fold the same fabric twice.
+  void checkSewnOnce(const std::vector<ResolvedOperation>& ops) const {
+    std::map<BoundaryEdgeKey, size_t> sewnBy;
+    for (size_t i = 0; i < ops.size(); ++i)
+      for (const auto& side : ops[i].sides)
+        for (const auto& r : side)
+          for (const auto& e : rangeEdges(g_, r)) {
+            const auto [it, fresh] = sewnBy.emplace(e, i);
+            if (fresh || it->second == i) continue;
+            fail(ops[i].op.jsonPath, "\"" + ops[i].op.name + "\" sews boundary edge " + std::to_string(e.pos) + " of loop " +
+                                         std::to_string(e.loop) + " of piece \"" + g_.pieces[e.piece].name + "\", which " +
+                                         describe(ops[it->second]) + " already sews (an edge is sewn by one operation only)");
+          }
+  }
+
+  /// ISO 4916 class of an operation's seam type (its code's first number), 0 for folds.
+  static int isoClass(const Operation& op) {
+    return op.seamType.empty() || !std::isdigit(static_cast<unsigned char>(op.seamType[0])) ? 0 : op.seamType[0] - '0';
+  }
+
+  /// A fabric must be thin enough for the seams that sew it to turn it: a 180° turn of one
+  /// layer of thickness T takes at least half a circle of centreline radius T/2, π T / 2 of
+  /// allowance (fabric does not stretch when folded). Superimposed, lapped and bound seams
+  /// and edge finishes (classes 1, 2, 3, 6) turn their allowance; flat seams do not.
+  void checkThickness(const std::vector<ResolvedOperation>& ops) const {
+    std::vector<double> widest(plan_.fabrics.size(), -1);
+    std::vector<const ResolvedOperation*> by(plan_.fabrics.size(), nullptr);
+    for (const auto& ro : ops) {
+      const int c = isoClass(ro.op);
+      if (c != 1 && c != 2 && c != 3 && c != 6) continue;
+      for (size_t s = 0; s < ro.sides.size(); ++s)
+        for (const auto& r : ro.sides[s]) {
+          const auto it = plan_.pieceFabric.find(g_.pieces[r.piece].name);
+          const size_t f = it == plan_.pieceFabric.end() ? 0 : static_cast<size_t>(it->second);
+          const double w = ro.op.allowance[std::min<size_t>(s, 1)];
+          if (f < widest.size() && w > 0 && w > widest[f]) {
+            widest[f] = w;
+            by[f] = &ro;
+          }
+        }
+    }
+    for (size_t f = 0; f < widest.size(); ++f) {
+      const double need = M_PI * plan_.fabrics[f].thickness / 2;
+      if (!by[f] || widest[f] >= need) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%g mm thick: a 180° turn of it takes at least π T / 2 = %.3g mm of allowance, "
+                    "and the widest allowance it is sewn with is %g mm", plan_.fabrics[f].thickness, need, widest[f]);
+      fail("/fabrics/" + std::to_string(f) + "/thickness",
+           "fabric \"" + plan_.fabrics[f].name + "\" is " + buf + " (" + describe(*by[f]) + "): no seam can fold it");
+    }
   }
 
  private:

@@ -45,7 +45,12 @@ using PatternStitchRanges = std::vector<std::array<BoundaryRange, 2>>;
 /// Resolves every chunk of `plan` against `garment`. Fails (BadInput, "plan: /json/path:
 /// ...") on missing pieces, points off the boundary, a Between pair with no shared
 /// boundary, stitch indices out of range, sides whose chunks overlap each other or the
-/// other side, and sides that do not meet in 3D. Precondition: detectSeams(garment) ran.
+/// other side, sides that do not meet in 3D, a boundary edge sewn by two operations (the
+/// message names both), and a fabric too thick for every seam that sews it to turn: a 180°
+/// turn of one layer of thickness T takes at least π T / 2 of allowance, so a fabric sewn
+/// by seams that turn their allowance (ISO classes 1, 2, 3, 6) is refused when its widest
+/// such allowance is narrower. Listed seams and hems both keep the default seam off their
+/// edges. Precondition: detectSeams(garment) ran.
 ResolvedPlan resolvePlan(const Plan& plan, const Garment& garment,
                          const PatternStitchRanges* patternStitches = nullptr,
                          const ResolveOptions& options = {});
