@@ -72,13 +72,14 @@ TEST_CASE("skirt: allowance outlines are simple and fabric bands are fine", "[al
       CHECK(o.area > std::abs(p.patternArea()));
       CHECK(o.notches.size() == 2 * ap.pieces[i].allowance.specs.size());
       if (freeWidth == 0) {
-        // Only the sewn edges get 10 mm: the gain is at most length x 10 mm plus corners.
-        double sewn = 0;
-        for (const auto& s : ap.pieces[i].allowance.specs) sewn += rangeLength2d(p, s.range);
-        CHECK(o.area - std::abs(p.patternArea()) == Approx(sewn * 10).epsilon(0.05));
+        // Only the sewn and hemmed edges get their allowance (10 mm seams and hems): the
+        // gain is about length x width plus corners.
+        double gain = 0;
+        for (const auto& s : ap.pieces[i].allowance.specs) gain += rangeLength2d(p, s.range) * s.width;
+        CHECK(o.area - std::abs(p.patternArea()) == Approx(gain).epsilon(0.05));
         // 2 mm bands on the sewn sides (1 mm is measured in the report; 2 mm keeps the
         // suite fast). Reference: band area ≈ Σ length × (μ_int + μ_ext) for these
-        // straight side seams.
+        // straight side seams and gently curved hems.
         FabricMeshOptions fo;
         fo.resolution = 2.0;
         const auto m = meshFabric(p, o, ap.pieces[i].bands, fo);

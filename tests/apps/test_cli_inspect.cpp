@@ -16,30 +16,45 @@ int countLines(const std::string& s) {
 }
 }  // namespace
 
-TEST_CASE("inspect on the GarmentCode skirt plan: 2 pieces, 2 seams within 1% in 3D, no errors", "[cli]") {
+TEST_CASE("inspect on the GarmentCode skirt plan: 2 pieces, 2 seams within 1% in 3D, 2 hems, no errors", "[cli]") {
   const auto r = runCli("inspect --json '" + kSkirtPlan + "'");
   INFO(r.err);
   REQUIRE(r.exitCode == 0);
   CHECK(r.err.empty());
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j["pieces"].size() == 2);
-  REQUIRE(j["seams"].size() == 2);
+  REQUIRE(j["seams"].size() == 4);
+  int hems = 0;
+  for (const auto& s : j["seams"]) hems += s["kind"] == "hem";
+  CHECK(hems == 2);
+  // Both panels of the pattern the OBJ was simulated from match within 1 mm.
+  REQUIRE(j.contains("pattern"));
+  REQUIRE(j["pattern"]["panels"].size() == 2);
+  for (const auto& p : j["pattern"]["panels"]) CHECK(p["rms"].get<double>() <= 1.0);
+  CHECK(j["pattern"]["mapped_stitches"] == 2);
+  for (const auto& w : j["warnings"]) CHECK(w.get<std::string>().find("loosely") == std::string::npos);
   std::vector<std::string> names;
   for (const auto& p : j["pieces"]) names.push_back(p["name"]);
   CHECK(std::find(names.begin(), names.end(), "front") != names.end());
   CHECK(std::find(names.begin(), names.end(), "back") != names.end());
   for (const auto& s : j["seams"]) {
+    if (s["kind"] == "hem") {
+      REQUIRE(s["sides"].size() == 1);
+      CHECK(s["sides"][0]["length_2d"].get<double>() > 2600.0);  // mm: the hems are ~2.7 m wide
+      continue;
+    }
     REQUIRE(s["sides"].size() == 2);
     const double a = s["sides"][0]["length_3d"], b = s["sides"][1]["length_3d"];
     CHECK(a > 1000.0);  // mm: the skirt's side seams are about 2 m long in the data
     CHECK(std::abs(a - b) / std::max(a, b) < 0.01);
     CHECK(s["sides"][0]["pieces"][0] != s["sides"][1]["pieces"][0]);
   }
-  // apply makes 211 k band nodes on this plan at 1 mm (docs/benchmarks/apply.md).
+  // apply makes 388 k band nodes on this plan at 1 mm (measured with its two hems; 211 k
+  // for the side seams alone, docs/benchmarks/apply.md).
   REQUIRE(j.contains("fabric_estimate"));
   CHECK(j["fabric_estimate"]["resolution"] == 1.0);
-  CHECK(j["fabric_estimate"]["band_nodes"].get<double>() > 211e3 / 2);
-  CHECK(j["fabric_estimate"]["band_nodes"].get<double>() < 211e3 * 2);
+  CHECK(j["fabric_estimate"]["band_nodes"].get<double>() > 388e3 / 2);
+  CHECK(j["fabric_estimate"]["band_nodes"].get<double>() < 388e3 * 2);
   for (const auto& p : j["pieces"]) {
     CHECK(p["area_ratio"].get<double>() > 0.95);
     CHECK(p["area_ratio"].get<double>() < 1.1);

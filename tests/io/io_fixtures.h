@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 
 #include "trueseams/garment/garment.h"
+#include "trueseams/io/garmentcode.h"
 
 namespace trueseams::testio {
 
@@ -17,6 +18,7 @@ struct TubeOptions {
   int rows = 3;           ///< quads down each panel
   double cell = 10.0;     ///< pattern cell size, file units
   bool mirrorBackUv = false;  ///< export the back panel's UVs mirrored in x
+  double uvTurnDeg[2] = {0, 0};  ///< turn each panel's UVs (front, back) about the origin, degrees, after mirroring
   double taper = 0.0;  ///< pattern top edge (1 + taper) times as wide as the bottom
   double skew = 0.0;   ///< pattern shifted by skew * height in u, row by row
   const char* unitComment = "# This file uses millimeters as units";
@@ -34,14 +36,16 @@ inline std::string weldedTubeObj(const TubeOptions& o = {}) {
   for (int j = 0; j <= o.rows; ++j)
     for (int a = 0; a < n; ++a) {
       const double t = 2 * M_PI * a / n;
-      s << "v " << R * std::cos(t) << " " << j * o.cell << " " << R * std::sin(t) << "\n";
+      // x = -R cos t: faces wound as below then face outward, as exporters write them.
+      s << "v " << -R * std::cos(t) << " " << j * o.cell << " " << R * std::sin(t) << "\n";
     }
   for (int panel = 0; panel < 2; ++panel)
     for (int j = 0; j <= o.rows; ++j)
       for (int i = 0; i <= o.cols; ++i) {
         const double w = i * o.cell * (1 + o.taper * j / o.rows) + o.skew * j * o.cell;
-        const double u = (panel == 1 && o.mirrorBackUv) ? -w : w;
-        s << "vt " << u << " " << j * o.cell << "\n";
+        const double u = (panel == 1 && o.mirrorBackUv) ? -w : w, v = j * o.cell;
+        const double a = o.uvTurnDeg[panel] * M_PI / 180;
+        s << "vt " << std::cos(a) * u - std::sin(a) * v << " " << std::sin(a) * u + std::cos(a) * v << "\n";
       }
   auto vIndex = [&](int panel, int i, int j) { return j * n + (panel * o.cols + i) % n + 1; };
   auto tIndex = [&](int panel, int i, int j) { return panel * (o.cols + 1) * (o.rows + 1) + j * (o.cols + 1) + i + 1; };
@@ -81,6 +85,38 @@ inline void requireSameGarment(const Garment& a, const Garment& b, double tol) {
     for (const DetectedSeam& t : b.seams)
       found |= (s.a == t.a && s.b == t.b) || (s.a == t.b && s.b == t.a);
     CHECK(found);
+  }
+}
+
+/// Every stitch of the match is mapped, and its two ranges are one detected seam.
+inline void requireStitchesAreDetectedSeams(const io::GarmentCodeMatch& m, const Garment& g) {
+  for (const io::StitchMatch& st : m.stitches) {
+    INFO("stitch " << st.stitch << ": " << st.a.piece << "/" << st.a.start << "+" << st.a.segments << " - " << st.b.piece
+                   << "/" << st.b.start << "+" << st.b.segments);
+    REQUIRE(st.mapped);
+    bool found = false;
+    for (const DetectedSeam& d : g.seams) found |= (d.a == st.a && d.b == st.b) || (d.a == st.b && d.b == st.a);
+    CHECK(found);
+  }
+}
+
+/// Each matched panel's placement puts its corners within `tol` mm of its piece's outer
+/// boundary vertices, and applyInverse undoes apply.
+inline void requirePanelCornersOnPieces(const io::GarmentCodeMatch& m, const io::GarmentCodePattern& pat, const Garment& g,
+                                        double tol) {
+  for (const io::PanelMatch& pm : m.panels) {
+    INFO("panel " << pat.panels[pm.panel].name << ": RMS " << pm.placement.rms << " mm, "
+                  << pm.placement.angle * 180 / M_PI << " deg" << (pm.placement.reflected ? " reflected" : ""));
+    const Piece& pc = g.pieces[pm.piece];
+    const BoundaryLoop* outer = nullptr;
+    for (const BoundaryLoop& l : pc.boundary) if (l.outer) outer = &l;
+    REQUIRE(outer);
+    for (const Vec2d& v : pat.panels[pm.panel].vertices) {
+      double best = 1e300;
+      for (int b : outer->vertices) best = std::min(best, (pc.pattern(b) - pm.placement.apply(v)).norm());
+      CHECK(best < tol);
+      CHECK((pm.placement.applyInverse(pm.placement.apply(v)) - v).norm() < 1e-9 * (1 + v.norm()));
+    }
   }
 }
 

@@ -32,6 +32,21 @@ std::string tubePattern(const TubeOptions& o, bool backMirrored) {
   s << R"(}, "stitches": [[{"panel": "front", "edge": 3}, {"panel": "back", "edge": 1}], [{"panel": "back", "edge": 3}, {"panel": "front", "edge": 1}]]}})";
   return s.str();
 }
+// The tube read back (two pieces sewn by two seams) and matched against its pattern.
+struct TubeMatch {
+  GarmentReadResult read;
+  GarmentCodePattern pattern;
+  GarmentCodeMatch match;
+};
+TubeMatch matchTube(const TubeOptions& o, bool backMirrored) {
+  TubeMatch t;
+  t.read = readGarmentFromMemory(weldedTubeObj(o), "tube.obj");
+  REQUIRE(t.read.status.ok());
+  REQUIRE(t.read.garment.seams.size() == 2);
+  REQUIRE(parseGarmentCode(tubePattern(o, backMirrored), "tube.json", t.pattern, Unit::Millimetre).ok());
+  t.match = matchGarmentCode(t.read.garment, t.pattern);
+  return t;
+}
 }  // namespace
 
 TEST_CASE("GarmentCode panels match the tube's pieces and stitches become its seams, at any scale", "[io]") {
@@ -42,18 +57,16 @@ TEST_CASE("GarmentCode panels match the tube's pieces and stitches become its se
       o.cell = 10.0 * scale;
       o.taper = 0.3;
       o.skew = 0.2;
-      auto r = readGarmentFromMemory(weldedTubeObj(o), "tube.obj");
-      REQUIRE(r.status.ok());
-      REQUIRE(r.garment.seams.size() == 2);
-      GarmentCodePattern pat;
-      REQUIRE(parseGarmentCode(tubePattern(o, cw), "tube.json", pat, Unit::Millimetre).ok());
-      GarmentCodeMatch m = matchGarmentCode(r.garment, pat);
+      const TubeMatch t = matchTube(o, cw);
+      const GarmentReadResult& r = t.read;
+      const GarmentCodePattern& pat = t.pattern;
+      const GarmentCodeMatch& m = t.match;
       CHECK(m.unmatchedPanels.empty());
       CHECK(m.unmatchedPieces.empty());
       REQUIRE(m.panels.size() == 2);
       // Identical rectangles: the 3D placement (front at +z) decides.
       CHECK(r.garment.pieces[m.forPanel(pat.findPanel("front"))->piece].name == "front");
-      CHECK(m.forPanel(0)->rmsDistance < 1e-6 * scale);
+      CHECK(m.forPanel(0)->placement.rms < 1e-6 * scale);
       for (const StitchMatch& st : m.stitches) {
         REQUIRE(st.mapped);
         CHECK(st.a.segments == o.rows);
@@ -120,4 +133,44 @@ TEST_CASE("a panel with no counterpart is reported unmatched", "[io]") {
   REQUIRE(m.stitches.size() == 1);
   CHECK(!m.stitches[0].mapped);
   CHECK(!m.warnings.empty());
+}
+
+TEST_CASE("GarmentCode matching under any rotation and reflection of the vt islands", "[io]") {
+  for (double turnFront : {37.0, 168.5, -101.0})
+    for (bool mirrored : {false, true}) {
+      INFO("front turned " << turnFront << (mirrored ? ", back mirrored" : ""));
+      TubeOptions o;
+      o.taper = 0.3;
+      o.skew = 0.2;
+      o.uvTurnDeg[0] = turnFront;
+      o.uvTurnDeg[1] = 54.4;
+      o.mirrorBackUv = mirrored;
+      const TubeMatch t = matchTube(o, false);
+      const GarmentReadResult& r = t.read;
+      const GarmentCodePattern& pat = t.pattern;
+      const GarmentCodeMatch& m = t.match;
+      CHECK(m.warnings.empty());
+      REQUIRE(m.panels.size() == 2);
+      const PanelMatch& front = *m.forPanel(pat.findPanel("front"));
+      CHECK(r.garment.pieces[front.piece].name == "front");
+      CHECK_FALSE(front.placement.reflected);
+      CHECK(std::remainder(front.placement.angle - turnFront * M_PI / 180, 2 * M_PI) == Approx(0).margin(1e-6));
+      for (const PanelMatch& pm : m.panels) CHECK(pm.placement.rms < 1e-6);
+      requirePanelCornersOnPieces(m, pat, r.garment, 1e-6);
+      requireStitchesAreDetectedSeams(m, r.garment);
+    }
+}
+
+TEST_CASE("GarmentCode's older stitch form {from, to} reads like the pair form", "[io]") {
+  const std::string panels = R"("panels": {"p": {"vertices": [[0, 0], [10, 0], [10, 10]],
+      "edges": [{"endpoints": [0, 1]}, {"endpoints": [1, 2]}, {"endpoints": [2, 0]}]}})";
+  GarmentCodePattern a, b;
+  REQUIRE(parseGarmentCode(R"({"pattern": {)" + panels + R"(, "stitches": [[{"panel": "p", "edge": 0}, {"panel": "p", "edge": 2}]]}})", "a.json", a).ok());
+  REQUIRE(parseGarmentCode(R"({"pattern": {)" + panels + R"(, "stitches": [{"to": {"edge": 2, "panel": "p"}, "from": {"edge": 0, "panel": "p"}}]}})", "b.json", b).ok());
+  REQUIRE(b.stitches.size() == 1);
+  CHECK(b.stitches[0].a.edge == a.stitches[0].a.edge);
+  CHECK(b.stitches[0].b.edge == a.stitches[0].b.edge);
+  GarmentCodePattern c;
+  const Status s = parseGarmentCode(R"({"pattern": {)" + panels + R"(, "stitches": [{"from": {"edge": 0, "panel": "p"}, "to": {"edge": 9, "panel": "p"}}]}})", "c.json", c);
+  CHECK(s.message.find("/pattern/stitches/0/to/edge") != std::string::npos);
 }

@@ -4,11 +4,13 @@
 
 #include <set>
 
+#include "io/io_fixtures.h"
 #include "trueseams/io/garment_reader.h"
 #include "trueseams/io/garmentcode.h"
 
 using namespace trueseams;
 using namespace trueseams::io;
+using namespace trueseams::testio;
 
 namespace {
 const std::string kSkirtDir = std::string(TRUESEAMS_SHARED_DATA_DIR) + "/garmentcode-skirt/";
@@ -74,8 +76,7 @@ TEST_CASE("the skirt's GarmentCode pattern matches both pieces and its stitches 
     const auto& loop = front.boundary[pm.edges[2].loop].vertices;
     double worst = 0;
     for (const Vec2d& p : hem) {
-      const Vec2d x(pm.transform[0] * p[0] + pm.transform[1] * p[1] + pm.offset[0],
-                    pm.transform[2] * p[0] + pm.transform[3] * p[1] + pm.offset[1]);
+      const Vec2d x = pm.placement.apply(p);
       double best = 1e300;
       for (int v : loop) best = std::min(best, (front.pattern(v) - x).norm());
       worst = std::max(worst, best);
@@ -100,4 +101,28 @@ TEST_CASE("the skirt's GarmentCode pattern matches both pieces and its stitches 
     seen.insert(found);
   }
   CHECK(seen.size() == 2);
+}
+
+TEST_CASE("the skirt's OBJ matches the older pattern it was simulated from within 1 mm; the newer back panel stays loose", "[io]") {
+  GarmentReadResult r = readGarment(kSkirtDir + "skirt_maya_coords_sim.obj");
+  REQUIRE(r.status.ok());
+  GarmentCodePattern old, newer;
+  REQUIRE(readGarmentCode(kSkirtDir + "skirt_maya_coords_43c729a.json", old).ok());
+  REQUIRE(readGarmentCode(kSkirtDir + "skirt_maya_coords.json", newer).ok());
+  REQUIRE(old.stitches.size() == 2);  // the {from, to} form
+  const GarmentCodeMatch mo = matchGarmentCode(r.garment, old);
+  CHECK(mo.warnings.empty());
+  REQUIRE(mo.panels.size() == 2);
+  for (const PanelMatch& pm : mo.panels) CHECK(pm.placement.rms <= 1.0);  // mm
+  requirePanelCornersOnPieces(mo, old, r.garment, 1.0);
+  requireStitchesAreDetectedSeams(mo, r.garment);
+  // The newer JSON: the front's widened waist is off by ~6 mm RMS, the back's added hem
+  // curve (the island's hem is straight) by ~110 mm: reported as a loose match.
+  const GarmentCodeMatch mn = matchGarmentCode(r.garment, newer);
+  REQUIRE(mn.panels.size() == 2);
+  const PanelMatch& back = *mn.forPanel(newer.findPanel("back"));
+  CHECK(back.placement.rms > 50.0);
+  int loose = 0;
+  for (const auto& w : mn.warnings) loose += w.find("'back'") != std::string::npos && w.find("loosely") != std::string::npos;
+  CHECK(loose == 1);
 }

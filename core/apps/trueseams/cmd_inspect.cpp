@@ -30,6 +30,7 @@ int run(const InspectArgs& a) {
     Job& job = jr.job;
     job.garment.warnings = job.warnings;  // report reader + pattern + plan warnings together
     report = inspectGarment(job.garment, &job.resolved, &job.correspondence);
+    if (!job.plan.patternPath.empty()) reportPatternMatch(report, job.garment, job.pattern, job.patternMatch);
     const AllowancePlan cut = allowanceSpecsFromPlan(job.garment, job.resolved, ApplyOptions{}.allowance);
     if (cut.status.ok()) {
       report.resolution = job.plan.resolution;

@@ -71,6 +71,9 @@ void detectSeams(Garment& garment) {
     const EdgeRef& pe = partner[e.piece][e.loop][e.pos];
     const EdgeRef& pn = partner[next.piece][next.loop][next.pos];
     if (pe.piece < 0 || pn.piece < 0) return false;
+    // At a dart's tip the next edge is the current one's partner: the run turns back on
+    // itself, and must end there so that its two legs become the seam's two sides.
+    if (pe.piece == next.piece && pe.loop == next.loop && pe.pos == next.pos) return false;
     if (pe.piece != pn.piece || pe.loop != pn.loop) return false;
     const int n = loopSize(pe.piece, pe.loop);
     return pn.pos == (pe.pos - 1 + n) % n;

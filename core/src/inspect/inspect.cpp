@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "trueseams/garment/area_ratio.h"
+
 namespace trueseams {
 namespace {
 
@@ -41,6 +43,7 @@ InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan,
   InspectionReport rep;
   rep.garment = g.source;
   rep.sourceUnit = unitName(g.sourceUnit);
+  rep.piecesFoundBy = g.piecesFoundBy;
   rep.detectedSeams = static_cast<int>(g.seams.size());
   rep.warnings = g.warnings;
 
@@ -68,11 +71,11 @@ InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan,
     if (pr.flippedTriangles > 0)
       rep.warnings.push_back("piece \"" + p.name + "\": " + std::to_string(pr.flippedTriangles) +
                              " flipped pattern triangle(s)");
-    if (pr.area2d <= 0)
-      rep.warnings.push_back("piece \"" + p.name + "\": pattern area is not positive");
-    else if (pr.areaRatio > opt.areaRatioLimit || pr.areaRatio < 1.0 / opt.areaRatioLimit)
-      rep.warnings.push_back("piece \"" + p.name + "\": 3D/2D area ratio " + fmt("%.4g", pr.areaRatio) +
-                             " (scale mismatch between pattern and drape? check the units)");
+    // The reader warns about the ratio (garment/area_ratio.h); the verdict is listed here.
+    if (pr.area2d <= 0) rep.warnings.push_back("piece \"" + p.name + "\": pattern area is not positive");
+    pr.areaVerdict = areaRatioVerdictName(checkAreaRatio(pr.areaRatio).verdict);
+    pr.mirrored = p.patternMirrored;
+    if (p.patternMirrored) rep.mirroredPieces.push_back(p.name);
     rep.pieces.push_back(std::move(pr));
   }
 
@@ -123,16 +126,43 @@ InspectionReport inspectGarment(const Garment& g, const ResolvedPlan* plan,
   return rep;
 }
 
+void reportPatternMatch(InspectionReport& r, const Garment& g, const io::GarmentCodePattern& pattern,
+                        const io::GarmentCodeMatch& match) {
+  r.pattern = pattern.source;
+  r.panels.clear();
+  for (const auto& pm : match.panels) {
+    PanelReport pr;
+    pr.panel = pattern.panels[pm.panel].name;
+    pr.piece = g.pieces[pm.piece].name;
+    pr.rms = pm.placement.rms;
+    pr.angleDeg = pm.placement.angle * 180.0 / M_PI;
+    pr.reflected = pm.placement.reflected;
+    r.panels.push_back(pr);
+  }
+  r.unmatchedPanels = match.unmatchedPanels;
+  r.patternStitches = static_cast<int>(match.stitches.size());
+  r.mappedStitches = static_cast<int>(std::count_if(match.stitches.begin(), match.stitches.end(),
+                                                    [](const io::StitchMatch& s) { return s.mapped; }));
+}
+
 std::string inspectionText(const InspectionReport& r) {
   std::ostringstream o;
   o << "garment: " << r.garment << " (read in " << r.sourceUnit << ", reported in mm)\n";
   o << r.pieces.size() << " piece(s), " << r.seams.size() << " operation(s), " << r.detectedSeams
-    << " detected seam(s)\n\n";
-  o << "pieces:\n";
+    << " detected seam(s)\n";
+  if (!r.piecesFoundBy.empty()) o << "pieces found: " << r.piecesFoundBy << "\n";
+  if (!r.mirroredPieces.empty()) {
+    o << "mirrored (pattern mirrored to agree with its 3D faces):";
+    for (const auto& n : r.mirroredPieces) o << " " << n;
+    o << "\n";
+  }
+  o << "\npieces:\n";
   for (const auto& p : r.pieces) {
     o << "  " << p.name << ": " << p.vertices << " vertices, " << p.faces << " faces, area 2D "
-      << fmt("%.1f", p.area2d) << " mm2, 3D " << fmt("%.1f", p.area3d) << " mm2, ratio " << fmt("%.4f", p.areaRatio)
-      << ", " << p.boundaryLoops << " boundary loop(s)";
+      << fmt("%.1f", p.area2d) << " mm2, 3D " << fmt("%.1f", p.area3d) << " mm2, ratio " << fmt("%.4f", p.areaRatio);
+    if (p.areaVerdict != "plausible") o << " (" << p.areaVerdict << ")";
+    if (p.mirrored) o << ", mirrored";
+    o << ", " << p.boundaryLoops << " boundary loop(s)";
     if (!p.loopLengths2d.empty()) o << " (outer " << fmt("%.1f", p.loopLengths2d.front()) << " mm)";
     o << "\n";
   }
@@ -156,6 +186,15 @@ std::string inspectionText(const InspectionReport& r) {
         << "%; resampling added " << s.insertedA << " + " << s.insertedB << " vertices (largest 3D move "
         << fmt("%.3g", s.maxMove3d) << " mm)\n";
   }
+  if (!r.pattern.empty()) {
+    o << "\nGarmentCode pattern " << r.pattern << ": " << r.panels.size() << " panel(s) matched, "
+      << r.unmatchedPanels.size() << " unmatched; " << r.mappedStitches << " of " << r.patternStitches
+      << " stitch(es) mapped\n";
+    for (const auto& p : r.panels)
+      o << "  " << p.panel << " -> " << p.piece << ": RMS " << fmt("%.3g", p.rms) << " mm, rotated "
+        << fmt("%.1f", p.angleDeg) << " deg" << (p.reflected ? ", mirrored" : "") << "\n";
+    for (const auto& p : r.unmatchedPanels) o << "  " << p << ": no piece\n";
+  }
   if (r.resolution > 0)
     o << "\nfabric: about " << fmt("%.0f", r.estimatedBandNodes) << " nodes in the seam bands at the plan's "
       << fmt("%g", r.resolution) << " mm resolution\n";
@@ -171,10 +210,13 @@ std::string inspectionJson(const InspectionReport& r) {
   j["source_unit"] = r.sourceUnit;
   j["unit"] = "mm";
   j["detected_seams"] = r.detectedSeams;
+  j["pieces_found_by"] = r.piecesFoundBy;
+  j["mirrored_pieces"] = r.mirroredPieces;
   j["pieces"] = nlohmann::json::array();
   for (const auto& p : r.pieces)
     j["pieces"].push_back({{"name", p.name}, {"vertices", p.vertices}, {"faces", p.faces}, {"area_2d", p.area2d},
-                           {"area_3d", p.area3d}, {"area_ratio", p.areaRatio}, {"boundary_loops", p.boundaryLoops},
+                           {"area_3d", p.area3d}, {"area_ratio", p.areaRatio}, {"area_verdict", p.areaVerdict},
+                           {"mirrored", p.mirrored}, {"boundary_loops", p.boundaryLoops},
                            {"loop_lengths_2d", p.loopLengths2d}, {"flipped_triangles", p.flippedTriangles}});
   j["seams"] = nlohmann::json::array();
   for (const auto& s : r.seams) {
@@ -187,6 +229,14 @@ std::string inspectionJson(const InspectionReport& r) {
       js["sides"].push_back({{"pieces", sd.pieces}, {"chunks", sd.chunks}, {"segments", sd.segments},
                              {"length_2d", sd.length2d}, {"length_3d", sd.length3d}});
     j["seams"].push_back(std::move(js));
+  }
+  if (!r.pattern.empty()) {
+    nlohmann::json panels = nlohmann::json::array();
+    for (const auto& p : r.panels)
+      panels.push_back({{"panel", p.panel}, {"piece", p.piece}, {"rms", p.rms}, {"angle_deg", p.angleDeg},
+                        {"reflected", p.reflected}});
+    j["pattern"] = {{"file", r.pattern}, {"panels", panels}, {"unmatched_panels", r.unmatchedPanels},
+                    {"stitches", r.patternStitches}, {"mapped_stitches", r.mappedStitches}};
   }
   if (r.resolution > 0) j["fabric_estimate"] = {{"resolution", r.resolution}, {"band_nodes", std::llround(r.estimatedBandNodes)}};
   j["warnings"] = r.warnings;

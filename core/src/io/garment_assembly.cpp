@@ -4,9 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include "trueseams/garment/area_ratio.h"
+#include "trueseams/garment/orientation.h"
 #include "trueseams/garment/seam_detection.h"
 #include "trueseams/util/error.h"
 
@@ -89,6 +92,18 @@ int64_t cellOf(double x, double cell) {
   return static_cast<int64_t>(q);
 }
 
+std::string piecesFoundBy(PieceSource source, int pieces, const std::string& groupsFrom, int numbered) {
+  std::string out = std::to_string(pieces) + " piece(s), ";
+  switch (source) {
+    case PieceSource::Groups: out += "one per run of faces after " + groupsFrom; break;
+    case PieceSource::Islands: out += "the texture-coordinate islands of one welded mesh"; break;
+    case PieceSource::Components: out += "the unconnected 3D components (the file has no grouping)"; break;
+  }
+  if (numbered == pieces) out += ", numbered piece_<k> (no names in the file)";
+  else if (numbered > 0) out += ", " + std::to_string(numbered) + " without a name numbered piece_<k>";
+  return out;
+}
+
 }  // namespace
 
 const char* layoutName(GarmentLayout layout) {
@@ -113,26 +128,61 @@ GarmentSoup soupFromObj(const ObjData& obj, const std::string& source) {
     s.faceVt.push_back(f.vt);
     s.faceSource.push_back(f.line);
   }
-  // The first of g, o, usemtl that splits the faces into several sets names the pieces;
-  // failing that, the first one present names the single set.
-  auto distinct = [&](int ObjFace::*field) {
-    int first = -2;
-    for (const ObjFace& f : obj.faces) {
-      if (first == -2) first = f.*field;
-      else if (f.*field != first) return 2;
-    }
-    return (first >= 0) ? 1 : 0;
-  };
-  int ObjFace::*fields[3] = {&ObjFace::group, &ObjFace::object, &ObjFace::material};
-  const std::vector<std::string>* names[3] = {&obj.groups, &obj.objects, &obj.materials};
-  int chosen = -1;
-  for (int k = 0; k < 3 && chosen < 0; ++k) if (distinct(fields[k]) == 2) chosen = k;
-  for (int k = 0; k < 3 && chosen < 0; ++k) if (distinct(fields[k]) == 1) chosen = k;
-  if (chosen >= 0) {
-    s.groupNames = *names[chosen];
-    s.faceGroup.reserve(obj.faces.size());
-    for (const ObjFace& f : obj.faces) s.faceGroup.push_back(f.*fields[chosen]);
+  if (obj.groupStatements + obj.objectStatements + obj.materialStatements == 0) return s;
+  // Runs of faces between statements, merged where they share a corner.
+  std::unordered_map<int, int> runOf;
+  std::vector<int> faceRun(obj.faces.size()), runFace;
+  for (size_t f = 0; f < obj.faces.size(); ++f) {
+    auto it = runOf.emplace(obj.faces[f].statement, static_cast<int>(runFace.size())).first;
+    if (it->second == static_cast<int>(runFace.size())) runFace.push_back(static_cast<int>(f));
+    faceRun[f] = it->second;
   }
+  UnionFind merged(runFace.size());
+  {
+    PairTable corners(obj.v.size());
+    std::vector<int> cornerRun;
+    for (size_t f = 0; f < obj.faces.size(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int c = corners.get(obj.faces[f].v[k], obj.faces[f].vt[k]);
+        if (c == static_cast<int>(cornerRun.size())) cornerRun.push_back(faceRun[f]);
+        else merged.unite(cornerRun[c], faceRun[f]);
+      }
+  }
+  std::vector<int> groupOfRun(runFace.size(), -1), groupFace;
+  for (size_t r = 0; r < runFace.size(); ++r) {
+    const int root = merged.find(static_cast<int>(r));  // roots are the first run of each set
+    if (groupOfRun[root] < 0) { groupOfRun[root] = static_cast<int>(groupFace.size()); groupFace.push_back(runFace[root]); }
+    groupOfRun[r] = groupOfRun[root];
+  }
+  s.faceGroup.reserve(obj.faces.size());
+  for (size_t f = 0; f < obj.faces.size(); ++f) s.faceGroup.push_back(groupOfRun[faceRun[f]]);
+  // Names from each group's first face: the first of g, o, usemtl that is not empty and
+  // not shared with another group, else the first that is not empty.
+  const std::vector<std::string>* lists[3] = {&obj.groups, &obj.objects, &obj.materials};
+  int ObjFace::*fields[3] = {&ObjFace::group, &ObjFace::object, &ObjFace::material};
+  auto nameOf = [&](int group, int kind) -> std::string {
+    const int i = obj.faces[groupFace[group]].*fields[kind];
+    return i >= 0 ? (*lists[kind])[i] : std::string();
+  };
+  std::unordered_map<std::string, int> uses[3];
+  for (size_t gi = 0; gi < groupFace.size(); ++gi)
+    for (int k = 0; k < 3; ++k) ++uses[k][nameOf(static_cast<int>(gi), k)];
+  for (size_t gi = 0; gi < groupFace.size(); ++gi) {
+    std::string name, fallback;
+    for (int k = 0; k < 3 && name.empty(); ++k) {
+      const std::string n = nameOf(static_cast<int>(gi), k);
+      if (n.empty()) continue;
+      if (uses[k][n] == 1) name = n;
+      else if (fallback.empty()) fallback = n;
+    }
+    s.groupNames.push_back(name.empty() ? fallback : name);
+  }
+  std::string kinds;
+  const std::pair<int, const char*> counts[3] = {
+      {obj.groupStatements, "g"}, {obj.objectStatements, "o"}, {obj.materialStatements, "usemtl"}};
+  for (const auto& [n, k] : counts)
+    if (n > 0) kinds += (kinds.empty() ? "" : "/") + std::string(k);
+  s.groupsFrom = kinds + " statements";
   return s;
 }
 
@@ -143,6 +193,7 @@ GarmentSoup soupFromPly(const PlyData& ply, const std::string& source) {
   s.positions = ply.positions;
   s.faceV = ply.triangles;
   s.faceSource = ply.faceIndex;
+  if (!ply.facePiece.empty() || !ply.vertexPiece.empty()) s.groupsFrom = "PLY piece labels";
   // Piece labels → groups.
   std::vector<int> label;
   if (!ply.facePiece.empty()) {
@@ -238,28 +289,6 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
       warnings.push_back(file + ": " + std::to_string(repeated) + " degenerate face(s) repeating a vertex; skipped");
     const int unused = static_cast<int>(std::count(vUsed.begin(), vUsed.end(), 0));
 
-    // Layout.
-    auto groupOf = [&](size_t f) { return s.faceGroup.empty() ? -1 : s.faceGroup[f]; };
-    GarmentLayout layout = opt.layout;
-    if (layout == GarmentLayout::Auto) {
-      std::vector<int> vGroup(nv, -2);
-      bool shared = false, several = false;
-      int firstGroup = -2;
-      for (size_t f = 0; f < nf; ++f) {
-        if (!keep[f]) continue;
-        const int g = groupOf(f);
-        if (firstGroup == -2) firstGroup = g;
-        else if (g != firstGroup) several = true;
-        for (int v : s.faceV[f]) {
-          if (vGroup[v] == -2) vGroup[v] = g;
-          else if (vGroup[v] != g) shared = true;
-        }
-      }
-      layout = (several && !shared) ? GarmentLayout::Pieces : GarmentLayout::Welded;
-    }
-    if (layout == GarmentLayout::Welded && unused > 0)
-      warnings.push_back(file + ": " + std::to_string(unused) + " vertex position(s) used by no face; ignored");
-
     // Corner ids: distinct (v, vt).
     PairTable corners(nv);
     std::vector<std::array<int, 3>> faceCorner(nf);
@@ -267,60 +296,104 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
       if (keep[f])
         for (int k = 0; k < 3; ++k) faceCorner[f][k] = corners.get(s.faceV[f][k], s.faceVt[f][k]);
 
-    // Partition faces into pieces.
-    std::vector<int> pieceOfFace(nf, -1);
-    std::vector<std::string> names;
-    int nPieces = 0;
-    if (layout == GarmentLayout::Welded) {
-      // Islands: faces connected through shared (v, vt) corners.
-      UnionFind uf(nf);
-      std::vector<int> firstFace(corners.size(), -1);
+    // Islands (faces sharing a corner) and 3D components (faces sharing a v).
+    UnionFind islands(nf), components(nf);
+    {
+      std::vector<int> byCorner(corners.size(), -1), byV(nv, -1);
       for (size_t f = 0; f < nf; ++f) {
         if (!keep[f]) continue;
-        for (int c : faceCorner[f]) {
-          if (firstFace[c] < 0) firstFace[c] = static_cast<int>(f);
-          else uf.unite(firstFace[c], static_cast<int>(f));
+        const int fi = static_cast<int>(f);
+        for (int k = 0; k < 3; ++k) {
+          int& c = byCorner[faceCorner[f][k]];
+          if (c < 0) c = fi; else islands.unite(c, fi);
+          int& v = byV[s.faceV[f][k]];
+          if (v < 0) v = fi; else components.unite(v, fi);
         }
       }
-      std::vector<int> rank(nf, -1);
-      std::vector<int> islandGroup;
-      for (size_t f = 0; f < nf; ++f) {
+    }
+    auto countRoots = [&](UnionFind& uf) {
+      int n = 0;
+      for (size_t f = 0; f < nf; ++f) if (keep[f] && uf.find(static_cast<int>(f)) == static_cast<int>(f)) ++n;
+      return n;
+    };
+    const int nIslands = countRoots(islands), nComponents = countRoots(components);
+
+    // Grouping: the soup's groups when there are several; else 3D components when the
+    // file is an unwelded export without groups (each component one island).
+    auto groupOf = [&](size_t f) { return s.faceGroup.empty() ? -1 : s.faceGroup[f]; };
+    bool grouped = false;
+    {
+      int first = -2;
+      for (size_t f = 0; f < nf && !grouped; ++f) {
         if (!keep[f]) continue;
-        const int r = uf.find(static_cast<int>(f));
-        if (rank[r] < 0) { rank[r] = nPieces++; islandGroup.push_back(groupOf(f)); }
-        const int p = rank[r];
-        pieceOfFace[f] = p;
-        if (islandGroup[p] != groupOf(f)) islandGroup[p] = -1;  // mixed groups: no name
+        if (first == -2) first = groupOf(f);
+        else grouped = groupOf(f) != first;
       }
-      // An island takes its group's name when it is the only island of that group.
-      std::unordered_map<int, int> islandsPerGroup;
-      for (int g : islandGroup) if (g >= 0) ++islandsPerGroup[g];
-      for (int p = 0; p < nPieces; ++p) {
-        const int g = islandGroup[p];
-        names.push_back(g >= 0 && islandsPerGroup[g] == 1 && g < static_cast<int>(s.groupNames.size())
-                            ? s.groupNames[g] : "piece_" + std::to_string(p));
+    }
+    const bool unweldedComponents = !grouped && nComponents >= 2 && nComponents == nIslands;
+    GarmentLayout layout = opt.layout;
+    if (layout == GarmentLayout::Auto) {
+      if (grouped) {
+        std::vector<int> vGroup(nv, -2);
+        bool shared = false;
+        for (size_t f = 0; f < nf && !shared; ++f) {
+          if (!keep[f]) continue;
+          for (int v : s.faceV[f]) {
+            if (vGroup[v] == -2) vGroup[v] = groupOf(f);
+            else if (vGroup[v] != groupOf(f)) shared = true;
+          }
+        }
+        layout = shared ? GarmentLayout::Welded : GarmentLayout::Pieces;
+      } else {
+        layout = unweldedComponents ? GarmentLayout::Pieces : GarmentLayout::Welded;
       }
-    } else {
+    }
+    if (layout == GarmentLayout::Welded && unused > 0)
+      warnings.push_back(file + ": " + std::to_string(unused) + " vertex position(s) used by no face; ignored");
+    const PieceSource source =
+        layout == GarmentLayout::Welded ? PieceSource::Islands : grouped ? PieceSource::Groups : PieceSource::Components;
+
+    // Partition faces into pieces, numbered in order of their first face.
+    std::vector<int> pieceOfFace(nf, -1);
+    std::vector<int> pieceGroup;  // the group of every face of the piece, or -1 if mixed
+    {
       std::unordered_map<int, int> rank;
       for (size_t f = 0; f < nf; ++f) {
         if (!keep[f]) continue;
-        const int g = groupOf(f);
-        auto it = rank.find(g);
-        if (it == rank.end()) {
-          it = rank.emplace(g, nPieces).first;
-          names.push_back(g >= 0 && g < static_cast<int>(s.groupNames.size()) ? s.groupNames[g]
-                                                                            : "piece_" + std::to_string(nPieces));
-          ++nPieces;
-        }
+        const int key = source == PieceSource::Islands ? islands.find(static_cast<int>(f))
+                        : source == PieceSource::Components ? components.find(static_cast<int>(f))
+                                                            : groupOf(f);
+        auto it = rank.emplace(key, static_cast<int>(pieceGroup.size())).first;
+        if (it->second == static_cast<int>(pieceGroup.size())) pieceGroup.push_back(groupOf(f));
         pieceOfFace[f] = it->second;
+        if (pieceGroup[it->second] != groupOf(f)) pieceGroup[it->second] = -1;
       }
     }
-    // Names must be unique within the garment.
+    const int nPieces = static_cast<int>(pieceGroup.size());
+    // A piece takes its group's name when it is that group's only piece; names are unique.
+    std::vector<std::string> names(nPieces);
+    int numbered = 0;
     {
-      std::unordered_map<std::string, int> count;
+      std::unordered_map<int, int> piecesPerGroup;
+      for (int gi : pieceGroup) if (gi >= 0) ++piecesPerGroup[gi];
+      for (int p = 0; p < nPieces; ++p) {
+        const int gi = pieceGroup[p];
+        if (gi >= 0 && piecesPerGroup[gi] == 1 && gi < static_cast<int>(s.groupNames.size())) names[p] = s.groupNames[gi];
+        if (names[p].empty()) { names[p] = "piece_" + std::to_string(p); ++numbered; }
+      }
+      // Repeats become "<name>_<k>", skipping names already taken.
+      std::unordered_set<std::string> taken(names.begin(), names.end());
+      std::unordered_map<std::string, int> seen;
       for (auto& n : names) {
-        if (n.empty()) n = "piece";
-        if (count[n]++ > 0) n += "_" + std::to_string(count[n] - 1);
+        const std::string base = n;
+        if (seen[base]++ == 0) continue;
+        std::string candidate;
+        for (int k = seen[base] - 1;; ++k) {
+          candidate = base + "_" + std::to_string(k);
+          if (!taken.count(candidate)) break;
+        }
+        taken.insert(candidate);
+        n = candidate;
       }
     }
 
@@ -334,24 +407,8 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
     OmerrMute mute;
     std::vector<int> local(corners.size(), -1);
     int skippedTotal = 0;
-    // Orientation from the signed pattern area. When every piece runs clockwise the file
-    // simply winds its faces the other way: flip the faces. When only some do, their UVs
-    // were exported mirrored: mirror the pattern instead, which keeps the file's 3D
-    // winding consistent with the other pieces (seam sides must run opposite ways, and
-    // the right side must face outward in 3D and +z in the pattern, DESIGN.md §3).
-    std::vector<double> area2(nPieces, 0.0);
-    for (int p = 0; p < nPieces; ++p)
-      for (int f : facesOf[p]) {
-        const auto& t = s.faceVt[f];
-        area2[p] += orient2d(s.texcoords[t[0]], s.texcoords[t[1]], s.texcoords[t[2]]);
-      }
-    const bool allClockwise = std::all_of(area2.begin(), area2.end(), [](double a) { return a < 0; });
-    if (allClockwise)
-      warnings.push_back(file + ": every piece's pattern runs clockwise (faces wound the other way); faces flipped");
     for (int p = 0; p < nPieces; ++p) {
       const auto& fl = facesOf[p];
-      const bool flip = allClockwise;
-      const bool mirror = !allClockwise && area2[p] < 0;
       // Built in place: a Piece's mesh is expensive to copy.
       g.pieces.emplace_back();
       Piece& piece = g.pieces.back();
@@ -371,9 +428,7 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
         const int c = faceCorner[f][k];
         if (local[c] < 0) {
           const int v = s.faceV[f][k], t = s.faceVt[f][k];
-          Vec2d uv = s.texcoords[t] * sc;
-          if (mirror) uv[0] = -uv[0];
-          VertexHandle vh = piece.addVertex(s.positions[v] * sc, uv);
+          VertexHandle vh = piece.addVertex(s.positions[v] * sc, s.texcoords[t] * sc);
           piece.setSourceIndex(vh, v + 1);
           piece.setWorldId(vh, v);
           local[c] = vh.idx();
@@ -381,22 +436,13 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
         }
         return VertexHandle(local[c]);
       };
-      int nonManifold = 0, flipped = 0, zeroArea = 0;
+      int nonManifold = 0;
       for (int f : fl) {
-        VertexHandle a = vertexFor(f, 0), b = vertexFor(f, 1), c = vertexFor(f, 2);
-        if (flip) std::swap(b, c);
-        const double o = orient2d(piece.pattern(a), piece.pattern(b), piece.pattern(c));
-        FaceHandle fh = piece.mesh.add_face(a, b, c);
-        if (!fh.is_valid()) { ++nonManifold; continue; }
-        if (o < 0) ++flipped;
-        else if (o == 0) ++zeroArea;
+        FaceHandle fh = piece.mesh.add_face(vertexFor(f, 0), vertexFor(f, 1), vertexFor(f, 2));
+        if (!fh.is_valid()) ++nonManifold;
       }
       for (int c : touched) local[c] = -1;
       const std::string pref = file + ": piece '" + piece.name + "': ";
-      if (mirror)
-        warnings.push_back(pref + "pattern ran clockwise (mirror-exported texture coordinates); pattern mirrored (u -> -u)");
-      if (flipped > 0) warnings.push_back(pref + std::to_string(flipped) + " pattern triangle(s) flipped against the piece");
-      if (zeroArea > 0) warnings.push_back(pref + std::to_string(zeroArea) + " pattern triangle(s) of zero area");
       if (nonManifold > 0) warnings.push_back(pref + std::to_string(nonManifold) + " non-manifold face(s) skipped");
       skippedTotal += nonManifold;
       if (piece.mesh.n_faces() == 0) {
@@ -409,6 +455,19 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
       for (auto v : piece.mesh.vertices())
         if (piece.mesh.is_isolated(v)) { piece.mesh.delete_vertex(v, false); isolated = true; }
       if (isolated) piece.mesh.garbage_collection();
+      // Patterns run counter-clockwise against their faces (mirror-exported UVs do not).
+      if (piece.patternArea() < 0) mirrorPattern(piece);
+      int flipped = 0, zeroArea = 0;
+      for (auto f : piece.mesh.faces()) {
+        auto it = piece.mesh.cfv_iter(f);
+        const Vec2d& a = piece.pattern(*it++);
+        const Vec2d& b = piece.pattern(*it++);
+        const double o = orient2d(a, b, piece.pattern(*it));
+        if (o < 0) ++flipped;
+        else if (o == 0) ++zeroArea;
+      }
+      if (flipped > 0) warnings.push_back(pref + std::to_string(flipped) + " pattern triangle(s) flipped against the piece");
+      if (zeroArea > 0) warnings.push_back(pref + std::to_string(zeroArea) + " pattern triangle(s) of zero area");
     }
     if (g.pieces.empty()) throw InputError(file, "", "no usable face: every face is degenerate or non-manifold");
 
@@ -470,8 +529,39 @@ Status assembleGarment(const GarmentSoup& s, const AssemblyOptions& opt, Garment
     }
 
     g.warnings = std::move(warnings);
+    const OrientationResult orient = orientPieces(g, {}, file);
+    int mirrored = 0, reversed = 0;
+    for (size_t p = 0; p < g.pieces.size(); ++p) {
+      mirrored += g.pieces[p].patternMirrored;
+      reversed += orient.flipped[p];
+    }
+    if (reversed == static_cast<int>(g.pieces.size()) && mirrored == 0) {
+      g.warnings.push_back(file + ": every piece's pattern runs clockwise (faces wound the other way); faces flipped");
+    } else {
+      for (size_t p = 0; p < g.pieces.size(); ++p) {
+        const Piece& pc = g.pieces[p];
+        const std::string pref = file + ": piece '" + pc.name + "': ";
+        if (pc.patternMirrored && orient.flipped[p])
+          g.warnings.push_back(pref + "pattern mirrored relative to its 3D faces (its normals pointed " +
+                               (orient.outwardDecided[p] ? "into the garment" : "against those of the pieces sewn to it") +
+                               "); faces reversed and pattern mirrored (u -> -u)");
+        else if (pc.patternMirrored)
+          g.warnings.push_back(pref + "pattern ran clockwise (mirror-exported texture coordinates); pattern mirrored (u -> -u)");
+        else if (orient.flipped[p])
+          g.warnings.push_back(pref + "pattern and faces both wound clockwise; faces reversed");
+      }
+    }
+    for (const Piece& pc : g.pieces) {
+      const double a2 = pc.patternArea();
+      const AreaRatioCheck rc = checkAreaRatio(a2 > 0 ? pc.worldArea() / a2 : 0.0);
+      if (rc.verdict != AreaRatioVerdict::Plausible) g.warnings.push_back(file + ": piece '" + pc.name + "': " + rc.message);
+    }
+    g.piecesFoundBy = piecesFoundBy(source, static_cast<int>(g.pieces.size()), s.groupsFrom, numbered);
     detectSeams(g);
     if (info) {
+      info->pieceSource = source;
+      info->mirroredPieces = mirrored;
+      info->reversedPieces = reversed;
       info->layout = layout;
       info->weldTolerance = tol;
       info->unusedVertices = unused;

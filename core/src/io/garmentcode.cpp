@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include "trueseams/util/atomic_file.h"
@@ -136,10 +137,6 @@ double perimeter(const std::vector<Vec2d>& p) {
   return l;
 }
 
-Vec2d transformPoint(const std::array<double, 4>& m, const Vec2d& p) {
-  return Vec2d(m[0] * p[0] + m[1] * p[1], m[2] * p[0] + m[3] * p[1]);
-}
-
 }  // namespace
 
 int GarmentCodePattern::findPanel(const std::string& name) const {
@@ -265,12 +262,26 @@ Status parseGarmentCode(std::string_view text, const std::string& filename, Garm
       const Json& st = c.array(pattern["stitches"], "/pattern/stitches");
       for (size_t i = 0; i < st.size(); ++i) {
         const std::string sp = "/pattern/stitches/" + std::to_string(i);
-        const Json& pairJ = c.array(st[i], sp, 2);
-        if (pairJ.size() != 2) c.fail(sp, "expected 2 sides, found " + std::to_string(pairJ.size()));
+        // Two forms: [{panel, edge}, {panel, edge}], or the older {"from": ..., "to": ...}.
+        const Json* sides[2];
+        std::string sidePaths[2];
+        if (st[i].is_object()) {
+          sides[0] = &c.member(st[i], "from", sp);
+          sides[1] = &c.member(st[i], "to", sp);
+          sidePaths[0] = sp + "/from";
+          sidePaths[1] = sp + "/to";
+        } else {
+          const Json& pairJ = c.array(st[i], sp, 2);
+          if (pairJ.size() != 2) c.fail(sp, "expected 2 sides, found " + std::to_string(pairJ.size()));
+          for (int k = 0; k < 2; ++k) {
+            sides[k] = &pairJ[k];
+            sidePaths[k] = sp + "/" + std::to_string(k);
+          }
+        }
         GarmentCodeStitch s;
         for (int k = 0; k < 2; ++k) {
-          const std::string sidePath = sp + "/" + std::to_string(k);
-          const Json& side = pairJ[k];
+          const std::string& sidePath = sidePaths[k];
+          const Json& side = *sides[k];
           const Json& pn = c.member(side, "panel", sidePath);
           if (!pn.is_string()) c.fail(sidePath + "/panel", std::string("expected a panel name, found ") + pn.type_name());
           GarmentCodeStitchSide ss;
@@ -322,8 +333,127 @@ std::vector<Vec2d> sampleEdge(const GarmentCodePanel& panel, int edge, int curve
   return out;
 }
 
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+PanelPlacement makePlacement(double angle, bool reflected, const Vec2d& t) {
+  PanelPlacement p;
+  p.angle = std::remainder(angle, kTwoPi);
+  if (p.angle <= -0.5 * kTwoPi) p.angle += kTwoPi;
+  p.reflected = reflected;
+  p.translation = t;
+  return p;
+}
+
+// Nearest point on a closed polyline, and the unit normal of the boundary there.
+Vec2d nearestOnClosed(const Vec2d& x, const std::vector<Vec2d>& poly, double* dist2, Vec2d* normal = nullptr) {
+  double best = std::numeric_limits<double>::infinity();
+  Vec2d bestPt = x;
+  size_t bestSeg = 0;
+  for (size_t s = 0; s < poly.size(); ++s) {
+    const Vec2d& a = poly[s];
+    const Vec2d ab = poly[(s + 1) % poly.size()] - a;
+    const double l2 = ab.sqrnorm();
+    const double t = l2 > 0 ? std::clamp(((x - a) | ab) / l2, 0.0, 1.0) : 0.0;
+    const Vec2d y = a + ab * t;
+    const double d2 = (y - x).sqrnorm();
+    if (d2 < best) { best = d2; bestPt = y; bestSeg = s; }
+  }
+  if (dist2) *dist2 = best;
+  if (normal) {
+    const Vec2d ab = poly[(bestSeg + 1) % poly.size()] - poly[bestSeg];
+    *normal = ab.norm() > 0 ? Vec2d(-ab[1], ab[0]) / ab.norm() : Vec2d(0, 0);
+  }
+  return bestPt;
+}
+
+// Every k-th point, for the cheap passes.
+std::vector<Vec2d> subsample(const std::vector<Vec2d>& pts, size_t count) {
+  if (pts.size() <= count) return pts;
+  std::vector<Vec2d> out;
+  for (size_t k = 0; k < count; ++k) out.push_back(pts[k * pts.size() / count]);
+  return out;
+}
+
+// Rigid ICP of panel samples `q` (panel frame) onto the closed polyline `target`, the
+// reflection fixed: nearest points, the worst 30% left out (an edge the mesh lacks, a
+// curve exported straight, must not drag the rest), then the least-squares motion:
+// point to point (2D Procrustes; robust from far) or point to line (linearised, fast to
+// converge once close: point to point creeps along the outline).
+void rigidIcp(const std::vector<Vec2d>& q, const std::vector<Vec2d>& target, int iterations, bool pointToLine,
+              double diag, PanelPlacement& pl) {
+  std::vector<std::pair<double, size_t>> order(q.size());
+  std::vector<Vec2d> x(q.size()), y(q.size()), nrm(q.size());
+  if (q.size() < 3 || target.size() < 2) return;
+  const size_t keep = std::max<size_t>(3, q.size() * 7 / 10);
+  for (int it = 0; it < iterations; ++it) {
+    for (size_t k = 0; k < q.size(); ++k) {
+      double d2;
+      x[k] = pl.apply(q[k]);
+      y[k] = nearestOnClosed(x[k], target, &d2, &nrm[k]);
+      order[k] = {d2, k};
+    }
+    std::nth_element(order.begin(), order.begin() + (keep - 1), order.end());
+    Vec2d cx(0, 0), cy(0, 0);
+    for (size_t i = 0; i < keep; ++i) {
+      cx += x[order[i].second];
+      cy += y[order[i].second];
+    }
+    cx /= static_cast<double>(keep);
+    cy /= static_cast<double>(keep);
+    // The update: rotate by `delta` about cx, then move by `shift`.
+    double delta = 0;
+    Vec2d shift(0, 0);
+    if (pointToLine) {
+      Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+      for (size_t i = 0; i < keep; ++i) {
+        const size_t k = order[i].second;
+        const Vec2d r = x[k] - cx;
+        const Eigen::Vector3d j(nrm[k][0] * -r[1] + nrm[k][1] * r[0], nrm[k][0], nrm[k][1]);
+        jtj += j * j.transpose();
+        jtr += j * ((x[k] - y[k]) | nrm[k]);
+      }
+      const Eigen::Vector3d z = jtj.ldlt().solve(-jtr);
+      if (!z.allFinite()) break;
+      delta = z[0];
+      shift = Vec2d(z[1], z[2]);
+    } else {
+      double sxx = 0, sxy = 0;  // sums of a.b and a x b over the centred pairs
+      for (size_t i = 0; i < keep; ++i) {
+        const Vec2d a = x[order[i].second] - cx, b = y[order[i].second] - cy;
+        sxx += a[0] * b[0] + a[1] * b[1];
+        sxy += a[0] * b[1] - a[1] * b[0];
+      }
+      delta = std::atan2(sxy, sxx);
+      shift = cy - cx;
+    }
+    const double c = std::cos(delta), sn = std::sin(delta);
+    const Vec2d t = pl.translation - cx;
+    pl = makePlacement(pl.angle + delta, pl.reflected, Vec2d(c * t[0] - sn * t[1], sn * t[0] + c * t[1]) + cx + shift);
+    if (shift.norm() + std::abs(delta) * diag < 1e-10 * std::max(diag, 1e-300)) break;
+  }
+}
+
+}  // namespace
+
+Vec2d PanelPlacement::apply(const Vec2d& p) const {
+  const double c = std::cos(angle), s = std::sin(angle);
+  const double x = p[0], y = reflected ? -p[1] : p[1];
+  return Vec2d(c * x - s * y + translation[0], s * x + c * y + translation[1]);
+}
+
+Vec2d PanelPlacement::applyInverse(const Vec2d& q) const {
+  const double c = std::cos(angle), s = std::sin(angle);
+  const Vec2d d = q - translation;
+  const double x = c * d[0] + s * d[1], y = -s * d[0] + c * d[1];
+  return Vec2d(x, reflected ? -y : y);
+}
+
 GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePattern& pattern,
                                   const GarmentCodeMatchOptions& opt) {
+  TRUESEAMS_ASSERT(opt.rotationSeeds >= 1 && opt.tolerance > 0, "GarmentCode match options out of range");
   GarmentCodeMatch result;
   constexpr int kSamples = 256;
   const size_t np = pattern.panels.size(), nq = garment.pieces.size();
@@ -334,16 +464,16 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
   for (size_t i = 0; i < np; ++i) {
     const GarmentCodePanel& pn = pattern.panels[i];
     for (int e = 0; e < static_cast<int>(pn.edges.size()); ++e) {
-      auto s = sampleEdge(pn, e);
-      panelPoly[i].insert(panelPoly[i].end(), s.begin(), s.end() - 1);
+      auto smp = sampleEdge(pn, e);
+      panelPoly[i].insert(panelPoly[i].end(), smp.begin(), smp.end() - 1);
     }
     panelSamples[i] = resampleClosed(panelPoly[i], kSamples);
     Vec2d lo(1e300, 1e300), hi(-1e300, -1e300);
     for (const Vec2d& p : panelPoly[i]) { lo.minimize(p); hi.maximize(p); }
     panelDiag[i] = (hi - lo).norm();
   }
-  // Piece outlines: the outer boundary loop in pattern space.
-  std::vector<std::vector<Vec2d>> piecePoly(nq), pieceSamples(nq);
+  // Piece outlines: the outer boundary loop in pattern space; resampled copies for ICP.
+  std::vector<std::vector<Vec2d>> piecePoly(nq), pieceSamples(nq), pieceDense(nq);
   std::vector<int> outerLoop(nq, -1);
   for (size_t j = 0; j < nq; ++j) {
     const Piece& pc = garment.pieces[j];
@@ -351,6 +481,7 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
     if (outerLoop[j] < 0) continue;
     for (int v : pc.boundary[outerLoop[j]].vertices) piecePoly[j].push_back(pc.pattern(v));
     pieceSamples[j] = resampleClosed(piecePoly[j], kSamples);
+    pieceDense[j] = piecePoly[j].size() > 4 * kSamples ? resampleClosed(piecePoly[j], 4 * kSamples) : piecePoly[j];
   }
   // 3D hints: where each panel and piece sits relative to the garment's centre.
   Vec3d panelMean(0, 0, 0), pieceMean(0, 0, 0);
@@ -363,164 +494,236 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
     pieceMean += pieceCentre[j] / static_cast<double>(nq);
   }
 
-  std::vector<std::array<double, 4>> transforms = {{1, 0, 0, 1}};
-  if (opt.allowAxisFlips)
-    transforms = {{1, 0, 0, 1}, {1, 0, 0, -1}, {-1, 0, 0, 1}, {-1, 0, 0, -1},
-                  {0, -1, 1, 0}, {0, 1, -1, 0}, {0, 1, 1, 0}, {0, -1, -1, 0}};
-
   struct Candidate {
     double cost;
-    int panel, piece, transform;
-    Vec2d offset;
-    double rms;
+    int panel, piece;
+    std::vector<PanelPlacement> fits;  // best first; the others fit (almost) as well
   };
   std::vector<Candidate> cands;
   for (size_t i = 0; i < np; ++i) {
     const double signedAreaP = polyArea(panelPoly[i]);
     const double areaP = std::abs(signedAreaP), perP = perimeter(panelPoly[i]);
+    const double diag = std::max(panelDiag[i], 1e-300);
+    const std::vector<Vec2d> coarseQ = subsample(panelSamples[i], 64), midQ = subsample(panelSamples[i], 128);
+    const Vec2d cp = lineCentroid(panelPoly[i]);
     for (size_t j = 0; j < nq; ++j) {
       if (piecePoly[j].size() < 3) continue;
       const double areaQ = std::abs(polyArea(piecePoly[j])), perQ = perimeter(piecePoly[j]);
       // Cheap rejection: far different sizes cannot be the same panel.
       if (areaP <= 0 || areaQ <= 0 || std::abs(areaQ / areaP - 1) > 0.5 || std::abs(perQ / perP - 1) > 0.5) continue;
       const Vec2d cq = lineCentroid(piecePoly[j]);
-      double bestRms = std::numeric_limits<double>::infinity(), bestScore = bestRms;
-      int bestT = 0;
-      Vec2d bestOff(0, 0);
-      for (size_t t = 0; t < transforms.size(); ++t) {
-        std::vector<Vec2d> q(panelSamples[i].size());
-        for (size_t k = 0; k < q.size(); ++k) q[k] = transformPoint(transforms[t], panelSamples[i][k]);
-        std::vector<Vec2d> qPoly(panelPoly[i].size());
-        for (size_t k = 0; k < qPoly.size(); ++k) qPoly[k] = transformPoint(transforms[t], panelPoly[i][k]);
-        Vec2d off = cq - lineCentroid(qPoly);
-        // Refine the translation (ICP, translation only, trimmed): sampled centroids
-        // differ when the outlines do, and an edge the mesh lacks (a curve exported
-        // straight) must not drag the rest out of place, so the worst 30% of
-        // correspondences do not vote.
-        double rms = 0;
-        std::vector<std::pair<double, Vec2d>> corr(q.size());
-        for (int iter = 0; iter < 12; ++iter) {
-          const auto& poly = piecePoly[j];
-          for (size_t k = 0; k < q.size(); ++k) {
-            const Vec2d x = q[k] + off;
+      const std::vector<Vec2d> coarseTarget = subsample(pieceSamples[j], 128);
+      // Seeds: centroids aligned, every rotation step, both reflections; scored cheaply.
+      struct Seed { double score; PanelPlacement pl; };
+      std::vector<Seed> seeds;
+      const int nSeeds = opt.rigid ? opt.rotationSeeds : 1;
+      for (int refl = 0; refl < (opt.rigid ? 2 : 1); ++refl)
+        for (int k = 0; k < nSeeds; ++k) {
+          PanelPlacement pl = makePlacement(kTwoPi * k / nSeeds, refl == 1, Vec2d(0, 0));
+          pl.translation = cq - pl.apply(cp);
+          double sum = 0;
+          for (const Vec2d& q : coarseQ) {
+            const Vec2d x = pl.apply(q);
             double best = std::numeric_limits<double>::infinity();
-            Vec2d bestPt = x;
-            for (size_t s = 0; s < poly.size(); ++s) {
-              const Vec2d& a = poly[s];
-              const Vec2d& b = poly[(s + 1) % poly.size()];
-              const Vec2d ab = b - a;
-              const double l2 = ab.sqrnorm();
-              const double tt = l2 > 0 ? std::clamp(((x - a) | ab) / l2, 0.0, 1.0) : 0.0;
-              const Vec2d y = a + ab * tt;
-              const double d2 = (y - x).sqrnorm();
-              if (d2 < best) { best = d2; bestPt = y; }
-            }
-            corr[k] = {best, bestPt - x};
+            for (const Vec2d& y : coarseTarget) best = std::min(best, (y - x).sqrnorm());
+            sum += best;
           }
-          double sum2 = 0;
-          for (const auto& cpair : corr) sum2 += cpair.first;
-          rms = sum2 / q.size();  // forward part; the symmetric part is added below
-          const size_t keep = std::max<size_t>(1, corr.size() * 7 / 10);
-          std::nth_element(corr.begin(), corr.begin() + (keep - 1), corr.end(),
-                           [](const auto& x, const auto& y) { return x.first < y.first; });
-          Vec2d shift(0, 0);
-          for (size_t k = 0; k < keep; ++k) shift += corr[k].second;
-          shift /= static_cast<double>(keep);
-          if (iter == 11 || shift.norm() < 1e-9 * std::max(panelDiag[i], 1e-12)) break;
-          off += shift;
+          seeds.push_back({sum / coarseQ.size(), pl});
         }
-        {
+      // Refine the two best seeds of each reflection.
+      std::vector<PanelPlacement> fits;
+      for (int refl = 0; refl < (opt.rigid ? 2 : 1); ++refl) {
+        std::vector<Seed> mine;
+        for (const Seed& sd : seeds) if (sd.pl.reflected == (refl == 1)) mine.push_back(sd);
+        std::sort(mine.begin(), mine.end(), [](const Seed& x, const Seed& y) { return x.score < y.score; });
+        for (size_t k = 0; k < std::min<size_t>(2, mine.size()); ++k) {
+          PanelPlacement pl = mine[k].pl;
+          if (opt.rigid) {
+            rigidIcp(midQ, coarseTarget, 20, false, diag, pl);
+            rigidIcp(panelSamples[i], pieceDense[j], 20, true, diag, pl);
+          } else {
+            // Translation only: trimmed mean shift.
+            for (int it = 0; it < 15; ++it) {
+              std::vector<std::pair<double, Vec2d>> corr;
+              for (const Vec2d& q : panelSamples[i]) {
+                double d2;
+                const Vec2d x = pl.apply(q);
+                corr.push_back({0, nearestOnClosed(x, pieceDense[j], &d2) - x});
+                corr.back().first = d2;
+              }
+              const size_t keep = std::max<size_t>(1, corr.size() * 7 / 10);
+              std::nth_element(corr.begin(), corr.begin() + (keep - 1), corr.end(),
+                               [](const auto& x, const auto& y) { return x.first < y.first; });
+              Vec2d shift(0, 0);
+              for (size_t m = 0; m < keep; ++m) shift += corr[m].second;
+              pl.translation += shift / static_cast<double>(keep);
+            }
+          }
           // Symmetric distance once aligned: piece samples against the panel outline too,
           // so a panel matching only part of a larger piece does not score well.
-          // (Against the full outline, not its samples, which cut corners.)
-          std::vector<Vec2d> aligned(qPoly.size());
-          for (size_t k = 0; k < qPoly.size(); ++k) aligned[k] = qPoly[k] + off;
-          double back2 = 0;
-          for (const Vec2d& p : pieceSamples[j]) back2 += polyDist2(p, aligned, true);
-          rms = std::sqrt(0.5 * (rms + back2 / pieceSamples[j].size()));
+          // (Against the full outlines, not their samples, which cut corners.)
+          std::vector<Vec2d> placed(panelPoly[i].size());
+          for (size_t m = 0; m < placed.size(); ++m) placed[m] = pl.apply(panelPoly[i][m]);
+          double fwd = 0, back = 0;
+          for (const Vec2d& q : panelSamples[i]) fwd += polyDist2(pl.apply(q), piecePoly[j], true);
+          for (const Vec2d& p : pieceSamples[j]) back += polyDist2(p, placed, true);
+          pl.rms = std::sqrt(0.5 * (fwd / panelSamples[i].size() + back / pieceSamples[j].size()));
+          fits.push_back(pl);
         }
-        // Near-symmetric panels fit a rotation and a mirror almost equally well; then the
-        // panel's own winding decides: pieces run counter-clockwise, so a clockwise panel
-        // (GarmentCode lists mirrored panels so) is a mirror of its piece.
-        const double det = transforms[t][0] * transforms[t][3] - transforms[t][1] * transforms[t][2];
-        const double score = rms / std::max(panelDiag[i], 1e-12) + ((det > 0) == (signedAreaP > 0) ? 0.0 : 1e-3);
-        if (score < bestScore) { bestScore = score; bestRms = rms; bestT = static_cast<int>(t); bestOff = off; }
       }
-      const double rel = bestRms / std::max(panelDiag[i], 1e-12);
+      // Near-symmetric panels fit a rotation and a mirror almost equally well; the panel's
+      // own winding orders them: pieces run counter-clockwise, so a clockwise panel
+      // (GarmentCode lists mirrored panels so) is a mirror of its piece. Stitches decide
+      // between them later.
+      auto score = [&](const PanelPlacement& pl) {
+        return pl.rms / diag + (pl.reflected == (signedAreaP > 0) ? 1e-3 : 0.0);
+      };
+      std::sort(fits.begin(), fits.end(), [&](const PanelPlacement& x, const PanelPlacement& y) { return score(x) < score(y); });
+      const double rel = fits.empty() ? std::numeric_limits<double>::infinity() : fits.front().rms / diag;
       if (!(rel <= opt.tolerance)) continue;  // also drops NaN from degenerate outlines
-      // Tie-break between mirror-identical panels by where they sit in 3D.
+      // Keep the alternatives that fit about as well and really differ.
+      std::vector<PanelPlacement> distinct;
+      const double slack = std::max(1.5 * fits.front().rms, fits.front().rms + 2e-3 * diag);
+      for (const PanelPlacement& f : fits) {
+        if (f.rms > slack) continue;
+        bool same = false;
+        for (const PanelPlacement& d : distinct)
+          same |= d.reflected == f.reflected && std::abs(std::remainder(d.angle - f.angle, kTwoPi)) < 0.1 &&
+                  (d.translation - f.translation).norm() < 0.05 * diag;
+        if (!same) distinct.push_back(f);
+      }
+      // Tie-break between pieces of one shape by where they sit in 3D.
       double hint = 0;
       const Vec3d a = pattern.panels[i].translation - panelMean, b = pieceCentre[j] - pieceMean;
       if (a.norm() > 0 && b.norm() > 0) hint = 0.5 * (1 - (a | b) / (a.norm() * b.norm()));
       if (!std::isfinite(hint)) hint = 0;
-      cands.push_back({rel + 0.01 * hint, static_cast<int>(i), static_cast<int>(j), bestT, bestOff, bestRms});
+      cands.push_back({rel + 0.01 * hint, static_cast<int>(i), static_cast<int>(j), std::move(distinct)});
     }
   }
   std::sort(cands.begin(), cands.end(), [](const Candidate& x, const Candidate& y) {
     return x.cost < y.cost || (x.cost == y.cost && (x.panel < y.panel || (x.panel == y.panel && x.piece < y.piece)));
   });
+
+  // Panel edges -> ranges on the piece's outer loop, for one placement.
+  auto mapEdges = [&](PanelMatch& m, std::vector<std::string>* warnings) {
+    const GarmentCodePanel& pn = pattern.panels[m.panel];
+    const Piece& pc = garment.pieces[m.piece];
+    const int loop = outerLoop[m.piece];
+    const auto& lv = pc.boundary[loop].vertices;
+    const int n = static_cast<int>(lv.size());
+    m.edges.clear();
+    m.edgeReversed.clear();
+    std::vector<int> nearest(pn.vertices.size(), 0);
+    for (size_t k = 0; k < pn.vertices.size(); ++k) {
+      const Vec2d x = m.placement.apply(pn.vertices[k]);
+      double best = std::numeric_limits<double>::infinity();
+      for (int sv = 0; sv < n; ++sv) {
+        const double d2 = (pc.pattern(lv[sv]) - x).sqrnorm();
+        if (d2 < best) { best = d2; nearest[k] = sv; }
+      }
+    }
+    for (int e = 0; e < static_cast<int>(pn.edges.size()); ++e) {
+      std::vector<Vec2d> curve = sampleEdge(pn, e);
+      for (Vec2d& p : curve) p = m.placement.apply(p);
+      const int ps = nearest[pn.edges[e].start], pe = nearest[pn.edges[e].end];
+      BoundaryRange r{-1, -1, 0, 0};
+      bool reversed = false;
+      if (ps == pe) {
+        if (warnings)
+          warnings->push_back("panel '" + pn.name + "' edge " + std::to_string(e) +
+                              ": both endpoints map to the same boundary vertex; edge left unmapped");
+      } else {
+        // Two candidate runs between the endpoint vertices; keep the one on the curve.
+        auto meanDist = [&](int from, int segs) {
+          double sum = 0;
+          for (int k = 0; k <= segs; ++k) sum += std::sqrt(polyDist2(pc.pattern(lv[(from + k) % n]), curve, false));
+          return sum / (segs + 1);
+        };
+        const int fwd = ((pe - ps) % n + n) % n, bwd = n - fwd;
+        if (meanDist(ps, fwd) <= meanDist(pe, bwd)) r = BoundaryRange{m.piece, loop, ps, fwd};
+        else { r = BoundaryRange{m.piece, loop, pe, bwd}; reversed = true; }
+      }
+      m.edges.push_back(r);
+      m.edgeReversed.push_back(reversed);
+    }
+  };
+
   std::vector<char> panelDone(np, 0), pieceDone(nq, 0);
-  for (const Candidate& c : cands) {
+  std::vector<std::vector<PanelPlacement>> alternatives;
+  for (Candidate& c : cands) {
     if (panelDone[c.panel] || pieceDone[c.piece]) continue;
     panelDone[c.panel] = pieceDone[c.piece] = 1;
     PanelMatch m;
     m.panel = c.panel;
     m.piece = c.piece;
-    m.transform = transforms[c.transform];
-    m.offset = c.offset;
-    m.rmsDistance = c.rms;
-    const GarmentCodePanel& pn = pattern.panels[c.panel];
-    const Piece& pc = garment.pieces[c.piece];
-    if (c.rms > 0.01 * panelDiag[c.panel])
-      result.warnings.push_back("panel '" + pn.name + "' matches piece '" + pc.name + "' only loosely (RMS boundary distance " +
-                                std::to_string(c.rms) + " mm): the pattern and the mesh may differ");
-    // Edges → ranges on the outer loop.
-    const int loop = outerLoop[c.piece];
-    const auto& lv = pc.boundary[loop].vertices;
-    const int n = static_cast<int>(lv.size());
-    auto toPiece = [&](const Vec2d& p) { return transformPoint(m.transform, p) + m.offset; };
-    std::vector<int> nearest(pn.vertices.size(), 0);
-    for (size_t k = 0; k < pn.vertices.size(); ++k) {
-      const Vec2d x = toPiece(pn.vertices[k]);
-      double best = std::numeric_limits<double>::infinity();
-      for (int s = 0; s < n; ++s) {
-        const double d2 = (pc.pattern(lv[s]) - x).sqrnorm();
-        if (d2 < best) { best = d2; nearest[k] = s; }
+    m.placement = c.fits.front();
+    result.panels.push_back(m);
+    alternatives.push_back(std::move(c.fits));
+  }
+  std::vector<int> matchOf(np, -1);
+  for (size_t k = 0; k < result.panels.size(); ++k) {
+    matchOf[result.panels[k].panel] = static_cast<int>(k);
+    mapEdges(result.panels[k], nullptr);
+  }
+
+  // A stitch holds when its two ranges meet end to end in 3D (sewn sides run opposite).
+  auto sideRange = [&](const GarmentCodeStitchSide& ss) {
+    const int k = matchOf[pattern.findPanel(ss.panel)];
+    if (k < 0) return BoundaryRange{-1, -1, 0, 0};
+    const PanelMatch& m = result.panels[k];
+    return ss.edge >= 0 && ss.edge < static_cast<int>(m.edges.size()) ? m.edges[ss.edge] : BoundaryRange{-1, -1, 0, 0};
+  };
+  auto holds = [&](const GarmentCodeStitch& st) {
+    const BoundaryRange a = sideRange(st.a), b = sideRange(st.b);
+    if (a.piece < 0 || b.piece < 0) return false;
+    const Piece& pa = garment.pieces[a.piece];
+    const Piece& pb = garment.pieces[b.piece];
+    const auto va = rangeVertices(pa, a), vb = rangeVertices(pb, b);
+    auto at = [](const Piece& p, int v) { return p.mesh.point(VertexHandle(v)); };
+    const double gap = std::max((at(pa, va.front()) - at(pb, vb.back())).norm(), (at(pa, va.back()) - at(pb, vb.front())).norm());
+    return gap <= 0.05 * std::max(rangeLength3d(pa, a), rangeLength3d(pb, b));
+  };
+  for (int round = 0; round < 3; ++round) {
+    bool changed = false;
+    for (size_t k = 0; k < result.panels.size(); ++k) {
+      if (alternatives[k].size() < 2) continue;
+      PanelMatch& m = result.panels[k];
+      const std::string& name = pattern.panels[m.panel].name;
+      auto held = [&]() {
+        int n = 0;
+        for (const auto& st : pattern.stitches) if ((st.a.panel == name || st.b.panel == name) && holds(st)) ++n;
+        return n;
+      };
+      const PanelPlacement current = m.placement;
+      int bestHeld = held();
+      PanelPlacement best = current;
+      for (const PanelPlacement& alt : alternatives[k]) {
+        m.placement = alt;
+        mapEdges(m, nullptr);
+        const int h = held();
+        if (h > bestHeld) { bestHeld = h; best = alt; }
       }
+      m.placement = best;
+      mapEdges(m, nullptr);
+      changed |= best.angle != current.angle || best.reflected != current.reflected;
     }
-    for (int e = 0; e < static_cast<int>(pn.edges.size()); ++e) {
-      std::vector<Vec2d> curve = sampleEdge(pn, e);
-      for (Vec2d& p : curve) p = toPiece(p);
-      const int ps = nearest[pn.edges[e].start], pe = nearest[pn.edges[e].end];
-      BoundaryRange r{-1, -1, 0, 0};
-      bool reversed = false;
-      if (ps == pe) {
-        result.warnings.push_back("panel '" + pn.name + "' edge " + std::to_string(e) +
-                                  ": both endpoints map to the same boundary vertex; edge left unmapped");
-      } else {
-        // Two candidate runs between the endpoint vertices; keep the one on the curve.
-        auto meanDist = [&](int from, int segs) {
-          double sum = 0;
-          for (int s = 0; s <= segs; ++s) sum += std::sqrt(polyDist2(pc.pattern(lv[(from + s) % n]), curve, false));
-          return sum / (segs + 1);
-        };
-        const int fwd = ((pe - ps) % n + n) % n, bwd = n - fwd;
-        const double df = meanDist(ps, fwd), db = meanDist(pe, bwd);
-        if (df <= db) r = BoundaryRange{c.piece, loop, ps, fwd};
-        else { r = BoundaryRange{c.piece, loop, pe, bwd}; reversed = true; }
-      }
-      m.edges.push_back(r);
-      m.edgeReversed.push_back(reversed);
-    }
-    result.panels.push_back(std::move(m));
+    if (!changed) break;
+  }
+  for (PanelMatch& m : result.panels) {
+    mapEdges(m, &result.warnings);
+    const GarmentCodePanel& pn = pattern.panels[m.panel];
+    if (m.placement.rms > 0.01 * panelDiag[m.panel])
+      result.warnings.push_back("panel '" + pn.name + "' matches piece '" + garment.pieces[m.piece].name +
+                                "' only loosely (RMS boundary distance " + std::to_string(m.placement.rms) +
+                                " mm): the pattern and the mesh may differ");
   }
   std::sort(result.panels.begin(), result.panels.end(), [](const PanelMatch& x, const PanelMatch& y) { return x.panel < y.panel; });
   for (size_t i = 0; i < np; ++i) if (!panelDone[i]) result.unmatchedPanels.push_back(pattern.panels[i].name);
   for (size_t j = 0; j < nq; ++j) if (!pieceDone[j]) result.unmatchedPieces.push_back(garment.pieces[j].name);
-  for (size_t s = 0; s < pattern.stitches.size(); ++s) {
-    const GarmentCodeStitch& st = pattern.stitches[s];
+  for (size_t si = 0; si < pattern.stitches.size(); ++si) {
+    const GarmentCodeStitch& st = pattern.stitches[si];
     StitchMatch sm;
-    sm.stitch = static_cast<int>(s);
+    sm.stitch = static_cast<int>(si);
     auto side = [&](const GarmentCodeStitchSide& ss) {
       const PanelMatch* m = result.forPanel(pattern.findPanel(ss.panel));
       if (!m || ss.edge < 0 || ss.edge >= static_cast<int>(m->edges.size())) return BoundaryRange{-1, -1, 0, 0};
@@ -530,7 +733,7 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
     sm.b = side(st.b);
     sm.mapped = sm.a.piece >= 0 && sm.b.piece >= 0;
     if (!sm.mapped)
-      result.warnings.push_back("stitch " + std::to_string(s) + " (" + st.a.panel + " edge " + std::to_string(st.a.edge) + ", " +
+      result.warnings.push_back("stitch " + std::to_string(si) + " (" + st.a.panel + " edge " + std::to_string(st.a.edge) + ", " +
                                 st.b.panel + " edge " + std::to_string(st.b.edge) + "): a side is on an unmatched panel or edge");
     result.stitches.push_back(sm);
   }

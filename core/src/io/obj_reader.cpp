@@ -112,7 +112,7 @@ Status parseObj(std::string_view text, const std::string& filename, ObjData& out
     ObjData d;
     std::vector<std::array<RawCorner, 3>> raw;
     std::unordered_map<std::string, int> groupIds, objectIds, materialIds;
-    int group = -1, object = -1, material = -1;
+    int group = -1, object = -1, material = -1, statement = 0;
     std::vector<RawCorner> poly;
     int lineNo = 0;
     size_t pos = 0;
@@ -186,18 +186,24 @@ Status parseObj(std::string_view text, const std::string& filename, ObjData& out
           f.group = group;
           f.object = object;
           f.material = material;
+          f.statement = statement;
           f.line = lineNo;
           d.faces.push_back(f);
         }
-      } else if (key == "g") {
-        std::string_view name = trim(rest);
-        group = internName(d.groups, groupIds, name.empty() ? std::string_view("default") : name);
-      } else if (key == "o") {
-        std::string_view name = trim(rest);
-        object = internName(d.objects, objectIds, name.empty() ? std::string_view("default") : name);
-      } else if (key == "usemtl") {
-        std::string_view name = trim(rest);
-        material = internName(d.materials, materialIds, name.empty() ? std::string_view("default") : name);
+      } else if (key == "g" || key == "o" || key == "usemtl") {
+        // A bare statement keeps its empty name: CAD exports write one per piece.
+        const std::string_view name = trim(rest);
+        if (key == "g") {
+          group = internName(d.groups, groupIds, name);
+          ++d.groupStatements;
+        } else if (key == "o") {
+          object = internName(d.objects, objectIds, name);
+          ++d.objectStatements;
+        } else {
+          material = internName(d.materials, materialIds, name);
+          ++d.materialStatements;
+        }
+        ++statement;
       }
       // Everything else (s, mtllib, l, p, vp, curves) carries nothing a garment needs.
     }

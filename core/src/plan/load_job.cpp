@@ -57,6 +57,8 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
       if (!s.mapped) sides = {BoundaryRange{}, BoundaryRange{}};
       job.patternStitches.push_back(sides);
     }
+    job.pattern = std::move(pattern);
+    job.patternMatch = std::move(match);
     stitches = &job.patternStitches;
   }
 

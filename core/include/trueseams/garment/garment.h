@@ -26,6 +26,10 @@ struct Garment {
   std::vector<DetectedSeam> seams;  ///< shared boundaries found in the input
 
   std::string source;                  ///< path of the mesh file it was read from
+  /// How the reader split the file into pieces, one line for reports, e.g. "4 pieces, one
+  /// per run of faces after g/usemtl statements (names empty: numbered piece_<k>)";
+  /// empty for garments made in code.
+  std::string piecesFoundBy;
   Unit sourceUnit = Unit::Millimetre;  ///< the unit that file was in (stored data is mm)
   std::vector<std::string> warnings;   ///< one line each, found while reading
 

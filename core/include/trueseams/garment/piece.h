@@ -25,6 +25,10 @@ class Piece {
 
   std::string name;  ///< unique within the garment
   int fabric = 0;    ///< index into the plan's fabrics (0 when no plan is applied)
+  /// True when pattern() is the mirror image of the pattern in the source file: the reader
+  /// mirrored it so that it runs counter-clockwise and its right side faces outward in 3D
+  /// (garment/orientation.h). Plans address the pattern as read, mirrored or not.
+  bool patternMirrored = false;
   TriMesh mesh;      ///< connectivity; mesh.point(v) is the world-space position (mm)
 
   /// Computed by finalizePiece(); indices refer to mesh vertices.

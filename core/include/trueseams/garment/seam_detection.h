@@ -11,8 +11,10 @@
 namespace trueseams {
 
 /// Fills `garment.seams` with maximal runs of sewn boundary edges, and appends warnings
-/// (e.g. a world edge shared by more than two boundary edges). Also recomputes every
-/// piece's boundary loops first. Precondition: world ids are set on every vertex.
+/// (e.g. a world edge shared by more than two boundary edges). A dart (a piece sewn to
+/// itself along the two legs of a notch) is one seam whose sides are the two legs. Also
+/// recomputes every piece's boundary loops first. Precondition: world ids are set on
+/// every vertex.
 void detectSeams(Garment& garment);
 
 }  // namespace trueseams

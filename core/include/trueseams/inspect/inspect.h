@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "trueseams/garment/garment.h"
+#include "trueseams/io/garmentcode.h"
 #include "trueseams/plan/resolve.h"
 #include "trueseams/seam/correspondence.h"
 
@@ -17,6 +18,10 @@ struct PieceReport {
   double area2d = 0;          ///< pattern-space area, mm²
   double area3d = 0;          ///< world-space area, mm²
   double areaRatio = 0;       ///< area3d / area2d (1 for an unstretched drape)
+  /// What the ratio looks like (garment/area_ratio.h): "plausible", "stretch", "unit
+  /// error" or "unexplained"; the reader warns about all but the first.
+  std::string areaVerdict;
+  bool mirrored = false;      ///< pattern mirrored relative to the file (Piece::patternMirrored)
   int boundaryLoops = 0;
   std::vector<double> loopLengths2d;  ///< mm, outer loop first
   int flippedTriangles = 0;   ///< pattern triangles with negative signed area
@@ -45,9 +50,20 @@ struct SeamReport {
   double maxMove3d = 0;    ///< mm, largest 3D move to pair a vertex with its partner
 };
 
+/// How a GarmentCode panel sits on its piece (io/garmentcode.h PanelPlacement).
+struct PanelReport {
+  std::string panel;       ///< panel name in the pattern JSON
+  std::string piece;       ///< the piece it matched
+  double rms = 0;          ///< mm, RMS boundary distance once placed
+  double angleDeg = 0;     ///< rotation from the panel's frame to the piece's pattern, degrees
+  bool reflected = false;  ///< the panel is mirrored on the piece
+};
+
 struct InspectionReport {
   std::string garment;  ///< mesh file
   std::string sourceUnit;
+  std::string piecesFoundBy;  ///< how the reader found the pieces (Garment::piecesFoundBy)
+  std::vector<std::string> mirroredPieces;  ///< names of the pieces whose pattern was mirrored
   std::vector<PieceReport> pieces;
   std::vector<SeamReport> seams;
   int detectedSeams = 0;
@@ -55,13 +71,17 @@ struct InspectionReport {
   /// the seam bands at it (pipeline/apply.h estimateBandNodes); 0 without a plan.
   double resolution = 0;
   double estimatedBandNodes = 0;
+  /// With a GarmentCode pattern (reportPatternMatch): its file, the matched panels, the
+  /// panels that matched nothing, and how many of its stitches were mapped to the garment.
+  std::string pattern;
+  std::vector<PanelReport> panels;
+  std::vector<std::string> unmatchedPanels;
+  int patternStitches = 0;
+  int mappedStitches = 0;
   std::vector<std::string> warnings;
 };
 
 struct InspectOptions {
-  /// A piece whose 3D/2D area ratio leaves [1/ratioLimit, ratioLimit] is reported as a
-  /// likely unit or scale mismatch between its pattern and its drape.
-  double areaRatioLimit = 1.25;
   /// Sewn sides whose 3D lengths differ by more than this fraction are reported.
   double asymmetry3dLimit = 0.01;
 };
@@ -73,6 +93,10 @@ struct InspectOptions {
 InspectionReport inspectGarment(const Garment& garment, const ResolvedPlan* plan = nullptr,
                                 const std::vector<CorrespondenceResult>* correspondence = nullptr,
                                 const InspectOptions& options = {});
+
+/// Adds the GarmentCode match to `report` (panels, stitches; warnings are the loader's).
+void reportPatternMatch(InspectionReport& report, const Garment& garment, const io::GarmentCodePattern& pattern,
+                        const io::GarmentCodeMatch& match);
 
 /// Human-readable multi-line text, as `trueseams inspect` prints it.
 std::string inspectionText(const InspectionReport& report);

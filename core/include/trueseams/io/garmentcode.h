@@ -53,7 +53,8 @@ struct GarmentCodePattern {
 };
 
 /// Parses GarmentCode JSON (`pattern.panels.<name>.{vertices, edges, translation,
-/// rotation}`, `pattern.stitches`, `properties.curvature_coords` relative (default) or
+/// rotation}`, `pattern.stitches` as `[{panel, edge}, {panel, edge}]` or in the older form
+/// `{"from": {panel, edge}, "to": {panel, edge}}`, `properties.curvature_coords` relative (default) or
 /// absolute, `properties.units_in_meter` if present). Curvature forms: [t, s]
 /// (quadratic), [[t1, s1], [t2, s2]] (cubic), or {"type": "quadratic"|"cubic", "params":
 /// [...]}; circle arcs are rejected as unsupported. Coordinates are in `unit` (GarmentCode
@@ -74,18 +75,34 @@ struct GarmentCodeMatchOptions {
   /// A panel matches a piece when the RMS distance between their boundaries, after the
   /// best alignment, is below this fraction of the panel's bounding-box diagonal.
   double tolerance = 0.05;
-  /// Also try the 7 axis-aligned rotations and mirrors besides the identity (exporters
-  /// flip the pattern's y axis; GarmentCode's Maya export does).
-  bool allowAxisFlips = true;
+  /// Align under any rotation and reflection (simulators leave vt islands at arbitrary
+  /// angles, some mirrored); false: translation only.
+  bool rigid = true;
+  /// Rotations tried as seeds per reflection before the rigid least-squares refinement,
+  /// evenly spaced, >= 1 (used when `rigid`).
+  int rotationSeeds = 16;
 };
 
-/// How one panel sits on a piece: pattern = transform · panel + offset (mm).
+/// Where a panel lies on its piece's pattern: a rigid motion of the plane,
+/// piece point = R(angle) · M · panel point + translation, M = diag(1, -1) when
+/// `reflected` (a mirror across the panel's own x axis), else the identity.
+struct PanelPlacement {
+  double angle = 0;         ///< radians, counter-clockwise, in (-pi, pi]
+  bool reflected = false;   ///< the panel is mirrored before the rotation
+  Vec2d translation{0, 0};  ///< mm, in the piece's pattern space
+  double rms = 0;           ///< mm, symmetric RMS distance between the two boundaries once placed
+
+  /// Panel frame (mm) -> piece pattern space (mm).
+  Vec2d apply(const Vec2d& panelPoint) const;
+  /// Piece pattern space -> panel frame: lays the piece out as the pattern draws it.
+  Vec2d applyInverse(const Vec2d& piecePoint) const;
+};
+
+/// How one panel sits on a piece.
 struct PanelMatch {
   int panel = -1;  ///< index into the pattern's panels
   int piece = -1;  ///< index into the garment's pieces
-  std::array<double, 4> transform{{1, 0, 0, 1}};  ///< row-major 2x2, entries 0/±1
-  Vec2d offset{0, 0};    ///< mm
-  double rmsDistance = 0;  ///< mm, boundary-to-boundary after alignment
+  PanelPlacement placement;  ///< panel frame -> piece pattern, with its RMS boundary distance
   /// Per panel edge, the piece boundary range it covers (range.piece = -1 if unmapped).
   std::vector<BoundaryRange> edges;
   /// Per panel edge, true when the edge runs against the range's (loop) direction.
@@ -110,11 +127,14 @@ struct GarmentCodeMatch {
 };
 
 /// Matches panels to pieces by boundary shape (sampled edges against the pieces' outer
-/// boundary loops, robust to resampling) up to translation (and axis flips, see options),
-/// one to one, cheapest first; the panels' 3D translations break ties between mirror-
-/// identical panels (front/back). Each panel edge maps to the boundary range between the
-/// boundary vertices nearest to its endpoints, along the loop direction whose vertices lie
-/// on the edge; each stitch to its two ranges. Precondition: boundary loops are computed
+/// boundary loops, robust to resampling), one to one, cheapest first. Alignment: every
+/// rotation seed with and without reflection, each refined by trimmed rigid ICP
+/// (Procrustes on nearest boundary points); the panels' 3D translations break ties
+/// between pieces of one shape (front/back, left/right). Each panel edge maps to the
+/// boundary range between the boundary vertices nearest to its endpoints, along the loop
+/// direction whose vertices lie on the edge; each stitch to its two ranges. A symmetric
+/// panel fits in two ways that map its edges differently: the one under which more of its
+/// stitches join ranges that meet in 3D wins. Precondition: boundary loops are computed
 /// (detectSeams does it).
 GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePattern& pattern,
                                   const GarmentCodeMatchOptions& options = {});

@@ -24,6 +24,10 @@ struct ObjFace {
   int group = -1;     ///< index into ObjData::groups (last `g`), -1 before any `g`
   int object = -1;    ///< index into ObjData::objects (last `o`), -1 before any `o`
   int material = -1;  ///< index into ObjData::materials (last `usemtl`), -1 before any
+  /// Number of `g`, `o` and `usemtl` statements before this face: faces with the same
+  /// value form one run, which exporters write one per piece (names may be empty or
+  /// repeated, so runs, not names, tell pieces apart).
+  int statement = 0;
   int line = 0;       ///< 1-based line of the `f` statement, for messages
 };
 
@@ -33,9 +37,12 @@ struct ObjData {
   std::vector<Vec2d> vt;  ///< `vt u v` (an optional w is ignored)
   std::vector<Vec3d> vn;  ///< `vn x y z`
   std::vector<ObjFace> faces;
-  std::vector<std::string> groups;     ///< distinct `g` names in order of first use
-  std::vector<std::string> objects;    ///< distinct `o` names in order of first use
-  std::vector<std::string> materials;  ///< distinct `usemtl` names in order of first use
+  std::vector<std::string> groups;     ///< distinct `g` names in order of first use ("" for a bare `g`)
+  std::vector<std::string> objects;    ///< distinct `o` names in order of first use ("" for a bare `o`)
+  std::vector<std::string> materials;  ///< distinct `usemtl` names in order of first use ("" for a bare `usemtl`)
+  int groupStatements = 0;     ///< `g` lines in the file
+  int objectStatements = 0;    ///< `o` lines in the file
+  int materialStatements = 0;  ///< `usemtl` lines in the file
   /// Unit stated by a comment such as "# This file uses centimeters as units" (a comment
   /// that mentions "unit" and names a unit), empty when no comment says.
   std::optional<Unit> unit;

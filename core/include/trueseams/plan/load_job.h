@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "trueseams/garment/garment.h"
+#include "trueseams/io/garmentcode.h"
 #include "trueseams/plan/plan.h"
 #include "trueseams/plan/resolve.h"
 #include "trueseams/seam/correspondence.h"
@@ -19,6 +20,13 @@ struct Job {
   ResolvedPlan resolved;  ///< operations in construction order
   PatternStitchRanges patternStitches;  ///< GarmentCode stitches on the garment, if a pattern was given
   std::vector<std::string> unmatchedPanels;  ///< GarmentCode panels that matched no piece
+  /// The GarmentCode pattern the plan names (empty without one) and how its panels were
+  /// matched to the pieces: per matched panel its piece and its placement (rigid motion
+  /// from the panel's frame to the piece's pattern, io/garmentcode.h), so a cut pattern can
+  /// lay each piece out in its panel's own frame. Piece indices are the garment's; the
+  /// match's boundary ranges are as read, before the seams were resampled.
+  io::GarmentCodePattern pattern;
+  io::GarmentCodeMatch patternMatch;
   std::vector<std::string> warnings;         ///< reader, pattern and resolution warnings, one line each
   /// Per resolved operation, the side correspondence of a seam (§3.1) after resampling;
   /// empty results for hems and folds. resolved.operations' ranges are the resampled ones.
