@@ -180,3 +180,38 @@ TEST_CASE("the fixture command refuses what it cannot do and leaves nothing behi
   CHECK(slurp(dir + "/file") == "x");
   CHECK(runCli("--no-such-flag").exitCode == 2);
 }
+
+TEST_CASE("inspect on the exported fixtures: how pieces were found, mirrored pieces, every panel and stitch", "[cli]") {
+  const std::string dir = tempFolder("inspect_exported");
+  REQUIRE(runCli("fixture cad_skirt -o " + dir).exitCode == 0);
+  REQUIRE(runCli("fixture shirt -o " + dir).exitCode == 0);
+  CHECK(runCli("fixture shirt --shape cylinder -o " + dir).exitCode == 2);
+  CHECK(runCli("fixture tube --named-groups -o " + dir).exitCode == 2);
+  const auto cad = runCli("inspect --json " + dir + "/cad_skirt.json");
+  INFO(cad.err);
+  REQUIRE(cad.exitCode == 0);
+  const auto c = nlohmann::json::parse(cad.out);
+  CHECK(c["pieces"].size() == 4);
+  CHECK(c["detected_seams"] == 8);
+  CHECK(c["pieces_found_by"].get<std::string>().find("statements") != std::string::npos);
+  CHECK(c["mirrored_pieces"] == nlohmann::json({"piece_1", "piece_3"}));
+  for (const auto& p : c["pieces"]) CHECK(p["area_verdict"] == "stretch");
+  const auto shirt = runCli("inspect --json " + dir + "/shirt.json");
+  INFO(shirt.err);
+  REQUIRE(shirt.exitCode == 0);
+  const auto s = nlohmann::json::parse(shirt.out);
+  CHECK(s["pieces"].size() == 6);
+  CHECK(s["detected_seams"] == 12);
+  CHECK(s["pattern"]["panels"].size() == 6);
+  CHECK(s["pattern"]["unmatched_panels"].empty());
+  CHECK(s["pattern"]["mapped_stitches"] == 12);
+  // The default seam covers every detected seam; nothing is left uncovered or loose.
+  for (const auto& w : s["warnings"]) {
+    CHECK(w.get<std::string>().find("not covered") == std::string::npos);
+    CHECK(w.get<std::string>().find("loosely") == std::string::npos);
+  }
+  // The text form says the same in words.
+  const auto text = runCli("inspect " + dir + "/cad_skirt.obj");
+  CHECK(text.out.find("pieces found: 4 piece(s), one per run of faces after g/usemtl statements") != std::string::npos);
+  CHECK(text.out.find("mirrored (pattern mirrored to agree with its 3D faces): piece_1 piece_3") != std::string::npos);
+}
