@@ -163,7 +163,9 @@ OrientationResult orientPieces(Garment& g, const OrientationOptions& opt, const 
       for (auto f : m.faces()) {
         auto it = m.cfv_iter(f);
         const Vec3d a = m.point(*it++), b = m.point(*it++), c = m.point(*it);
-        tris.emplace_back(toCgal(a), toCgal(b), toCgal(c));
+        const Triangle t(toCgal(a), toCgal(b), toCgal(c));
+        if (t.is_degenerate()) continue;  // CGAL's ray queries require proper triangles
+        tris.push_back(t);
         faces.emplace_back(p, f);
       }
       for (auto v : m.vertices()) { lo.minimize(m.point(v)); hi.maximize(m.point(v)); }
