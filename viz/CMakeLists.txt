@@ -46,8 +46,11 @@ if(TRUESEAMS_BUILD_TESTS)
   file(GLOB TRUESEAMS_VALIDATE_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/viz/*.cpp)
   add_executable(trueseams_validate_tests ${TRUESEAMS_VALIDATE_TEST_SOURCES})
   target_link_libraries(trueseams_validate_tests PRIVATE trueseams_validate_render trueseams_validate_core Catch2::Catch2)
+  # Shared test helpers (tests/apps/cli_runner.h, tests/fold/fold_test_support.h).
+  target_include_directories(trueseams_validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(trueseams_validate_tests PRIVATE
-    TRUESEAMS_VALIDATE_CLI="$<TARGET_FILE:trueseams_validate>")
+    TRUESEAMS_VALIDATE_CLI="$<TARGET_FILE:trueseams_validate>"
+    TRUESEAMS_CLI="$<TARGET_FILE:trueseams_cli>")
   add_dependencies(trueseams_validate_tests trueseams_validate)
   catch_discover_tests(trueseams_validate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # The rendering test skips (with a warning) without a display; run it once more under

@@ -67,7 +67,11 @@ TEST_CASE("apply cuts, meshes and lifts a curved garment: bands fine, lengths ke
     for (const auto& t : m.triangles)
       for (int k = 0; k < 3; ++k) {
         const int a = t[k], b = t[(k + 1) % 3];
+        // Lengths the lift keeps: fabric lying flat on its own piece (folds bend the rest,
+        // tests/fold checks those).
         if (m.support[a].outside || m.support[b].outside) continue;
+        if (m.height[a] != 0 || m.height[b] != 0) continue;
+        if (m.support[a].piece != static_cast<int>(pi) || m.support[b].piece != static_cast<int>(pi)) continue;
         const double l2 = (m.positions[a] - m.positions[b]).norm();
         const double l3 = (lf.positions[pf.nodeOffset[pi] + a] - lf.positions[pf.nodeOffset[pi] + b]).norm();
         worst = std::max(worst, std::abs(l3 / l2 - 1));

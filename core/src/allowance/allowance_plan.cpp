@@ -68,7 +68,19 @@ AllowancePlan allowanceSpecsFromPlan(const Garment& garment, const ResolvedPlan&
     return out;
   }
   for (auto& p : out.pieces) p.allowance.defaultWidth = options.freeEdgeWidth;
-  auto capture = [&](double w) {
+  if (!options.capture.empty() && options.capture.size() != plan.operations.size()) {
+    out.status = Status::failure(ExitCode::BadInput, "capture widths given for " + std::to_string(options.capture.size()) +
+                                                         " operations, the plan has " + std::to_string(plan.operations.size()));
+    return out;
+  }
+  auto given = [&](size_t oi, bool inside, size_t s) {
+    if (options.capture.empty()) return -1.0;
+    const auto& c = options.capture[oi];
+    return inside ? c.inside[s] : c.outside[s];
+  };
+  auto capture = [&](size_t oi, size_t s, double w) {
+    const double g = given(oi, true, s);
+    if (g >= 0) return std::max(g, options.minCapture);
     return options.captureInside >= 0 ? options.captureInside : std::max(w, options.minCapture);
   };
   for (size_t oi = 0; oi < plan.operations.size(); ++oi) {
@@ -100,8 +112,8 @@ AllowancePlan allowanceSpecsFromPlan(const Garment& garment, const ResolvedPlan&
       SeamBand b;
       b.operation = static_cast<int>(oi);
       b.seamLine = {op.foldFrom, op.foldTo};
-      b.captureInside = options.foldCapture;
-      b.captureOutside = options.foldCapture;
+      b.captureInside = given(oi, true, 0) >= 0 ? std::max(given(oi, true, 0), options.minCapture) : options.foldCapture;
+      b.captureOutside = given(oi, false, 0) >= 0 ? given(oi, false, 0) : options.foldCapture;
       out.pieces[pi].bands.push_back(b);
       continue;
     }
@@ -121,8 +133,8 @@ AllowancePlan allowanceSpecsFromPlan(const Garment& garment, const ResolvedPlan&
         SeamBand b;
         b.operation = static_cast<int>(oi);
         for (int v : rangeVertices(garment.pieces[r.piece], r)) b.seamLine.push_back(garment.pieces[r.piece].pattern(v));
-        b.captureInside = capture(w);
-        b.captureOutside = w;
+        b.captureInside = capture(oi, s, w);
+        b.captureOutside = given(oi, false, s) >= 0 ? given(oi, false, s) : w;
         out.pieces[r.piece].bands.push_back(std::move(b));
       }
     }

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "trueseams/fold/capture_widths.h"
 #include "trueseams/util/atomic_file.h"
 
 namespace trueseams {
@@ -50,7 +51,12 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   out.resolved = job.resolved;
   const double resolution = job.plan.resolution;
 
-  AllowancePlan cutPlan = allowanceSpecsFromPlan(out.garment, out.resolved, options.allowance);
+  // Fine bands as wide as each seam type's capture (§4.3, §9.3).
+  AllowancePlanOptions allowanceOptions = options.allowance;
+  if (allowanceOptions.capture.empty())
+    allowanceOptions.capture = fold::nominalCaptureWidths(out.garment, out.resolved, job.plan.fabrics, options.bandLayers,
+                                                          allowanceOptions.foldCapture);
+  AllowancePlan cutPlan = allowanceSpecsFromPlan(out.garment, out.resolved, allowanceOptions);
   if (!cutPlan.status.ok()) {
     out.status = cutPlan.status;
     return out;
@@ -96,7 +102,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.resolved.operations[owner[k].first].sides[owner[k].second.first][owner[k].second.second] =
           out.refinement.refinedBands[k];
     // Bands moved with the refined loops: cut again on the refined pieces.
-    cutPlan = allowanceSpecsFromPlan(out.garment, out.resolved, options.allowance);
+    cutPlan = allowanceSpecsFromPlan(out.garment, out.resolved, allowanceOptions);
     if (!cutPlan.status.ok()) {
       out.status = cutPlan.status;
       return out;
@@ -132,14 +138,27 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
         out.status = Status::failure(fm.status.code, formatLocated(job.plan.path, "", "piece \"" + out.garment.pieces[pi].name + "\": " + fm.status.message));
         return out;
       }
-      out.nodeOffset.push_back(static_cast<int>(out.nodes.size()));
-      for (size_t n = 0; n < fm.positions.size(); ++n) {
-        const NodeSupport& s = fm.support[n];
-        out.nodes.push_back(lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]});
-      }
       out.fabric.push_back(std::move(fm));
     }
     out.timings.push_back({"fabric meshing", sw.seconds()});
+  }
+
+  if (options.fold) {
+    Stopwatch sw;
+    out.sewing = fold::sewGarment(out.garment, out.resolved, job.plan.fabrics, resolution, out.fabric, options.sew);
+    if (!out.sewing.status.ok()) {
+      out.status = Status::failure(out.sewing.status.code, formatLocated(job.plan.path, "", out.sewing.status.message));
+      return out;
+    }
+    out.timings.push_back({"folding", sw.seconds()});
+  }
+
+  for (const FabricMesh& fm : out.fabric) {
+    out.nodeOffset.push_back(static_cast<int>(out.nodes.size()));
+    for (size_t n = 0; n < fm.positions.size(); ++n) {
+      const NodeSupport& s = fm.support[n];
+      out.nodes.push_back(lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]});
+    }
   }
   return out;
 }
@@ -288,7 +307,8 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   r["garment"] = job.garment.source;
   r["unit"] = "mm";
   r["resolution"] = job.plan.resolution;
-  r["stage"] = "cut fabric lifted to 3D (folding and stitching not yet applied: heights are 0)";
+  r["stage"] = pf.sewing.operations.empty() ? "cut fabric lifted to 3D, not folded (heights are 0)"
+                                             : "seams folded (§4-5) and lifted to 3D; stitches not yet built (§8)";
   size_t nodes = 0, tris = 0, bandNodes = 0;
   double maxBandEdge = 0;
   nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
@@ -317,6 +337,47 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                  {"support_vertices_before", pf.refinement.verticesBefore},
                  {"support_vertices_after", pf.refinement.verticesAfter}};
   r["pieces"] = pieces;
+  {
+    const fold::SewResult& sw = pf.sewing;
+    nlohmann::ordered_json ops = nlohmann::ordered_json::array();
+    for (const auto& op : sw.operations) {
+      const auto& f = op.figures;
+      const int sides = op.seamline.sideCount;
+      nlohmann::ordered_json side = nlohmann::ordered_json::array();
+      for (int s = 0; s < sides; ++s) {
+        const auto& n = f.normals[s];
+        side.push_back({{"captured_nodes", f.captured[s]},
+                        {"moved_nodes", f.moved[s]},
+                        {"moved_to_partner_piece", f.changedPiece[s]},
+                        {"capture_inside", f.captureInside[s]},
+                        {"capture_outside", f.captureOutside[s]},
+                        {"max_plate_thickness", f.maxPlate[s]},
+                        {"seamline_length", op.seamline.sides[s].length()},
+                        {"seamline_segments", op.seamline.sides[s].segments()},
+                        {"normals", {{"constraints", n.constraints},
+                                     {"violated_by_reference", n.violatedByReference},
+                                     {"worst_reference_violation_rad", n.worstReferenceViolation},
+                                     {"worst_violation_rad", n.worstViolation},
+                                     {"max_deviation_rad", n.maxDeviation},
+                                     {"iterations", n.iterations}}}});
+      }
+      const auto& ro = pf.resolved.operations[op.operation];
+      ops.push_back({{"name", op.name},
+                     {"op", operationKindName(ro.op.kind)},
+                     {"type", ro.op.seamType},
+                     {"variation", op.variation ? op.variation->name : ""},
+                     {"sides", side},
+                     {"max_layers", f.maxLayers},
+                     {"rows", f.rows},
+                     {"seconds", f.seconds}});
+    }
+    r["operations"] = ops;
+    r["sewing"] = {{"fabric_nodes_meshed", sw.nodesBefore},
+                   {"fabric_nodes_after_refinement", sw.nodesAfter},
+                   {"fabric_nodes_written", nodes},
+                   {"refinement_rounds", sw.refinementRounds},
+                   {"split_edges", sw.splitEdges}};
+  }
   const auto& nf = lf.normals;
   r["normal_field"] = {{"status", nf.status.ok() ? "ok" : nf.status.message},
                        {"constraints", nf.constraints},

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "seam_profile_reader.h"
 #include "trueseams/util/atomic_file.h"
 
 namespace trueseams {
@@ -17,12 +18,14 @@ std::string lower(std::string s) {
   return s;
 }
 
+using Json = nlohmann::ordered_json;  // ordered: a profile's `vars` are read in file order
+
 template <class T>
-T field(const nlohmann::json& j, const char* key, const std::string& file, const std::string& path) {
+T field(const Json& j, const char* key, const std::string& file, const std::string& path) {
   if (!j.contains(key)) throw InputError(file, path + "/" + key, "missing");
   try {
     return j.at(key).get<T>();
-  } catch (const nlohmann::json::exception&) {
+  } catch (const Json::exception&) {
     throw InputError(file, path + "/" + key, "has the wrong type");
   }
 }
@@ -31,10 +34,10 @@ void readTable(const std::string& file, Catalog& out) {
   std::string text;
   Status st = readFileToString(file, text);
   if (!st.ok()) throw InputError(file, "", st.message);
-  nlohmann::json j;
+  Json j;
   try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
     throw InputError(file, "byte " + std::to_string(e.byte), "not valid JSON");
   }
   const std::string format = j.is_object() ? j.value("format", "") : "";
@@ -56,6 +59,9 @@ void readTable(const std::string& file, Catalog& out) {
       s.variations = field<std::vector<std::string>>(t, "variations", file, path);
       if (s.sides < 0 || s.sides > 2) throw InputError(file, path + "/sides", "must be 0, 1 or 2");
       if (s.variations.empty()) throw InputError(file, path + "/variations", "needs at least one variation");
+      if (t.contains("profile"))
+        s.profile = std::make_shared<const SeamProfile>(
+            readSeamProfile(t.at("profile"), file, path + "/profile", s.variations, s.sides == 0 ? 1 : s.sides));
       out.seamTypes.push_back(std::move(s));
     } else if (format == "trueseams/stitch-types/1") {
       StitchTypeInfo s;

@@ -1,9 +1,10 @@
 #pragma once
-// `trueseams apply`: from a loaded job (plan/load_job.h) to the cut fabric lifted onto the
-// draped garment. Stages, in order (paper §):
+// `trueseams apply`: from a loaded job (plan/load_job.h) to the seamed fabric lifted onto
+// the draped garment. Stages, in order (paper §):
 //   support refinement near seams (§9.3) -> allowance outlines (§3.3) -> fabric meshing
-//   with supports (§3.3, §9.3) -> [folding §4-5 and stitching §8: not yet; heights stay 0]
-//   -> world normal field (§7.1) -> lift (§7, Eq. 8).
+//   with supports (§3.3, §9.3) -> per operation in construction order: seamline space and
+//   normals, capture, heightmap, fold, support update (§4-5; fold/sew.h) -> [stitching §8:
+//   not yet] -> world normal field (§7.1) -> lift (§7, Eq. 8).
 // Precompute / solve split: prepareFabric() is the 2D work, independent of the 3D drape;
 // liftFabric() is the per-frame 3D work.
 #include <string>
@@ -12,6 +13,7 @@
 #include "trueseams/allowance/allowance.h"
 #include "trueseams/allowance/allowance_plan.h"
 #include "trueseams/fabric/fabric_mesh.h"
+#include "trueseams/fold/sew.h"
 #include "trueseams/lift/lift.h"
 #include "trueseams/lift/normal_field.h"
 #include "trueseams/lift/support_refinement.h"
@@ -36,6 +38,13 @@ struct ApplyOptions {
   AllowancePlanOptions allowance;   ///< free-edge width, capture widths
   AllowanceOptions outline;         ///< mitre limit, notch length
   FabricMeshOptions mesh;           ///< its resolution is replaced by the plan's
+  /// Fold the seams (§4-5). Off: the cut fabric is lifted flat (every height 0), as a
+  /// reference to compare against.
+  bool fold = true;
+  fold::SewOptions sew;
+  /// Plates of this many layers of each side's fabric size the fine bands (the seam type's
+  /// capture widths, fold/capture_widths.h).
+  double bandLayers = 3;
   lift::NormalFieldOptions normals;
 };
 
@@ -54,6 +63,7 @@ struct PreparedFabric {
   std::vector<lift::FabricNodeSupport> nodes;  ///< every fabric node, piece after piece
   std::vector<int> nodeOffset;             ///< index of each piece's first node in `nodes`
   lift::SupportRefinementResult refinement;
+  fold::SewResult sewing;                  ///< the construction (§4-5): operations, figures
   std::vector<StageTiming> timings;
   Status status;  ///< on failure the message names the plan and the operation or piece
 };

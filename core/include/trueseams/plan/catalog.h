@@ -2,10 +2,12 @@
 // The seam and stitch types TrueSeams knows, loaded from the declarative tables in
 // core/seam_types/ and core/stitch_types/ (installed to <datadir>/trueseams/). Users add
 // their own types by dropping files there (or into $TRUESEAMS_DATA_DIR) — no recompile.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "trueseams/plan/seam_profile.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams {
@@ -20,6 +22,9 @@ struct SeamTypeInfo {
   int layers = 2;                       ///< layers across the seam at its thickest
   int rows = 1;                         ///< needle rows
   std::vector<std::string> variations;  ///< accepted variation strings; the first is the default
+  /// The profile geometry (§5.1) of every variation; null for a type listed without one
+  /// (it can be named in plans but not folded: `apply` refuses it).
+  std::shared_ptr<const SeamProfile> profile;
 };
 
 /// One ISO 4915 stitch type.

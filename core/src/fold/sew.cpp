@@ -1,0 +1,558 @@
+#include "trueseams/fold/sew.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <optional>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "trueseams/fabric/support.h"
+#include "trueseams/garment/piece.h"
+#include "trueseams/seamline/build_seamline.h"
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace fold {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string mm(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+/// A located node: which side of the operation and where.
+struct Hit {
+  int side = -1;
+  seamline::SeamlineCoordinates at;
+};
+
+class Sewing {
+ public:
+  Sewing(const Garment& g, const ResolvedPlan& plan, const std::vector<Fabric>& fabrics, double resolution,
+         const std::vector<FabricMesh>& meshes, const SewOptions& options)
+      : g_(g), plan_(plan), fabrics_(fabrics), res_(resolution), opt_(options), meshes_(meshes),
+        cat_(options.catalog ? *options.catalog : defaultCatalog()) {
+    if (opt_.heightmap.spacing <= 0) opt_.heightmap.spacing = resolution;
+    localToGlobal_.resize(meshes_.size());
+    for (size_t m = 0; m < meshes_.size(); ++m) {
+      for (size_t n = 0; n < meshes_[m].positions.size(); ++n) addNode(static_cast<int>(m), static_cast<int>(n));
+      originalSize_.push_back(meshes_[m].positions.size());
+    }
+    double widest = 0;
+    for (const auto& ro : plan_.operations) widest = std::max({widest, ro.op.allowance[0], ro.op.allowance[1]});
+    extension_ = opt_.extension >= 0 ? opt_.extension : widest + 2 * res_;
+  }
+
+  Status run(SewResult& out) {
+    out.nodesBefore = static_cast<int>(state_.size());
+    for (size_t k = 0; k < plan_.operations.size(); ++k) {
+      Status st = sewOperation(static_cast<int>(k));
+      if (!st.ok()) return st;
+    }
+    refine(out);
+    for (auto& op : ops_) measureLayers(op);
+    out.nodesAfter = static_cast<int>(state_.size());
+    return Status::success();
+  }
+
+  /// Writes supports and heights into the meshes (the caller's copies are replaced).
+  void commit(std::vector<FabricMesh>& meshes) {
+    std::vector<std::unique_ptr<SupportLocator>> locators(g_.pieces.size());
+    for (size_t gid = 0; gid < state_.size(); ++gid) {
+      FabricMesh& m = meshes_[nodeMesh_[gid]];
+      const int local = nodeLocal_[gid];
+      const NodeState& s = state_[gid];
+      m.height[local] = s.h;
+      const bool unmoved = s.piece == rest_[gid].piece && s.position == rest_[gid].position;
+      if (unmoved && local < static_cast<int>(originalSize_[nodeMesh_[gid]])) continue;  // meshing's support holds
+      auto& loc = locators[s.piece];
+      if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[s.piece], s.piece);
+      m.support[local] = loc->locate(s.position);
+    }
+    meshes = std::move(meshes_);
+  }
+
+  std::vector<SewnOperation>& operations() { return ops_; }
+  const std::vector<int>& nodeMesh() const { return nodeMesh_; }
+  const std::vector<int>& nodeLocal() const { return nodeLocal_; }
+
+ private:
+  const Garment& g_;
+  const ResolvedPlan& plan_;
+  const std::vector<Fabric>& fabrics_;
+  double res_;
+  SewOptions opt_;
+  std::vector<FabricMesh> meshes_;
+  const Catalog& cat_;
+  double extension_ = 0;
+  std::vector<size_t> originalSize_;
+
+  std::vector<std::vector<int>> localToGlobal_;
+  std::vector<int> nodeMesh_, nodeLocal_;
+  std::vector<NodeState> state_, rest_;
+  std::vector<double> half_;
+  std::vector<std::vector<int>> nodesOnPiece_;  // rebuilt per operation
+  std::vector<SewnOperation> ops_;
+  std::vector<std::vector<int>> record_;  // per op, per global node: index into captured, or -1
+
+  int addNode(int mesh, int local) {
+    const int gid = static_cast<int>(state_.size());
+    const FabricMesh& m = meshes_[mesh];
+    localToGlobal_[mesh].push_back(gid);
+    nodeMesh_.push_back(mesh);
+    nodeLocal_.push_back(local);
+    NodeState s;
+    s.piece = m.piece >= 0 ? m.piece : mesh;
+    s.position = m.positions[local];
+    s.h = 0;
+    state_.push_back(s);
+    rest_.push_back(s);
+    const Piece& p = g_.pieces[s.piece];
+    const int fi = std::clamp(p.fabric, 0, static_cast<int>(fabrics_.size()) - 1);
+    half_.push_back(0.5 * fabrics_[fi].thickness);
+    for (auto& r : record_) r.push_back(-1);
+    return gid;
+  }
+
+  double pieceThickness(int piece) const {
+    const int fi = std::clamp(g_.pieces[piece].fabric, 0, static_cast<int>(fabrics_.size()) - 1);
+    return fabrics_[fi].thickness;
+  }
+
+  /// The largest distance from a node of `piece` to `side`'s seamline polyline, mm: the
+  /// reach of a capture that takes everything.
+  double reachOf(const seamline::SeamlineSide& side, int piece) const {
+    double reach = 0;
+    for (size_t gid = 0; gid < state_.size(); ++gid) {
+      if (state_[gid].piece != piece) continue;
+      const Vec2d& p = state_[gid].position;
+      double best = kInf;
+      for (int k = 0; k < side.segments(); ++k) {
+        const Vec2d a = side.points[side.segmentStart[k]], b = side.points[side.segmentStart[k] + 1];
+        const Vec2d d = b - a;
+        const double l2 = d.sqrnorm();
+        const double t = l2 > 0 ? std::clamp(((p - a) | d) / l2, 0.0, 1.0) : 0.0;
+        best = std::min(best, (p - (a + t * d)).norm());
+      }
+      reach = std::max(reach, best);
+    }
+    return reach;
+  }
+
+  std::optional<Hit> locate(const SewnOperation& op, int gid) const {
+    std::optional<Hit> best;
+    for (int s = 0; s < op.seamline.sideCount; ++s) {
+      auto c = op.locators[s]->locate(state_[gid].piece, state_[gid].position);
+      if (c && (!best || std::abs(c->u) < std::abs(best->at.u))) best = Hit{s, *c};
+    }
+    return best;
+  }
+
+  /// The profile inputs at one point of the seam: plates from the heightmaps there.
+  ProfileInputs inputsAt(const SewnOperation& op, int side, const seamline::SeamlineCoordinates& at) const {
+    ProfileInputs in = op.base;
+    const auto& own = op.seamline.sides[side];
+    in.plate[side] = op.heightmaps[side].at(own.arcLength(at.segment, at.alpha));
+    if (op.seamline.sideCount == 2) {
+      const auto p = op.seamline.partner(side, at);
+      in.plate[1 - side] = op.heightmaps[1 - side].at(op.seamline.sides[1 - side].arcLength(p.segment, p.alpha));
+    }
+    return in;
+  }
+
+  /// Eq. 6 and §5.3 for one captured node: folds it and moves it to its new support.
+  Status foldNode(SewnOperation& op, int gid, const Hit& hit) {
+    const ProfileInputs in = inputsAt(op, hit.side, hit.at);
+    SideProfile sp;
+    std::string error;
+    if (!buildSide(*op.profile, *op.variation, hit.side, in, sp, error)) {
+      const auto& own = op.seamline.sides[hit.side];
+      return Status::failure(ExitCode::BadInput,
+                             plan_.operations[op.operation].op.jsonPath + ": side " + "AB"[hit.side] + " at " +
+                                 mm(own.arcLength(hit.at.segment, hit.at.alpha)) + " mm along the seamline: " + error);
+    }
+    NodeState& s = state_[gid];
+    CapturedNode c;
+    c.node = gid;
+    c.side = hit.side;
+    c.at = hit.at;
+    c.h = s.h;
+    c.heading = sp.path.heading(hit.at.u);
+    c.turning = sp.path.turning(hit.at.u);
+    const Vec2d folded = sp.path.map(hit.at.u, s.h);
+    c.folded = folded;
+    c.moved = std::abs(folded[0] - hit.at.u) > 1e-12 || std::abs(folded[1] - s.h) > 1e-12;
+    if (c.moved) {
+      seamline::SeamlineCoordinates to{hit.at.segment, hit.at.alpha, folded[0]};
+      int side = hit.side;
+      // §5.3: beyond the seamline lies the partner's piece.
+      if (op.seamline.sideCount == 2 && to.u > 0) {
+        to = op.seamline.partner(hit.side, to);
+        side = 1 - hit.side;
+        ++op.figures.changedPiece[hit.side];
+      }
+      const auto& target = op.seamline.sides[side];
+      s.piece = target.pieceOf(to.segment);
+      s.position = target.position(to.segment, to.alpha, to.u);
+      s.h = folded[1];
+      ++op.figures.moved[hit.side];
+    }
+    record_[&op - ops_.data()][gid] = static_cast<int>(op.captured.size());
+    op.captured.push_back(c);
+    return Status::success();
+  }
+
+  Status sewOperation(int k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const ResolvedOperation& ro = plan_.operations[k];
+    const std::string& where = ro.op.jsonPath;
+    auto fail = [&](const std::string& what) { return Status::failure(ExitCode::BadInput, where + ": " + what); };
+    const SeamTypeInfo* type = cat_.findSeamType(ro.op.seamType);
+    if (!type) return fail("unknown seam type \"" + ro.op.seamType + "\"");
+    if (!type->profile) return fail("seam type " + type->names.front() + " has no profile geometry in its table: it cannot be folded");
+    SewnOperation op;
+    op.operation = k;
+    op.name = ro.op.name;
+    op.profile = type->profile;
+    op.variation = op.profile->findVariation(ro.op.variation.empty() ? type->variations.front() : ro.op.variation);
+    if (!op.variation) return fail("seam type " + type->names.front() + " has no profile for variation \"" + ro.op.variation + "\"");
+
+    // Fold lines cross the whole cut piece.
+    double foldReach = 0;
+    if (ro.op.kind == OperationKind::PieceFold && ro.foldPiece >= 0) {
+      Vec2d lo(kInf), hi(-kInf);
+      for (size_t gid = 0; gid < state_.size(); ++gid)
+        if (state_[gid].piece == ro.foldPiece) {
+          lo.minimize(state_[gid].position);
+          hi.maximize(state_[gid].position);
+        }
+      foldReach = hi[0] >= lo[0] ? (hi - lo).norm() + res_ : 0.0;
+    }
+    seamline::SeamlineBuildResult built = seamline::buildSeamline(g_, ro, foldReach, {extension_, extension_});
+    if (!built.status.ok()) return built.status;
+    op.seamline = std::move(built.seamline);
+    const int sides = op.seamline.sideCount;
+
+    // Base inputs and the nominal (single layer) plates.
+    double thinnest = kInf;
+    std::array<double, 2> sideThickness{{kInf, kInf}};
+    for (int s = 0; s < sides; ++s) {
+      for (int piece : op.seamline.sides[s].vertexPiece) sideThickness[s] = std::min(sideThickness[s], pieceThickness(piece));
+      thinnest = std::min(thinnest, sideThickness[s]);
+    }
+    op.base.thickness = thinnest;
+    op.base.clearance = opt_.clearanceFraction * thinnest;
+    if (ro.op.kind == OperationKind::Seam) op.base.width = {ro.op.allowance[0], ro.op.allowance[1]};
+    else if (ro.op.kind == OperationKind::EdgeFinish) op.base.width = {ro.op.allowance[0], 0.0};
+    ProfileInputs nominal = op.base;
+    for (int s = 0; s < sides; ++s) nominal.plate[s] = {0.5 * sideThickness[s], 0.5 * sideThickness[s]};
+
+    // Capture widths: from the profile at nominal plates, widened below if the real plates
+    // reach further; "all" = as far as the side's pieces go.
+    std::array<double, 2> inside{{0, 0}}, outside{{0, 0}};
+    std::array<bool, 2> allIn{{false, false}}, allOut{{false, false}};
+    for (int s = 0; s < sides; ++s) {
+      allIn[s] = capturesAll(*op.profile, *op.variation, s, true);
+      allOut[s] = capturesAll(*op.profile, *op.variation, s, false);
+      if (!allIn[s] && !allOut[s]) continue;
+      const auto& side = op.seamline.sides[s];
+      double reach = 0;
+      std::vector<int> pieces(side.vertexPiece);
+      std::sort(pieces.begin(), pieces.end());
+      pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
+      for (int piece : pieces) reach = std::max(reach, reachOf(side, piece));
+      reach += res_;
+      if (allIn[s]) inside[s] = nominal.depth[s] = reach;
+      if (allOut[s]) outside[s] = nominal.span[s] = reach;
+    }
+    {
+      CaptureRegion region;
+      std::string error;
+      if (!captureWidths(*op.profile, *op.variation, nominal, sides, region, error))
+        return fail("for a single layer of fabric: " + error);
+      for (int s = 0; s < sides; ++s) {
+        if (!allIn[s]) inside[s] = region.inside[s];
+        if (!allOut[s]) outside[s] = region.outside[s];
+      }
+    }
+    for (int s = 0; s < sides; ++s) {
+      auto& side = op.seamline.sides[s];
+      // §4.2: normals whose capture lines do not cross within μ_max.
+      const double muMax = std::max(inside[s], outside[s]);
+      op.figures.normals[s] = seamline::optimizeSeamlineNormals(side, muMax, opt_.normals);
+      if (!op.figures.normals[s].status.ok()) {
+        const int v = std::max(0, op.figures.normals[s].worstVertex);
+        double sigma = 0;
+        for (int q = 0; q < side.segments(); ++q)
+          if (side.segmentStart[q] <= v) sigma = side.arcStart[q] + (v - side.segmentStart[q]) * side.segmentLength(q);
+        return Status::failure(op.figures.normals[s].status.code,
+                               where + ": side " + "AB"[s] + " near " + mm(sigma) + " mm along the seamline: " +
+                                   op.figures.normals[s].status.message);
+      }
+    }
+
+    for (int attempt = 0;; ++attempt) {
+      for (int s = 0; s < sides; ++s)
+        op.locators[s] = std::make_shared<seamline::SeamlineLocator>(op.seamline.sides[s], inside[s], outside[s]);
+      // §4.3: capture, from the nodes as the earlier operations left them.
+      std::vector<std::pair<int, Hit>> hits;
+      rebuildNodesOnPieces();
+      std::vector<int> pieces;
+      for (int s = 0; s < sides; ++s)
+        pieces.insert(pieces.end(), op.seamline.sides[s].vertexPiece.begin(), op.seamline.sides[s].vertexPiece.end());
+      std::sort(pieces.begin(), pieces.end());
+      pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
+      for (int piece : pieces) {
+        if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
+        for (int gid : nodesOnPiece_[piece])
+          if (auto h = locate(op, gid)) hits.push_back({gid, *h});
+      }
+      // Reach of everything-capturing sides (piece folds, bindings).
+      for (int s = 0; s < sides; ++s) {
+        op.base.span[s] = allOut[s] ? 0.0 : outside[s];
+        op.base.depth[s] = allIn[s] ? 0.0 : inside[s];
+      }
+      for (const auto& [gid, h] : hits) {
+        if (allOut[h.side]) op.base.span[h.side] = std::max(op.base.span[h.side], h.at.u);
+        if (allIn[h.side]) op.base.depth[h.side] = std::max(op.base.depth[h.side], -h.at.u);
+      }
+      // §5.2: heightmaps from the captured nodes before folding.
+      for (int s = 0; s < sides; ++s) {
+        std::vector<HeightSample> samples;
+        const auto& side = op.seamline.sides[s];
+        for (const auto& [gid, h] : hits)
+          if (h.side == s) samples.push_back({side.arcLength(h.at.segment, h.at.alpha), state_[gid].h, half_[gid]});
+        op.heightmaps[s] = Heightmap(side.length(), samples, 0.5 * sideThickness[s], opt_.heightmap);
+        op.figures.maxPlate[s] = op.heightmaps[s].maxThickness();
+      }
+      // Thicker plates than a single layer reach further into the piece: widen the capture
+      // until it holds every node the profile moves (identity below −inside).
+      bool widened = false;
+      for (int s = 0; s < sides && attempt < 4; ++s) {
+        if (allIn[s]) continue;
+        const auto& side = op.seamline.sides[s];
+        const Heightmap& hm = op.heightmaps[s];
+        for (int q = 0; q < hm.sampleCount(); ++q) {
+          const double sigma = q * hm.spacing();
+          int seg = 0;
+          while (seg + 1 < side.segments() && side.arcStart[seg + 1] <= sigma) ++seg;
+          const double len = side.segmentLength(seg);
+          const seamline::SeamlineCoordinates at{seg, len > 0 ? (sigma - side.arcStart[seg]) / len : 0.0, 0.0};
+          CaptureRegion region;
+          std::string error;
+          // A profile that cannot be built here is reported when its nodes are folded.
+          if (!captureWidths(*op.profile, *op.variation, inputsAt(op, s, at), sides, region, error)) break;
+          if (region.inside[s] > inside[s]) {
+            inside[s] = 1.25 * region.inside[s];
+            widened = true;
+          }
+        }
+      }
+      if (widened) continue;
+      // Eq. 6 and §5.3.
+      record_.emplace_back(state_.size(), -1);
+      ops_.push_back(std::move(op));
+      SewnOperation& live = ops_.back();
+      for (int s = 0; s < sides; ++s) {
+        live.figures.captureInside[s] = inside[s];
+        live.figures.captureOutside[s] = outside[s];
+      }
+      for (const auto& [gid, h] : hits) {
+        ++live.figures.captured[h.side];
+        Status st = foldNode(live, gid, h);
+        if (!st.ok()) return st;
+      }
+      // Rows at the thickest plates, for the report and for stitching.
+      ProfileInputs thick = live.base;
+      for (int s = 0; s < sides; ++s) thick.plate[s] = {live.heightmaps[s].maxUp(), live.heightmaps[s].maxDown()};
+      live.figures.rows = evaluateRows(*live.profile, *live.variation, thick);
+      break;
+    }
+    ops_.back().figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return Status::success();
+  }
+
+  void rebuildNodesOnPieces() {
+    nodesOnPiece_.assign(g_.pieces.size(), {});
+    for (size_t gid = 0; gid < state_.size(); ++gid)
+      if (state_[gid].piece >= 0) nodesOnPiece_[state_[gid].piece].push_back(static_cast<int>(gid));
+  }
+
+  /// Replays a new node through every operation, as the main pass would have.
+  void replay(int gid) {
+    for (auto& op : ops_) {
+      auto h = locate(op, gid);
+      if (!h) continue;
+      ++op.figures.captured[h->side];
+      // The plates were frozen from the original nodes; a replayed node cannot fail where
+      // its neighbours did not (same α range), so the status is ignored here.
+      (void)foldNode(op, gid, *h);
+    }
+  }
+
+  static long long edgeKey(int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
+  }
+
+  bool turnsTooMuch(int ga, int gb) const {
+    for (size_t k = 0; k < ops_.size(); ++k) {
+      const int ra = record_[k][ga], rb = record_[k][gb];
+      if (ra < 0 || rb < 0) continue;
+      const CapturedNode& a = ops_[k].captured[ra];
+      const CapturedNode& b = ops_[k].captured[rb];
+      if (a.side != b.side) continue;
+      // Total turning between them, not just their headings: an S-bend between two flat
+      // nodes turns twice.
+      if (std::abs(a.turning - b.turning) > opt_.maxTurn) return true;
+    }
+    return false;
+  }
+
+  void refine(SewResult& out) {
+    for (int round = 0; round < opt_.refinementRounds; ++round) {
+      int splits = 0;
+      for (size_t m = 0; m < meshes_.size(); ++m) {
+        FabricMesh& mesh = meshes_[m];
+        const auto& l2g = localToGlobal_[m];
+        std::unordered_map<long long, int> mid;  // marked edge -> new local node
+        for (const auto& t : mesh.triangles)
+          for (int e = 0; e < 3; ++e) {
+            const int a = t[e], b = t[(e + 1) % 3];
+            const long long key = edgeKey(a, b);
+            if (mid.count(key)) continue;
+            if (turnsTooMuch(l2g[a], l2g[b])) mid.emplace(key, -1);
+          }
+        if (mid.empty()) continue;
+        // New nodes at the rest midpoints, then the same operations on them.
+        std::vector<std::pair<long long, int>> order(mid.begin(), mid.end());
+        std::sort(order.begin(), order.end());
+        for (auto& [key, local] : order) {
+          const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffff);
+          local = static_cast<int>(mesh.positions.size());
+          mesh.positions.push_back(0.5 * (mesh.positions[a] + mesh.positions[b]));
+          mesh.support.push_back(mesh.support[a]);
+          mesh.height.push_back(0);
+          mesh.band.push_back(std::max(mesh.band[a], mesh.band[b]));
+          mesh.onSeamLine.push_back(0);
+          mid[key] = local;
+          const int gid = addNode(static_cast<int>(m), local);
+          replay(gid);
+        }
+        splits += static_cast<int>(order.size());
+        std::vector<std::array<int, 3>> tris;
+        tris.reserve(mesh.triangles.size() * 2);
+        for (const auto& t : mesh.triangles) splitTriangle(mesh, t, mid, tris);
+        mesh.triangles = std::move(tris);
+      }
+      if (splits == 0) break;
+      ++out.refinementRounds;
+      out.splitEdges += splits;
+    }
+  }
+
+  /// Conforming split of one triangle by the midpoints of its marked edges (1, 2 or 3).
+  static void splitTriangle(const FabricMesh& mesh, const std::array<int, 3>& t,
+                            const std::unordered_map<long long, int>& mid, std::vector<std::array<int, 3>>& out) {
+    std::array<int, 3> m{{-1, -1, -1}};  // m[e]: midpoint of edge (t[e], t[e+1])
+    int count = 0;
+    for (int e = 0; e < 3; ++e) {
+      auto it = mid.find(edgeKey(t[e], t[(e + 1) % 3]));
+      if (it != mid.end()) {
+        m[e] = it->second;
+        ++count;
+      }
+    }
+    if (count == 0) {
+      out.push_back(t);
+    } else if (count == 3) {
+      out.push_back({t[0], m[0], m[2]});
+      out.push_back({m[0], t[1], m[1]});
+      out.push_back({m[2], m[1], t[2]});
+      out.push_back({m[0], m[1], m[2]});
+    } else if (count == 1) {
+      const int e = m[0] >= 0 ? 0 : m[1] >= 0 ? 1 : 2;
+      const int a = t[e], b = t[(e + 1) % 3], c = t[(e + 2) % 3];
+      out.push_back({a, m[e], c});
+      out.push_back({m[e], b, c});
+    } else {
+      // Two marked edges: the unmarked one is e; cut off the corner between the marked ones,
+      // then split the quad left along its shorter diagonal.
+      const int e = m[0] < 0 ? 0 : m[1] < 0 ? 1 : 2;
+      const int a = t[e], b = t[(e + 1) % 3], c = t[(e + 2) % 3];
+      const int mb = m[(e + 1) % 3];  // on (b, c)
+      const int mc = m[(e + 2) % 3];  // on (c, a)
+      out.push_back({mc, mb, c});
+      if ((mesh.positions[a] - mesh.positions[mb]).sqrnorm() <= (mesh.positions[b] - mesh.positions[mc]).sqrnorm()) {
+        out.push_back({a, b, mb});
+        out.push_back({a, mb, mc});
+      } else {
+        out.push_back({a, b, mc});
+        out.push_back({b, mb, mc});
+      }
+    }
+  }
+
+  /// Layers stacked at one place, measured on the folded nodes: in cells along the seam
+  /// (σ) and across it (μ after folding), the number of distinct heights (more than half
+  /// the thinnest fabric apart) among the nodes where the fabric lies flat.
+  void measureLayers(SewnOperation& op) {
+    const double cellS = 2 * res_, cellM = 0.5 * res_;
+    const double gap = 0.5 * op.base.thickness;
+    std::map<std::pair<long long, long long>, std::vector<double>> cells;
+    for (const auto& c : op.captured) {
+      const double a = std::fmod(std::abs(c.heading), M_PI);
+      if (std::min(a, M_PI - a) > 0.2) continue;  // on a turn
+      const auto& side = op.seamline.sides[c.side];
+      const Vec2d& f = c.folded;
+      const double mu = c.side == 0 ? f[0] : -f[0];
+      const double sigma = side.arcLength(c.at.segment, c.at.alpha);
+      const double sigmaA = c.side == 0 ? sigma : op.seamline.sides[0].length() - sigma;
+      cells[{static_cast<long long>(std::floor(sigmaA / cellS)), static_cast<long long>(std::floor(mu / cellM))}].push_back(f[1]);
+    }
+    int best = 0;
+    for (auto& [key, hs] : cells) {
+      std::sort(hs.begin(), hs.end());
+      int layers = hs.empty() ? 0 : 1;
+      for (size_t i = 1; i < hs.size(); ++i)
+        if (hs[i] - hs[i - 1] > gap) ++layers;
+      best = std::max(best, layers);
+    }
+    op.figures.maxLayers = best;
+  }
+};
+
+}  // namespace
+
+SewResult sewGarment(const Garment& garment, const ResolvedPlan& plan, const std::vector<Fabric>& fabrics,
+                     double resolution, std::vector<FabricMesh>& fabric, const SewOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SewResult out;
+  TRUESEAMS_ASSERT(fabric.size() == garment.pieces.size(), "one fabric mesh per garment piece expected");
+  TRUESEAMS_ASSERT(!fabrics.empty() && resolution > 0, "sewing needs fabrics and a resolution > 0");
+  for (const auto& m : fabric)
+    TRUESEAMS_ASSERT(m.support.size() == m.positions.size() && m.height.size() == m.positions.size() &&
+                         m.band.size() == m.positions.size() && m.onSeamLine.size() == m.positions.size(),
+                     "fabric meshes need supports, heights, bands and seam-line flags per node");
+  Sewing sewing(garment, plan, fabrics, resolution, fabric, options);
+  out.status = sewing.run(out);
+  if (out.status.ok()) {
+    sewing.commit(fabric);
+    out.operations = std::move(sewing.operations());
+    out.nodeMesh = sewing.nodeMesh();
+    out.nodeLocal = sewing.nodeLocal();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace fold
+}  // namespace trueseams

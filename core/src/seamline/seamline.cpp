@@ -1,0 +1,127 @@
+#include "trueseams/seamline/seamline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace seamline {
+
+namespace {
+
+double cross(const Vec2d& a, const Vec2d& b) { return a[0] * b[1] - a[1] * b[0]; }
+
+}  // namespace
+
+void SeamlineSide::finalize() {
+  TRUESEAMS_ASSERT(points.size() == vertexPiece.size(), "one piece per seamline vertex");
+  TRUESEAMS_ASSERT(normals.empty() || normals.size() == points.size(), "one normal per seamline vertex");
+  TRUESEAMS_ASSERT(chunkStart.size() >= 2, "a seamline side needs at least one chunk");
+  // chunkStart arrives as the first *vertex* of each chunk (+ vertex count); turn it into
+  // the first segment of each chunk.
+  segmentStart.clear();
+  std::vector<int> firstSegment;
+  for (size_t c = 0; c + 1 < chunkStart.size(); ++c) {
+    firstSegment.push_back(static_cast<int>(segmentStart.size()));
+    TRUESEAMS_ASSERT(chunkStart[c + 1] - chunkStart[c] >= 2, "a seamline chunk needs at least one segment");
+    for (int v = chunkStart[c]; v + 1 < chunkStart[c + 1]; ++v) segmentStart.push_back(v);
+  }
+  firstSegment.push_back(static_cast<int>(segmentStart.size()));
+  chunkStart = std::move(firstSegment);
+  arcStart.assign(1, 0.0);
+  for (int s : segmentStart) arcStart.push_back(arcStart.back() + (points[s + 1] - points[s]).norm());
+}
+
+Vec2d SeamlineSide::point(int segment, double alpha) const {
+  const Vec2d& x0 = points[segmentStart[segment]];
+  const Vec2d& x1 = points[segmentStart[segment] + 1];
+  return x0 + alpha * (x1 - x0);
+}
+
+Vec2d SeamlineSide::normal(int segment, double alpha) const {
+  const Vec2d& n0 = normals[segmentStart[segment]];
+  const Vec2d& n1 = normals[segmentStart[segment] + 1];
+  if (alpha <= 0) return n0;
+  if (alpha >= 1) return n1;
+  Vec2d n = (1 - alpha) * n0 + alpha * n1;
+  const double l = n.norm();
+  // Normals of neighbours differ by at most θ_max (§4.2) < π, so the blend never vanishes.
+  return l > 0 ? n / l : n0;
+}
+
+double SeamlineSide::alphaMin(int segment) const {
+  if (segment == 0 && !closed && extendBefore > 0) {
+    const double l = segmentLength(0);
+    return l > 0 ? -extendBefore / l : 0.0;
+  }
+  return 0.0;
+}
+
+double SeamlineSide::alphaMax(int segment) const {
+  if (segment == segments() - 1 && !closed && extendAfter > 0) {
+    const double l = segmentLength(segment);
+    return l > 0 ? 1.0 + extendAfter / l : 1.0;
+  }
+  return 1.0;
+}
+
+std::optional<SeamlineCoordinates> segmentCoordinates(const SeamlineSide& side, int segment, const Vec2d& p) {
+  const Vec2d x0 = side.points[side.segmentStart[segment]];
+  const Vec2d x1 = side.points[side.segmentStart[segment] + 1];
+  const Vec2d n0 = side.normals[side.segmentStart[segment]];
+  const Vec2d n1 = side.normals[side.segmentStart[segment] + 1];
+  const Vec2d d = x1 - x0, q = p - x0, dn = n1 - n0;
+  const double lo = side.alphaMin(segment), hi = side.alphaMax(segment);
+  const double scale = d.norm() + q.norm();
+  const double eps = 1e-12;
+  std::optional<SeamlineCoordinates> best;
+  auto consider = [&](double a) {
+    if (!std::isfinite(a) || a < lo - 1e-9 || a > hi + 1e-9) return;
+    a = std::clamp(a, lo, hi);
+    const Vec2d n = side.normal(segment, a);
+    const Vec2d r = q - a * d;
+    // Reject a root of the squared form where the offset is not along N(α).
+    if (std::abs(cross(n, r)) > 1e-7 * (scale + 1e-30)) return;
+    const double u = r | n;
+    if (!best || std::abs(u) < std::abs(best->u)) best = SeamlineCoordinates{segment, a, u};
+  };
+  // Eq. 5 inside the segment: cross((1−α)N0 + αN1, q − αd) = 0, i.e. Aα² + Bα + C = 0.
+  const double A = -cross(dn, d), B = cross(dn, q) - cross(n0, d), C = cross(n0, q);
+  const double mag = std::abs(A) + std::abs(B) + std::abs(C);
+  if (mag > 0) {
+    if (std::abs(A) <= eps * mag) {
+      if (std::abs(B) > eps * mag) consider(-C / B);
+    } else {
+      double disc = B * B - 4 * A * C;
+      if (disc < 0 && disc > -1e-12 * B * B) disc = 0;
+      if (disc >= 0) {
+        const double sq = std::sqrt(disc);
+        const double t = -0.5 * (B + (B >= 0 ? sq : -sq));
+        consider(t / A);
+        if (t != 0) consider(C / t);
+      }
+    }
+  } else {
+    consider(0);  // p on a degenerate segment's point with parallel normals
+  }
+  // End extensions: the normal is constant there, α is linear.
+  if (lo < 0) {
+    const double den = cross(n0, d);
+    if (std::abs(den) > 0) {
+      const double a = cross(n0, q) / den;
+      if (a < 0) consider(a);
+    }
+  }
+  if (hi > 1) {
+    const double den = cross(n1, d);
+    if (std::abs(den) > 0) {
+      const double a = cross(n1, q) / den;
+      if (a > 1) consider(a);
+    }
+  }
+  return best;
+}
+
+}  // namespace seamline
+}  // namespace trueseams
