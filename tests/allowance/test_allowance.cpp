@@ -3,10 +3,13 @@
 #include <cmath>
 #include <random>
 
+#include "allowance/polygon_checks.h"
 #include "trueseams/allowance/allowance.h"
 #include "trueseams/garment/piece.h"
 
 using namespace trueseams;
+using test::distToPolygon;
+using test::inside;
 
 namespace {
 
@@ -37,29 +40,6 @@ double mitreArea(const std::vector<Vec2d>& p, double w) {
     t += std::tan(th / 2);
   }
   return signedArea(p) + perimeter(p) * w + w * w * t;
-}
-
-double distToSegment(const Vec2d& p, const Vec2d& a, const Vec2d& b) {
-  const Vec2d d = b - a;
-  const double l2 = d.sqrnorm();
-  const double t = l2 > 0 ? std::clamp(((p - a) | d) / l2, 0.0, 1.0) : 0.0;
-  return (p - (a + d * t)).norm();
-}
-
-double distToPolygon(const Vec2d& p, const std::vector<Vec2d>& poly) {
-  double d = 1e300;
-  for (size_t i = 0; i < poly.size(); ++i) d = std::min(d, distToSegment(p, poly[i], poly[(i + 1) % poly.size()]));
-  return d;
-}
-
-bool inside(const Vec2d& p, const std::vector<Vec2d>& poly) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i][1] > p[1]) != (poly[j][1] > p[1]) &&
-        p[0] < (poly[j][0] - poly[i][0]) * (p[1] - poly[i][1]) / (poly[j][1] - poly[i][1]) + poly[i][0])
-      in = !in;
-  }
-  return in;
 }
 
 /// Every seam vertex is inside the cut or on it.

@@ -4,22 +4,14 @@
 
 #include <cmath>
 
+#include "allowance/polygon_checks.h"
 #include "fabric/tee_panel.h"
 #include "trueseams/allowance/allowance.h"
 
 using namespace trueseams;
+using test::distToPolygon;
 
 namespace {
-
-double distToPolygon(const Vec2d& p, const std::vector<Vec2d>& poly) {
-  double d = 1e300;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2d a = poly[i], b = poly[(i + 1) % poly.size()], e = b - a;
-    const double t = std::clamp(((p - a) | e) / e.sqrnorm(), 0.0, 1.0);
-    d = std::min(d, (p - (a + e * t)).norm());
-  }
-  return d;
-}
 
 bool isVertexOf(const Vec2d& p, const std::vector<Vec2d>& poly) {
   for (const auto& q : poly)

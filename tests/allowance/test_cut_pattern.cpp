@@ -1,15 +1,19 @@
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
 
+#include "allowance/polygon_checks.h"
 #include "trueseams/allowance/allowance_plan.h"
 #include "trueseams/allowance/cut_pattern.h"
 #include "trueseams/fabric/fabric_mesh.h"
 #include "trueseams/garment/boundary_range.h"
+#include "trueseams/fixtures/shirt.h"
 #include "trueseams/garment/piece.h"
 #include "trueseams/plan/load_job.h"
 
@@ -108,18 +112,138 @@ TEST_CASE("cut pattern SVG and DXF writers", "[allowance]") {
   PolygonAllowanceInput in;
   in.polygon = {{0, 0}, {100, 0}, {100, 50}, {0, 50}};
   in.width = {10, 10, 10, 10};
-  CutPiece p{"front & <back>", computePolygonAllowance(in)};
+  CutPiece p{"front & <back>", computePolygonAllowance(in), std::nullopt};
   p.outline.notches.push_back({Vec2d(0, 0), Vec2d(0, -10), Vec2d(0, 1), 5});
   const std::string svg = cutPatternSvg({p, p});
-  // Two 120 x 70 pieces with 20 mm gaps: 300 x 110 mm.
-  CHECK(svg.find("width=\"300mm\" height=\"110mm\" viewBox=\"0 0 300 110\"") != std::string::npos);
+  // Two 120 x 70 pieces stood on end (longest axis vertical) with 20 mm gaps, above the
+  // scale bar's band (20 + 4 + 6 mm): 200 x 190 mm.
+  CHECK(svg.find("width=\"200mm\" height=\"190mm\" viewBox=\"0 0 200 190\"") != std::string::npos);
   CHECK(svg.find("front &amp; &lt;back&gt;") != std::string::npos);
-  CHECK(svg.find("class=\"notch\"") != std::string::npos);
+  for (const char* c : {"class=\"notch\"", "class=\"grain\"", "class=\"scale\"", ">100 mm<", "principal-axes"})
+    CHECK(svg.find(c) != std::string::npos);
   const std::string dxf = cutPatternDxf({p});
-  for (const char* s : {"AC1009", "\nCUT\n", "\nSEAM\n", "\nNOTCH\n", "\nTEXT\n", "POLYLINE", "SEQEND", "LINE", "EOF"})
+  for (const char* s : {"AC1009", "\nCUT\n", "\nSEAM\n", "\nNOTCH\n", "\nGRAIN\n", "\nSCALE\n", "\nTEXT\n", "POLYLINE",
+                        "SEQEND", "LINE", "100 mm", "EOF"})
     CHECK(dxf.find(s) != std::string::npos);
-  // The cut polyline holds the 4 corners of the 120 x 70 rectangle, translated by the gap.
-  CHECK(dxf.find("10\n140\n20\n90\n") != std::string::npos);
+}
+
+namespace {
+
+/// Second moments of a polygon about its centroid: (xx, yy, xy), area-weighted.
+std::array<double, 3> moments(const std::vector<Vec2d>& p) {
+  Vec2d c(0, 0);
+  for (const auto& q : p) c += q;
+  c /= static_cast<double>(p.size());
+  double a = 0, cx = 0, cy = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2d u = p[i] - c, v = p[(i + 1) % p.size()] - c;
+    const double k = u[0] * v[1] - v[0] * u[1];
+    a += k;
+    cx += (u[0] + v[0]) * k;
+    cy += (u[1] + v[1]) * k;
+  }
+  c += Vec2d(cx / (3 * a), cy / (3 * a));
+  double xx = 0, yy = 0, xy = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Vec2d u = p[i] - c, v = p[(i + 1) % p.size()] - c;
+    const double k = u[0] * v[1] - v[0] * u[1];
+    xx += (u[0] * u[0] + u[0] * v[0] + v[0] * v[0]) * k / 12;
+    yy += (u[1] * u[1] + u[1] * v[1] + v[1] * v[1]) * k / 12;
+    xy += (u[0] * v[1] + 2 * u[0] * u[1] + 2 * v[0] * v[1] + v[0] * u[1]) * k / 24;
+  }
+  const double s = a < 0 ? -1 : 1;
+  return {s * xx, s * yy, s * xy};
+}
+
+std::vector<Vec2d> turned(const std::vector<Vec2d>& p, double deg, const Vec2d& t) {
+  const double a = deg * M_PI / 180;
+  std::vector<Vec2d> out;
+  for (const auto& q : p) out.emplace_back(std::cos(a) * q[0] - std::sin(a) * q[1] + t[0], std::sin(a) * q[0] + std::cos(a) * q[1] + t[1]);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("cut layout: pieces apart, congruent to their pattern, grain along the chosen axis", "[allowance]") {
+  // Islands as simulators leave them: turned by odd angles, far from the origin, one
+  // mirrored (clockwise); one with its pattern frame known.
+  const std::vector<Vec2d> rect = {{0, 0}, {300, 0}, {300, 80}, {0, 80}};
+  const std::vector<Vec2d> ell = {{0, 0}, {200, 0}, {200, 40}, {60, 40}, {60, 420}, {0, 420}};
+  const std::vector<Vec2d> tee = {{0, 0}, {500, 0}, {500, 450}, {440, 650}, {320, 680}, {250, 620},
+                                  {180, 680}, {60, 650}, {0, 450}};
+  std::vector<CutPiece> pieces;
+  auto add = [&](const std::string& name, std::vector<Vec2d> poly, bool mirror) {
+    if (mirror)
+      for (auto& q : poly) q[0] = -q[0];
+    if (signedArea(poly) < 0) std::reverse(poly.begin(), poly.end());
+    PolygonAllowanceInput in;
+    in.polygon = poly;
+    in.width.assign(poly.size(), 10);
+    CutPiece p{name, computePolygonAllowance(in), std::nullopt};
+    REQUIRE(p.outline.status.ok());
+    pieces.push_back(p);
+  };
+  add("band", turned(rect, 37, {1234.5, -321.7}), false);
+  add("ell", turned(ell, 168.5, {-500, 900}), true);
+  add("back", turned(tee, 54.4, {80, 80}), false);
+  add("front", turned(tee, -121, {3000, 2000}), false);
+  // The front's pattern frame is known: it turns the island back by 121° (and shifts it).
+  pieces.back().frame = PieceFrame::fromAngle(121 * M_PI / 180, false, Vec2d(-7, 3));
+  for (double sheet : {1500.0, 400.0}) {
+    CutPatternOptions opt;
+    opt.sheetWidth = sheet;
+    const CutLayout l = layoutCutPieces(pieces, opt);
+    REQUIRE(l.pieces.size() == pieces.size());
+    std::vector<std::vector<Vec2d>> laid;
+    for (size_t i = 0; i < pieces.size(); ++i) {
+      std::vector<Vec2d> q;
+      for (const auto& p : pieces[i].outline.cut) q.push_back(l.pieces[i].placement.apply(p));
+      laid.push_back(q);
+      // Congruent: every distance between cut vertices kept.
+      const auto& c = pieces[i].outline.cut;
+      double worst = 0;
+      for (size_t a = 0; a < c.size(); ++a)
+        for (size_t b = a + 1; b < c.size(); ++b)
+          worst = std::max(worst, std::abs((q[a] - q[b]).norm() - (c[a] - c[b]).norm()));
+      CHECK(worst < 1e-9);
+      // On the page, inside its own box.
+      for (const auto& p : q) {
+        CHECK(p[0] >= l.pieces[i].lo[0] - 1e-9);
+        CHECK(p[1] >= l.pieces[i].lo[1] - 1e-9);
+        CHECK(p[0] <= l.pieces[i].hi[0] + 1e-9);
+        CHECK(p[1] <= l.pieces[i].hi[1] + 1e-9);
+        CHECK(p[0] >= opt.gap - 1e-9);
+        CHECK(p[0] <= l.page[0] - opt.gap + 1e-9);
+        CHECK(p[1] <= l.page[1] - opt.gap + 1e-9);
+        CHECK(p[1] > l.scaleBar[0][1]);
+      }
+      // The grain line runs along the sheet's vertical, inside the box.
+      const Vec2d g = l.pieces[i].grain[1] - l.pieces[i].grain[0];
+      CHECK(g[1] > 0);
+      CHECK(std::abs(g[0]) < 1e-9 * g.norm());
+      if (pieces[i].frame) {
+        CHECK_FALSE(l.pieces[i].principalAxes);
+        // The pattern frame up to a shift: the front stands as the tee was drawn.
+        const Vec2d d0 = l.pieces[i].placement.apply(c[0]) - pieces[i].frame->apply(c[0]);
+        for (const auto& p : c) CHECK((l.pieces[i].placement.apply(p) - pieces[i].frame->apply(p) - d0).norm() < 1e-9);
+      } else {
+        // Principal axes: no product moment left, the longest axis vertical.
+        const auto m = moments(q);
+        CHECK(std::abs(m[2]) < 1e-9 * (m[0] + m[1]));
+        CHECK(m[1] >= m[0]);
+      }
+    }
+    for (size_t a = 0; a < laid.size(); ++a)
+      for (size_t b = a + 1; b < laid.size(); ++b) {
+        CHECK_FALSE(test::overlap(laid[a], laid[b]));
+        const bool apart = l.pieces[a].hi[0] + opt.gap <= l.pieces[b].lo[0] + 1e-9 ||
+                           l.pieces[b].hi[0] + opt.gap <= l.pieces[a].lo[0] + 1e-9 ||
+                           l.pieces[a].hi[1] + opt.gap <= l.pieces[b].lo[1] + 1e-9 ||
+                           l.pieces[b].hi[1] + opt.gap <= l.pieces[a].lo[1] + 1e-9;
+        CHECK(apart);
+      }
+    CHECK((l.scaleBar[1] - l.scaleBar[0]).norm() == Approx(opt.scaleBar));
+  }
 }
 
 TEST_CASE("trueseams allowance CLI: svg, dxf, bad plans", "[allowance]") {
@@ -146,5 +270,39 @@ TEST_CASE("trueseams allowance CLI: svg, dxf, bad plans", "[allowance]") {
   CHECK(runCli("allowance " + kSkirtPlan + " -o " + dir + "/cut.png", err) == 2);
   CHECK(!fileExists(dir + "/cut.png"));
   CHECK(runCli("allowance " + kSkirtPlan + " -o " + dir + "/cut.svg --free-allowance -3", err) == 2);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST_CASE("cut pattern of a GarmentCode shirt: every piece laid as its panel is drawn", "[allowance]") {
+  // The vt islands are turned by 12-202° and some mirrored; the pattern JSON draws the
+  // panels upright.
+  const ExportedGarment shirt = makeShirt();
+  const std::string dir = tempDir();
+  REQUIRE(writeExportedGarment(shirt, dir).ok());
+  JobLoadResult jr = loadJob(dir + "/" + shirt.name + ".json");
+  INFO(jr.status.message);
+  REQUIRE(jr.status.ok());
+  const Job& job = jr.job;
+  const CutPiecesResult cut = cutPiecesOfJob(job);
+  INFO(cut.status.message);
+  REQUIRE(cut.status.ok());
+  REQUIRE(cut.pieces.size() == 6);
+  REQUIRE(job.patternMatch.panels.size() == 6);
+  for (const auto& pm : job.patternMatch.panels) {
+    const CutPiece& cp = cut.pieces[pm.piece];
+    INFO(cp.name);
+    REQUIRE(cp.frame);
+    const auto& panel = job.pattern.panels[pm.panel];
+    std::vector<Vec2d> drawn;
+    for (int e = 0; e < static_cast<int>(panel.edges.size()); ++e) {
+      const auto pts = io::sampleEdge(panel, e);
+      drawn.insert(drawn.end(), pts.begin(), pts.end() - 1);
+    }
+    double worst = 0;
+    for (const auto& p : cp.outline.seamLine) worst = std::max(worst, test::distToPolygon(cp.frame->apply(p), drawn));
+    CHECK(worst < 3 * pm.placement.rms + 1.0);
+  }
+  const CutLayout l = layoutCutPieces(cut.pieces);
+  for (const auto& lp : l.pieces) CHECK_FALSE(lp.principalAxes);
   std::system(("rm -rf " + dir).c_str());
 }

@@ -1,11 +1,12 @@
 // `trueseams allowance PLAN.json -o cut.svg|cut.dxf`: the cut pattern (cut line with seam
-// allowances, seam line, notches at seam ends, piece names) at true scale, in mm.
+// allowances, seam line, notches at seam ends, piece names, grain lines, a scale bar) at
+// true scale, in mm, each piece laid as its GarmentCode panel is drawn, or upright along its
+// longest axis.
 #include <algorithm>
 #include <cctype>
 #include <iostream>
 
 #include "command.h"
-#include "trueseams/allowance/allowance_plan.h"
 #include "trueseams/allowance/cut_pattern.h"
 #include "trueseams/plan/load_job.h"
 #include "trueseams/util/atomic_file.h"
@@ -39,17 +40,11 @@ int run(const AllowanceArgs& a) {
   const Job& job = jr.job;
   AllowancePlanOptions po;
   po.freeEdgeWidth = a.freeAllowance;
-  const AllowancePlan ap = allowanceSpecsFromPlan(job.garment, job.resolved, po);
-  if (!ap.status.ok()) return fail(static_cast<int>(ap.status.code), a.plan + ": " + ap.status.message);
   AllowanceOptions ao;
   ao.mitreLimit = a.mitreLimit;
-  std::vector<CutPiece> pieces;
-  for (size_t i = 0; i < job.garment.pieces.size(); ++i) {
-    const Piece& p = job.garment.pieces[i];
-    AllowanceOutline o = computeAllowanceOutline(p, static_cast<int>(i), ap.pieces[i].allowance, ao);
-    if (!o.status.ok()) return fail(static_cast<int>(o.status.code), a.plan + ": " + o.status.message);
-    pieces.push_back({p.name, std::move(o)});
-  }
+  const CutPiecesResult cut = cutPiecesOfJob(job, po, ao);
+  if (!cut.status.ok()) return fail(static_cast<int>(cut.status.code), cut.status.message);
+  const auto& pieces = cut.pieces;
   const std::string content = ext == "svg" ? cutPatternSvg(pieces) : cutPatternDxf(pieces);
   const Status ws = writeFileAtomic(a.output, content);
   if (!ws.ok()) return fail(static_cast<int>(ExitCode::WriteFailed), ws.message);
