@@ -272,3 +272,19 @@ TEST_CASE("folding is scale invariant: the same seam at 1e-3 and 1e3 times the s
   CHECK(depth[2] == Approx(depth[1]).epsilon(1e-6));
   CHECK(depth[1] < -0.05);  // the allowance lies a layer and a clearance under the piece
 }
+
+TEST_CASE("ironing rest angles: each 180 degree turn bends the fabric by pi along the seam", "[fold][sew]") {
+  FoldCase c;  // SSa open/inside: two turns under their pieces, 300 mm long
+  const FoldedCase f = sewCase(c);
+  // Σ θ_e |e| = 2 ∫ H dA (the discrete mean curvature integral): a half cylinder of any
+  // radius along a length L gives π L. The turns fold away from the right side: negative.
+  double integral = 0;
+  for (const auto& ra : f.lifted.restAngles) integral += ra.angle * (f.lifted.positions[ra.a] - f.lifted.positions[ra.b]).norm();
+  CHECK(integral == Approx(-2 * M_PI * 300).epsilon(0.05));
+  // Nothing else is bent: edges far from the seam rest flat.
+  for (const auto& ra : f.lifted.restAngles) {
+    const double x = 0.5 * (f.lifted.positions[ra.a][0] + f.lifted.positions[ra.b][0]);
+    REQUIRE(std::abs(x - kSeamX) < 15);
+  }
+  CHECK(lift::signedDihedral(Vec3d(0, 0, 0), Vec3d(1, 0, 0), Vec3d(0.5, 1, 0), Vec3d(0.5, -1, 0.5)) > 0);
+}

@@ -42,6 +42,8 @@ int run(const ApplyArgs& a) {
   std::cout << "wrote " << a.outDir << "/fabric.ply, fabric.obj, report.json: " << pf.garment.pieces.size()
             << " pieces, " << nodes << " fabric nodes in " << total << " s\n";
   for (const auto& w : jr.job.warnings) std::cout << "warning: " << w << "\n";
+  for (const auto& op : pf.sewing.operations)
+    for (const auto& w : op.warnings) std::cout << "warning: " << w << "\n";
   if (!lf.normals.status.ok()) std::cout << "warning: normal field: " << lf.normals.status.message << "\n";
   return 0;
 }

@@ -274,7 +274,9 @@ bool captureWidths(const SeamProfile& profile, const ProfileVariation& variation
     const SidePath& p = sp[s].path;
     if (!std::isfinite(p.start()) && !p.detached()) continue;
     std::vector<double> us = p.breakpoints(M_PI / 18);
-    const double far = std::isfinite(sp[s].captureOutside) ? inputs.width[s] : std::max(inputs.span[s], inputs.width[s]);
+    // Automatic (NaN) or given exteriors end at the raw edge; a side that takes everything
+    // beyond its seamline reaches its measured span.
+    const double far = std::isinf(sp[s].captureOutside) ? std::max(inputs.span[s], inputs.width[s]) : inputs.width[s];
     us.push_back(far);
     if (p.detached()) us.push_back(-std::max(inputs.depth[s], 0.0));
     for (double u : us) {

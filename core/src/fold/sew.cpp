@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "trueseams/fabric/support.h"
+#include "trueseams/garment/boundary_range.h"
 #include "trueseams/garment/piece.h"
 #include "trueseams/seamline/build_seamline.h"
 #include "trueseams/util/error.h"
@@ -41,6 +42,7 @@ class Sewing {
       : g_(g), plan_(plan), fabrics_(fabrics), res_(resolution), opt_(options), meshes_(meshes),
         cat_(options.catalog ? *options.catalog : defaultCatalog()) {
     if (opt_.heightmap.spacing <= 0) opt_.heightmap.spacing = resolution;
+    pieceLocators_.resize(g.pieces.size());
     localToGlobal_.resize(meshes_.size());
     for (size_t m = 0; m < meshes_.size(); ++m) {
       for (size_t n = 0; n < meshes_[m].positions.size(); ++n) addNode(static_cast<int>(m), static_cast<int>(n));
@@ -48,7 +50,9 @@ class Sewing {
     }
     double widest = 0;
     for (const auto& ro : plan_.operations) widest = std::max({widest, ro.op.allowance[0], ro.op.allowance[1]});
-    extension_ = opt_.extension >= 0 ? opt_.extension : widest + 2 * res_;
+    // An acute corner puts the neighbouring allowance further along the seam than its width.
+    extension_ = opt_.extension >= 0 ? opt_.extension : 2 * widest + 2 * res_;
+    widest_ = widest;
   }
 
   Status run(SewResult& out) {
@@ -93,6 +97,7 @@ class Sewing {
   std::vector<FabricMesh> meshes_;
   const Catalog& cat_;
   double extension_ = 0;
+  double widest_ = 0;  // the plan's widest allowance, mm
   std::vector<size_t> originalSize_;
 
   std::vector<std::vector<int>> localToGlobal_;
@@ -102,6 +107,7 @@ class Sewing {
   std::vector<std::vector<int>> nodesOnPiece_;  // rebuilt per operation
   std::vector<SewnOperation> ops_;
   std::vector<std::vector<int>> record_;  // per op, per global node: index into captured, or -1
+  mutable std::vector<std::unique_ptr<SupportLocator>> pieceLocators_;  // lazily, per piece
 
   int addNode(int mesh, int local) {
     const int gid = static_cast<int>(state_.size());
@@ -151,9 +157,26 @@ class Sewing {
     std::optional<Hit> best;
     for (int s = 0; s < op.seamline.sideCount; ++s) {
       auto c = op.locators[s]->locate(state_[gid].piece, state_[gid].position);
-      if (c && (!best || std::abs(c->u) < std::abs(best->at.u))) best = Hit{s, *c};
+      if (!c) continue;
+      // Beyond a seamline lies allowance, and past a side's end the crease runs on through
+      // allowances only: never into the piece itself, which a dart has across its other leg
+      // and beyond its tip. (A piece fold's other half is the piece: it takes everything.)
+      // Nodes on the seamline or its end lines (cut there by meshing) are the side's own.
+      const double tol = 1e-3 * res_;
+      const auto& side = op.seamline.sides[s];
+      const double past = c->alpha < 0 ? -c->alpha * side.segmentLength(c->segment)
+                                       : c->alpha > 1 ? (c->alpha - 1) * side.segmentLength(c->segment) : 0.0;
+      const bool beyond = c->u > tol && !op.capturesAllOutside[s];
+      if ((beyond || past > tol) && insidePiece(state_[gid].piece, state_[gid].position)) continue;
+      if (!best || std::abs(c->u) < std::abs(best->at.u)) best = Hit{s, *c};
     }
     return best;
+  }
+
+  bool insidePiece(int piece, const Vec2d& p) const {
+    auto& loc = pieceLocators_[piece];
+    if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[piece], piece);
+    return !loc->locate(p).outside;
   }
 
   /// The profile inputs at one point of the seam: plates from the heightmaps there.
@@ -222,7 +245,20 @@ class Sewing {
     op.operation = k;
     op.name = ro.op.name;
     op.profile = type->profile;
-    op.variation = op.profile->findVariation(ro.op.variation.empty() ? type->variations.front() : ro.op.variation);
+    std::string variation = ro.op.variation.empty() ? type->variations.front() : ro.op.variation;
+    // A dart (a seam of a piece with itself whose sides meet at the tip) cannot be pressed
+    // open: its wedge is one piece of fabric, folded in half along the middle. Pressed
+    // open it would tear along that middle, unless slashed. A seamster presses it to one
+    // side.
+    if (isDart(ro) && variation.rfind("open/", 0) == 0) {
+      const std::string pressed = "side-a/" + variation.substr(5);
+      if (op.profile->findVariation(pressed)) {
+        op.warnings.push_back(ro.op.jsonPath + " (" + ro.op.name + "): a dart cannot be pressed open without slashing it; pressed to side A (" +
+                              pressed + ")");
+        variation = pressed;
+      }
+    }
+    op.variation = op.profile->findVariation(variation);
     if (!op.variation) return fail("seam type " + type->names.front() + " has no profile for variation \"" + ro.op.variation + "\"");
 
     // Fold lines cross the whole cut piece.
@@ -280,9 +316,13 @@ class Sewing {
         return fail("for a single layer of fabric: " + error);
       for (int s = 0; s < sides; ++s) {
         if (!allIn[s]) inside[s] = region.inside[s];
-        if (!allOut[s]) outside[s] = region.outside[s];
+        // Beyond the seamline lies the side's allowance, and what earlier folds put there: a
+        // neighbouring edge's allowance turned under at an acute corner lands up to its own
+        // width further out.
+        if (!allOut[s]) outside[s] = region.outside[s] + widest_;
       }
     }
+    pinEndsOnEarlierSeams(op.seamline);
     for (int s = 0; s < sides; ++s) {
       auto& side = op.seamline.sides[s];
       // §4.2: normals whose capture lines do not cross within μ_max.
@@ -299,6 +339,7 @@ class Sewing {
       }
     }
 
+    op.capturesAllOutside = allOut;
     for (int attempt = 0;; ++attempt) {
       for (int s = 0; s < sides; ++s)
         op.locators[s] = std::make_shared<seamline::SeamlineLocator>(op.seamline.sides[s], inside[s], outside[s]);
@@ -380,6 +421,54 @@ class Sewing {
     return Status::success();
   }
 
+  /// Where a side ends on a seam sewn before, its normal there runs along that seam
+  /// (§6.1): folding then moves fabric along the earlier seam, never across it, so the two
+  /// pieces an earlier seam joined stay on their own sides of it.
+  void pinEndsOnEarlierSeams(seamline::Seamline& sl) const {
+    std::map<std::pair<int, int>, Vec2d> tangent;  // (piece, mesh vertex) -> unit tangent
+    for (const auto& earlier : ops_)
+      for (int s = 0; s < earlier.seamline.sideCount; ++s) {
+        const auto& side = earlier.seamline.sides[s];
+        for (size_t c = 0; c + 1 < side.chunkStart.size(); ++c) {
+          const int first = side.segmentStart[side.chunkStart[c]];
+          const int last = side.segmentStart[side.chunkStart[c + 1] - 1] + 1;
+          for (int i = first; i <= last; ++i) {
+            if (side.vertexMesh[i] < 0) continue;
+            const Vec2d d = side.points[std::min(i + 1, last)] - side.points[std::max(i - 1, first)];
+            const double l = d.norm();
+            if (l > 0) tangent[{side.vertexPiece[i], side.vertexMesh[i]}] = d / l;
+          }
+        }
+      }
+    if (tangent.empty()) return;
+    for (int s = 0; s < sl.sideCount; ++s) {
+      auto& side = sl.sides[s];
+      if (side.closed) continue;
+      const std::vector<Vec2d> ref = seamline::averagedNormals(side);
+      for (size_t c = 0; c + 1 < side.chunkStart.size(); ++c)
+        for (int i : {side.segmentStart[side.chunkStart[c]], side.segmentStart[side.chunkStart[c + 1] - 1] + 1}) {
+          auto it = tangent.find({side.vertexPiece[i], side.vertexMesh[i]});
+          if (it == tangent.end()) continue;
+          const double along = it->second | ref[i];
+          // An earlier seam running on in this side's own direction gives no normal.
+          if (std::abs(along) < 0.3) continue;
+          side.pinned[i] = along > 0 ? it->second : -it->second;
+        }
+    }
+  }
+
+  /// A seam of one piece with itself whose two sides share an end vertex: a dart's legs
+  /// meeting at its tip.
+  bool isDart(const ResolvedOperation& ro) const {
+    if (ro.op.kind != OperationKind::Seam || ro.sides.size() != 2 || ro.sides[0].size() != 1 || ro.sides[1].size() != 1)
+      return false;
+    const BoundaryRange& a = ro.sides[0][0];
+    const BoundaryRange& b = ro.sides[1][0];
+    if (a.piece != b.piece) return false;
+    const auto va = rangeVertices(g_.pieces[a.piece], a), vb = rangeVertices(g_.pieces[b.piece], b);
+    return va.back() == vb.front() || va.front() == vb.back();
+  }
+
   void rebuildNodesOnPieces() {
     nodesOnPiece_.assign(g_.pieces.size(), {});
     for (size_t gid = 0; gid < state_.size(); ++gid)
@@ -403,13 +492,17 @@ class Sewing {
     return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
   }
 
-  bool turnsTooMuch(int ga, int gb) const {
+  bool turnsTooMuch(int ga, int gb, double restLength) const {
     for (size_t k = 0; k < ops_.size(); ++k) {
       const int ra = record_[k][ga], rb = record_[k][gb];
       if (ra < 0 || rb < 0) continue;
       const CapturedNode& a = ops_[k].captured[ra];
       const CapturedNode& b = ops_[k].captured[rb];
       if (a.side != b.side) continue;
+      // A turn of the thinnest layer spans about π t / 2: edges a quarter of t long resolve
+      // it at 45° a step. Shorter ones would only chase a place where the fold is not
+      // continuous (two captures meeting), where splitting never ends.
+      if (restLength < 0.25 * ops_[k].base.thickness) continue;
       // Total turning between them, not just their headings: an S-bend between two flat
       // nodes turns twice.
       if (std::abs(a.turning - b.turning) > opt_.maxTurn) return true;
@@ -429,7 +522,7 @@ class Sewing {
             const int a = t[e], b = t[(e + 1) % 3];
             const long long key = edgeKey(a, b);
             if (mid.count(key)) continue;
-            if (turnsTooMuch(l2g[a], l2g[b])) mid.emplace(key, -1);
+            if (turnsTooMuch(l2g[a], l2g[b], (mesh.positions[a] - mesh.positions[b]).norm())) mid.emplace(key, -1);
           }
         if (mid.empty()) continue;
         // New nodes at the rest midpoints, then the same operations on them.

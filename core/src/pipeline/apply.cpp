@@ -8,9 +8,11 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "trueseams/fabric/support.h"
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/util/atomic_file.h"
 
@@ -143,6 +145,12 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     out.timings.push_back({"fabric meshing", sw.seconds()});
   }
 
+  std::vector<size_t> meshed;
+  std::vector<std::vector<NodeSupport>> cutSupports;
+  for (const FabricMesh& fm : out.fabric) {
+    meshed.push_back(fm.positions.size());
+    cutSupports.push_back(fm.support);
+  }
   if (options.fold) {
     Stopwatch sw;
     out.sewing = fold::sewGarment(out.garment, out.resolved, job.plan.fabrics, resolution, out.fabric, options.sew);
@@ -153,11 +161,21 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     out.timings.push_back({"folding", sw.seconds()});
   }
 
-  for (const FabricMesh& fm : out.fabric) {
+  for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
+    const FabricMesh& fm = out.fabric[pi];
     out.nodeOffset.push_back(static_cast<int>(out.nodes.size()));
+    std::unique_ptr<SupportLocator> locator;  // for nodes the sewing added
     for (size_t n = 0; n < fm.positions.size(); ++n) {
       const NodeSupport& s = fm.support[n];
       out.nodes.push_back(lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]});
+      NodeSupport cut;
+      if (n < meshed[pi]) {
+        cut = cutSupports[pi][n];
+      } else {
+        if (!locator) locator = std::make_unique<SupportLocator>(out.garment.pieces[pi], static_cast<int>(pi), out.outlines[pi].foldLine);
+        cut = locator->locate(fm.positions[n]);
+      }
+      out.restNodes.push_back(lift::FabricNodeSupport{cut.piece, cut.triangle, cut.bary, 0.0});
     }
   }
   return out;
@@ -185,6 +203,19 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
     return out;
   }
   out.positions = std::move(lr.positions);
+  if (!prepared.restNodes.empty()) {
+    Stopwatch sr;
+    // §7.2: the fold's own bending, apart from the drape's.
+    lift::LiftResult flat = lift::liftNodes(surface, out.normals.normals, prepared.restNodes);
+    if (flat.status.ok()) {
+      std::vector<std::array<int, 3>> tris;
+      for (size_t pi = 0; pi < prepared.fabric.size(); ++pi)
+        for (const auto& t : prepared.fabric[pi].triangles)
+          tris.push_back({t[0] + prepared.nodeOffset[pi], t[1] + prepared.nodeOffset[pi], t[2] + prepared.nodeOffset[pi]});
+      out.restAngles = lift::ironingRestAngles(tris, out.positions, flat.positions);
+    }
+    out.timings.push_back({"rest angles", sr.seconds()});
+  }
   return out;
 }
 
@@ -335,7 +366,8 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                  {"band_nodes", bandNodes},
                  {"max_band_edge", maxBandEdge},
                  {"support_vertices_before", pf.refinement.verticesBefore},
-                 {"support_vertices_after", pf.refinement.verticesAfter}};
+                 {"support_vertices_after", pf.refinement.verticesAfter},
+                 {"rest_angle_edges", lf.restAngles.size()}};
   r["pieces"] = pieces;
   {
     const fold::SewResult& sw = pf.sewing;
@@ -368,6 +400,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                      {"variation", op.variation ? op.variation->name : ""},
                      {"sides", side},
                      {"max_layers", f.maxLayers},
+                     {"warnings", op.warnings},
                      {"rows", f.rows},
                      {"seconds", f.seconds}});
     }
@@ -399,11 +432,29 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   total += sw.seconds();
   timings["total"] = total;
   r["timings_s"] = timings;
-  r["warnings"] = job.warnings;
+  {
+    auto warnings = job.warnings;
+    for (const auto& op : pf.sewing.operations) warnings.insert(warnings.end(), op.warnings.begin(), op.warnings.end());
+    r["warnings"] = warnings;
+  }
 
   const std::string dir = fs::path(outDir).string();
+  std::string angles =
+      "# TrueSeams ironing rest angles (paper 7.2): per fabric edge folded by the seams, the dihedral angle the\n"
+      "# folds put into it (folded minus unfolded on the same drape), radians, > 0 when its two faces turn towards\n"
+      "# their right side. v0 v1 are vertex indices of fabric.ply from 0; edges not listed rest at their drape angle.\n"
+      "# v0 v1 angle\n";
+  angles.reserve(angles.size() + lf.restAngles.size() * 28);
+  for (const auto& ra : lf.restAngles) {
+    appendIndex(angles, static_cast<size_t>(ra.a));
+    angles += ' ';
+    appendIndex(angles, static_cast<size_t>(ra.b));
+    angles += ' ';
+    appendNumber(angles, ra.angle);
+    angles += '\n';
+  }
   for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
-           {"fabric.ply", ply}, {"fabric.obj", obj}, {"report.json", r.dump(2) + "\n"}}) {
+           {"fabric.ply", ply}, {"fabric.obj", obj}, {"rest_angles.txt", angles}, {"report.json", r.dump(2) + "\n"}}) {
     Status st = writeFileAtomic((fs::path(dir) / name).string(), content);
     if (!st.ok()) return st;
   }

@@ -119,6 +119,56 @@ Status loadCatalog(const std::string& dataDir, Catalog& out) {
   return Status::success();
 }
 
+Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out) {
+  namespace fs = std::filesystem;
+  Catalog result = out;
+  const size_t shipped = result.seamTypes.size();
+  try {
+    for (const auto& p : paths) {
+      std::error_code ec;
+      std::vector<fs::path> files;
+      if (fs::is_directory(p, ec)) {
+        for (const auto& e : fs::directory_iterator(p, ec))
+          if (e.path().extension() == ".json") files.push_back(e.path());
+        std::sort(files.begin(), files.end());
+      } else if (fs::exists(p, ec)) {
+        files.push_back(p);
+      } else {
+        throw InputError(p, "", "no such seam-types file or folder (from $TRUESEAMS_SEAM_TYPES)");
+      }
+      for (const auto& f : files) {
+        const size_t before = result.seamTypes.size();
+        readTable(f.string(), result);
+        for (size_t i = before; i < result.seamTypes.size(); ++i)
+          for (size_t j = 0; j < i; ++j) {
+            const auto& a = result.seamTypes[i];
+            const auto& b = result.seamTypes[j];
+            bool clash = lower(a.code) == lower(b.code);
+            for (const auto& n : a.names)
+              for (const auto& m : b.names) clash = clash || lower(n) == lower(m);
+            if (clash)
+              throw InputError(f.string(), "/types/" + std::to_string(i - before),
+                               "type " + a.code + " clashes with " + (j < shipped ? "the shipped type " : "type ") + b.code +
+                                   " (a code or a name is taken)");
+          }
+      }
+    }
+  } catch (const InputError& e) {
+    return Status::fromInputError(e);
+  }
+  out = std::move(result);
+  return Status::success();
+}
+
+namespace {
+Status userTablesStatus;
+}
+
+const Status& defaultCatalogStatus() {
+  defaultCatalog();
+  return userTablesStatus;
+}
+
 const Catalog& defaultCatalog() {
   static const Catalog catalog = [] {
     std::vector<std::string> dirs;
@@ -129,7 +179,24 @@ const Catalog& defaultCatalog() {
     for (const auto& d : dirs) {
       Catalog c;
       Status st = loadCatalog(d, c);
-      if (st.ok()) return c;
+      if (st.ok()) {
+        // Users' own types, from the folders or files of $TRUESEAMS_SEAM_TYPES.
+        if (const char* env = std::getenv("TRUESEAMS_SEAM_TYPES")) {
+          std::vector<std::string> paths;
+          std::string item;
+          for (const char* q = env;; ++q) {
+            if (*q == ':' || *q == 0) {
+              if (!item.empty()) paths.push_back(item);
+              item.clear();
+              if (*q == 0) break;
+            } else {
+              item += *q;
+            }
+          }
+          userTablesStatus = addSeamTypeTables(paths, c);
+        }
+        return c;
+      }
       why += (why.empty() ? "" : "; ") + st.message;
     }
     throw ContractError(__FILE__, __LINE__, "no seam/stitch type tables: " + why);

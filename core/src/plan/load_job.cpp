@@ -10,6 +10,10 @@ namespace trueseams {
 
 JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options) {
   JobLoadResult out;
+  if (!defaultCatalogStatus().ok()) {
+    out.status = defaultCatalogStatus();
+    return out;
+  }
   PlanReadResult pr = readPlan(planPath);
   if (!pr.status.ok()) {
     out.status = pr.status;

@@ -53,6 +53,7 @@ SeamlineBuildResult buildSeamline(const Garment& garment, const ResolvedOperatio
       for (int v : rangeVertices(piece, range)) {
         side.points.push_back(piece.pattern(v));
         side.vertexPiece.push_back(range.piece);
+        side.vertexMesh.push_back(v);
       }
       side.chunkStart.push_back(static_cast<int>(side.points.size()));
     }

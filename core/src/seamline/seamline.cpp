@@ -17,6 +17,10 @@ double cross(const Vec2d& a, const Vec2d& b) { return a[0] * b[1] - a[1] * b[0];
 void SeamlineSide::finalize() {
   TRUESEAMS_ASSERT(points.size() == vertexPiece.size(), "one piece per seamline vertex");
   TRUESEAMS_ASSERT(normals.empty() || normals.size() == points.size(), "one normal per seamline vertex");
+  if (vertexMesh.empty()) vertexMesh.assign(points.size(), -1);
+  if (pinned.empty()) pinned.assign(points.size(), Vec2d(0, 0));
+  TRUESEAMS_ASSERT(vertexMesh.size() == points.size() && pinned.size() == points.size(),
+                   "one mesh vertex and pin per seamline vertex");
   TRUESEAMS_ASSERT(chunkStart.size() >= 2, "a seamline side needs at least one chunk");
   // chunkStart arrives as the first *vertex* of each chunk (+ vertex count); turn it into
   // the first segment of each chunk.

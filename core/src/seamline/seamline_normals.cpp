@@ -21,7 +21,8 @@ double wrapAngle(double a) {
 
 /// The augmented Lagrangian of one chunk (a chain of angles, closed or open).
 struct ChainProblem {
-  std::vector<double> ref;    // unwrapped φ̄
+  std::vector<double> ref;    // unwrapped φ̄ (the pinned angle where pinned)
+  std::vector<char> fixed;    // pinned: kept at ref (zero gradient, so L-BFGS never moves it)
   std::vector<double> theta;  // bound per pair (i, i+1); closed: the last pair is (n-1, 0)
   bool closed = false;
   double winding = 0;         // added to φ_0 in the closing pair (±2π)
@@ -42,8 +43,11 @@ struct ChainProblem {
     for (int i = 0; i < n; ++i) {
       const double d = x[i] - ref[i];
       f += 2 - 2 * std::cos(d);
-      if (g) g[i] = 2 * std::sin(d);
+      if (g) g[i] = fixed[i] ? 0.0 : 2 * std::sin(d);
     }
+    auto addGrad = [&](int i, double v) {
+      if (!fixed[i]) g[i] += v;
+    };
     for (int j = 0; j < pairs(); ++j) {
       const double dj = diff(x, j);
       const int a = j, b = (j + 1) % n;
@@ -54,8 +58,8 @@ struct ChainProblem {
         f += 0.5 * s * s / rho;
         if (g) {
           const double ds = sgn == 0 ? s : -s;
-          g[b] += ds;
-          g[a] -= ds;
+          addGrad(b, ds);
+          addGrad(a, -ds);
         }
       }
     }
@@ -126,11 +130,15 @@ NormalResult optimizeSeamlineNormals(SeamlineSide& side, double captureDistance,
     ChainProblem p;
     p.closed = closed;
     p.ref.resize(n);
+    p.fixed.assign(n, 0);
     double prev = 0;
     for (int i = 0; i < n; ++i) {
-      const Vec2d& nr = reference[firstVertex + i];
+      const Vec2d& pin = side.pinned[firstVertex + i];
+      const bool pinnedHere = pin.sqrnorm() > 0;
+      const Vec2d& nr = pinnedHere ? pin : reference[firstVertex + i];
       const double a = std::atan2(nr[1], nr[0]);
       p.ref[i] = i == 0 ? a : prev + wrapAngle(a - prev);
+      p.fixed[i] = pinnedHere ? 1 : 0;
       prev = p.ref[i];
     }
     for (int i = 0; i + 1 < n + (closed ? 1 : 0); ++i) {
@@ -200,7 +208,8 @@ NormalResult optimizeSeamlineNormals(SeamlineSide& side, double captureDistance,
     }
     for (int i = 0; i < n; ++i) {
       result[firstVertex + i] = Vec2d(std::cos(x[i]), std::sin(x[i]));
-      r.maxDeviation = std::max(r.maxDeviation, std::abs(wrapAngle(x[i] - p.ref[i])));
+      const Vec2d& nr = reference[firstVertex + i];
+      r.maxDeviation = std::max(r.maxDeviation, std::abs(wrapAngle(x[i] - std::atan2(nr[1], nr[0]))));
     }
     if (closed) result[lastVertex] = result[firstVertex];
   }

@@ -62,7 +62,7 @@ struct SewOptions {
   double maxTurn = M_PI / 4;
   int refinementRounds = 8;  ///< at most this many rounds of splits (each halves the turn)
   /// mm past the open ends of a seam or hem side that its capture continues (the crease
-  /// runs on through neighbouring allowances); < 0: the plan's largest allowance + 2
+  /// runs on through neighbouring allowances); < 0: twice the plan's largest allowance + 2
   /// resolutions.
   double extension = -1;
   const Catalog* catalog = nullptr;  ///< null: defaultCatalog()
@@ -90,9 +90,11 @@ struct SewnOperation {
   seamline::Seamline seamline;
   std::array<std::shared_ptr<const seamline::SeamlineLocator>, 2> locators;
   std::array<Heightmap, 2> heightmaps;
+  std::array<bool, 2> capturesAllOutside{{false, false}};  ///< the side takes the piece beyond its seamline
   ProfileInputs base;  ///< widths, spans, clearance, thickness; plates come from the heightmaps
   std::vector<CapturedNode> captured;
   OperationFigures figures;
+  std::vector<std::string> warnings;  ///< one line each (e.g. a variation changed for a dart)
 };
 
 struct SewResult {

@@ -46,7 +46,10 @@ struct NormalFieldOptions {
   double angleFactor = 0.5;   ///< c in θ_max = c·d/h_max (dimensionless, > 0); Eq. 10 uses 0.5
   double tolerance = 1e-4;    ///< allowed constraint violation, radians (> 0)
   int maxIterations = 60;     ///< augmented Lagrangian outer iterations (>= 1)
-  int maxInnerEvaluations = 2000;  ///< L-BFGS function evaluations per outer iteration
+  /// L-BFGS function evaluations per outer iteration: an augmented Lagrangian subproblem
+  /// needs no tight solve (on a creased shirt 100 gives the same worst violation and region
+  /// as 2000, 4x faster).
+  int maxInnerEvaluations = 100;
   int lbfgsHistory = 10;      ///< L-BFGS stored correction pairs (>= 1)
   /// Solve only around the violated edges: the region starts `regionRings` rings of
   /// constrained edges around them and doubles its growth while violations remain at its

@@ -16,6 +16,7 @@
 #include "trueseams/fold/sew.h"
 #include "trueseams/lift/lift.h"
 #include "trueseams/lift/normal_field.h"
+#include "trueseams/lift/rest_angles.h"
 #include "trueseams/lift/support_refinement.h"
 #include "trueseams/lift/surface.h"
 #include "trueseams/plan/load_job.h"
@@ -61,6 +62,9 @@ struct PreparedFabric {
   std::vector<AllowanceOutline> outlines;  ///< one per garment piece
   std::vector<FabricMesh> fabric;          ///< one per garment piece
   std::vector<lift::FabricNodeSupport> nodes;  ///< every fabric node, piece after piece
+  /// The same nodes where they were cut, unfolded (height 0): the reference of the
+  /// ironing rest angles (§7.2).
+  std::vector<lift::FabricNodeSupport> restNodes;
   std::vector<int> nodeOffset;             ///< index of each piece's first node in `nodes`
   lift::SupportRefinementResult refinement;
   fold::SewResult sewing;                  ///< the construction (§4-5): operations, figures
@@ -80,6 +84,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options = {});
 
 struct LiftedFabric {
   std::vector<Vec3d> positions;          ///< per node of PreparedFabric::nodes, world mm
+  /// Ironing rest angles (§7.2) of the fabric edges the seams fold, node indices as in
+  /// `positions`.
+  std::vector<lift::RestAngle> restAngles;
   lift::NormalFieldResult normals;       ///< the optimised field and its diagnostics
   std::vector<StageTiming> timings;
   Status status;
@@ -89,6 +96,9 @@ struct LiftedFabric {
 /// nodes with h != 0) and the lift of every node.
 LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options = {});
 
+/// Writes OUTDIR/rest_angles.txt too: the ironing rest angle (§7.2) of every fabric edge
+/// the seams fold ("v0 v1 angle", vertex indices of fabric.ply from 0, radians, > 0 when the
+/// faces turn towards their right side; edges not listed rest flat, at their drape angle).
 /// Writes OUTDIR/fabric.ply (binary: x y z, s t pattern, int piece, float height,
 /// uchar red green blue = right side, wrong_red wrong_green wrong_blue = wrong side),
 /// OUTDIR/fabric.obj (one group per piece, `vt` = fabric pattern coordinates in mm, vertex

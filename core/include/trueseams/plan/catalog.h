@@ -49,10 +49,20 @@ struct Catalog {
 /// Fails with BadInput naming the file and JSON path on a malformed table.
 Status loadCatalog(const std::string& dataDir, Catalog& out);
 
+/// Adds the seam types of every *.json table in `paths` (folders, or files) to `out`.
+/// Fails (BadInput naming the file and JSON path, `out` untouched) on a malformed table, a
+/// missing path, or a type whose code or a name is already taken.
+Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out);
+
 /// The catalogue from the first folder that has tables: $TRUESEAMS_DATA_DIR, the source
-/// tree's core/ (for builds run in place), then the installed <datadir>/trueseams.
-/// Loaded once per process. Throws ContractError if no tables can be found or read,
-/// since that means a broken installation.
+/// tree's core/ (for builds run in place), then the installed <datadir>/trueseams; plus the
+/// user's own seam types from the folders or files listed in $TRUESEAMS_SEAM_TYPES
+/// (separated by ':'). Loaded once per process. Throws ContractError if no shipped tables
+/// can be found or read, since that means a broken installation; a bad user table is
+/// reported by defaultCatalogStatus() instead (the shipped types are then used alone).
 const Catalog& defaultCatalog();
+
+/// Ok, or why the user's tables of $TRUESEAMS_SEAM_TYPES could not be added.
+const Status& defaultCatalogStatus();
 
 }  // namespace trueseams

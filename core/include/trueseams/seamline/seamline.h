@@ -23,6 +23,11 @@ struct SeamlineSide {
   std::vector<Vec2d> points;      ///< seamline vertices, pattern space of their piece, mm
   std::vector<Vec2d> normals;     ///< unit normals N, out of the piece (into the allowance)
   std::vector<int> vertexPiece;   ///< garment piece of each vertex
+  std::vector<int> vertexMesh;    ///< mesh vertex of each vertex in its piece, or -1 (fold lines)
+  /// Per vertex, a normal the optimisation must keep (unit), or (0, 0) for a free one: where
+  /// a side ends on an earlier seam, its normal runs along that seam, so that folding
+  /// slides fabric along the earlier seam and never across it (§6.1).
+  std::vector<Vec2d> pinned;
   std::vector<int> segmentStart;  ///< per segment: index of its first vertex (the next is +1)
   /// Per chunk: its first segment; one more entry at the end (= segment count).
   std::vector<int> chunkStart;

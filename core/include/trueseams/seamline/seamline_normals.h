@@ -14,8 +14,11 @@
 // of its normals (±2π) added: it is feasible only when Σ θ_max >= 2π, i.e. when the loop
 // is at least 4π μ_max long.
 //
-// Chunk transitions (§6.1, a shared normal rotated by the previous seam) are not treated
-// here yet: each chunk is optimised on its own, its end normals free.
+// Pinned normals (SeamlineSide::pinned) are kept as given: the fold stage pins a side's
+// normal where it ends on an earlier seam, along that seam (§6.1's continuity across a
+// previous seam, for the ends of sides); the optimisation turns the neighbours towards it
+// within the bounds. A chunk transition's shared normal with the rotation R of §6.1 is not
+// built yet: each chunk is optimised on its own.
 #include <string>
 #include <vector>
 
