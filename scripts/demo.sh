@@ -24,7 +24,7 @@ echo "== trueseams allowance: the cut pattern"
 "$ts" allowance "$out/t_shape.json" -o "$out/cut.svg"
 
 echo
-echo "== trueseams apply: cut fabric meshed near seams and lifted onto the drape"
+echo "== trueseams apply: seam allowances cut, folded by seam type in construction order, lifted onto the drape"
 "$ts" apply "$out/t_shape.json" -o "$out/apply"
 
 echo
@@ -34,8 +34,7 @@ xvfb-run -a "$build/bin/trueseams-validate" "$out/apply/fabric.ply" --report "$o
 rc=$?
 set -e
 case $rc in
-  0) echo "validation: clean" ;;
-  1) echo "validation: intersections found — expected until seams are folded: the cut allowances still lie flat across their neighbours" ;;
+  0) echo "validation: clean (no self-intersections)" ;;
+  1) echo "validation: the seamed fabric self-intersects (see the report): this is a bug, please report it" >&2; exit 1 ;;
   *) echo "validation failed with exit code $rc" >&2; exit "$rc" ;;
 esac
-echo "report: $out/validate/report.html"

@@ -37,6 +37,13 @@ if(TBB_FOUND)
 endif()
 install(TARGETS trueseams_validate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# trueseams-gallery: every seam type sewn on the two-panel fixture, on one HTML page.
+add_executable(trueseams_gallery apps/trueseams_gallery.cpp)
+set_target_properties(trueseams_gallery PROPERTIES OUTPUT_NAME trueseams-gallery
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(trueseams_gallery PRIVATE trueseams_validate_render trueseams_validate_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS trueseams_gallery RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(TRUESEAMS_BUILD_TESTS)
   # The top level calls enable_testing() after add_subdirectory(viz); tests declared
   # here need it already.
@@ -50,12 +57,24 @@ if(TRUESEAMS_BUILD_TESTS)
   target_include_directories(trueseams_validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(trueseams_validate_tests PRIVATE
     TRUESEAMS_VALIDATE_CLI="$<TARGET_FILE:trueseams_validate>"
-    TRUESEAMS_CLI="$<TARGET_FILE:trueseams_cli>")
+    TRUESEAMS_CLI="$<TARGET_FILE:trueseams_cli>"
+    TRUESEAMS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(trueseams_validate_tests trueseams_validate)
   catch_discover_tests(trueseams_validate_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # The rendering test skips (with a warning) without a display; run it once more under
   # Xvfb so that ctest really renders on headless machines.
   find_program(XVFB_RUN xvfb-run)
+  # The seam gallery sews, validates and draws: it exits non-zero if a type fails to fold
+  # or self-intersects.
+  if(XVFB_RUN)
+    add_test(NAME trueseams_gallery_four_types
+      COMMAND ${XVFB_RUN} -a $<TARGET_FILE:trueseams_gallery> -o ${CMAKE_CURRENT_BINARY_DIR}/gallery_test
+              --types "LSc 2.04.01,EFb 6.03.01,fold,BSa")
+  else()
+    add_test(NAME trueseams_gallery_four_types
+      COMMAND $<TARGET_FILE:trueseams_gallery> -o ${CMAKE_CURRENT_BINARY_DIR}/gallery_test
+              --types "LSc 2.04.01,EFb 6.03.01,fold,BSa")
+  endif()
   if(XVFB_RUN)
     add_test(NAME trueseams_validate_render_xvfb
       COMMAND ${XVFB_RUN} -a $<TARGET_FILE:trueseams_validate_tests> "[render]"

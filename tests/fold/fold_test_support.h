@@ -52,36 +52,8 @@ inline Job foldCaseJob(const FoldCase& c) {
   po.resolution = c.resolution * c.scale;
   po.allowance = c.allowance * c.scale;
   Plan plan = fixturePlan(*fx, mesh, po);
-  const double s = c.scale;
-  if (!c.hemType.empty()) {
-    Operation hem;
-    hem.kind = OperationKind::EdgeFinish;
-    hem.name = "hem A left";
-    hem.seamType = c.hemType;
-    hem.variation = c.hemVariation;
-    hem.allowance = {c.allowance * s, c.allowance * s};
-    ChunkRef ch;
-    ch.kind = ChunkRef::Kind::Points;
-    ch.piece = "A";
-    ch.from = Vec2d(0, 300 * s);
-    ch.to = Vec2d(0, 0);
-    hem.sides = {{ch}};
-    hem.jsonPath = "/operations/" + std::to_string(plan.operations.size());
-    plan.operations.push_back(hem);
-  }
-  if (!c.foldVariation.empty()) {
-    Operation fold;
-    fold.kind = OperationKind::PieceFold;
-    fold.name = "fold B";
-    fold.seamType = "fold";
-    fold.variation = c.foldVariation;
-    fold.stitchType = 0;
-    fold.foldPiece = "B";
-    fold.foldFrom = Vec2d(350 * s, 0);
-    fold.foldTo = Vec2d(350 * s, 300 * s);
-    fold.jsonPath = "/operations/" + std::to_string(plan.operations.size());
-    plan.operations.push_back(fold);
-  }
+  if (!c.hemType.empty()) addTwoPanelHem(plan, c.hemType, c.hemVariation, c.allowance * c.scale, c.scale);
+  if (!c.foldVariation.empty()) addTwoPanelFold(plan, c.foldVariation, c.scale);
   REQUIRE(writeFileAtomic(dir + "/" + c.fixture + ".json", planToJson(plan, dir)).ok());
   JobLoadResult jr = loadJob(dir + "/" + c.fixture + ".json");
   INFO(jr.status.message);

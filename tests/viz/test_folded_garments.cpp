@@ -122,3 +122,28 @@ TEST_CASE("the paper's fixtures fold without self-intersections on every shape",
         CHECK(r.intersectingPairs == 0);
       }
 }
+
+TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections at 0.3, 1 and 2 mm",
+          "[fold][validate][slow]") {
+  const std::string planPath = std::string(TRUESEAMS_SOURCE_DIR) + "/tests/data/plans/garmentcode-skirt.json";
+  if (!std::filesystem::exists(std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt")) {
+    WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
+    return;
+  }
+  for (double t : {0.3, 1.0, 2.0}) {
+    JobLoadResult jr = loadJob(planPath);
+    INFO(jr.status.message);
+    REQUIRE(jr.status.ok());
+    // The plan's one fabric at another thickness (the plan file says 0.5 mm).
+    jr.job.plan.fabrics.at(0).thickness = t;
+    FoldedCase f{jr.job, prepareFabric(jr.job), {}};
+    INFO("thickness " << t << ": " << f.prepared.status.message);
+    REQUIRE(f.prepared.status.ok());
+    f.lifted = liftFabric(f.prepared);
+    REQUIRE(f.lifted.status.ok());
+    CHECK(f.prepared.sewing.operations.size() == 4);
+    const validate::ValidationResult r = validateOutput(f, t);
+    REQUIRE(r.status.ok());
+    CHECK(r.intersectingPairs == 0);
+  }
+}

@@ -348,10 +348,11 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
                         {"view_right.png", "right (+x)", {1, 0, 0}, {0, 1, 0}},
                         {"view_top.png", "top (+y)", {0, 1, 0}, {0, 0, -1}},
                         {"view_iso.png", "three-quarter view", {0.577, 0.577, 0.577}, {0, 1, 0}}};
-  for (const View& v : views) {
-    lookFrom(s, centre, v.dir, v.up, 0.5 * s.diag, true);
-    if (!save(v.file, v.caption, "view")) return out;
-  }
+  if (opt.views)
+    for (const View& v : views) {
+      lookFrom(s, centre, v.dir, v.up, 0.5 * s.diag, true);
+      if (!save(v.file, v.caption, "view")) return out;
+    }
   // Close-ups at the worst spots, spread out: intersections, thread crossings,
   // near-contacts, non-manifold edges, flipped neighbours, needles.
   std::vector<Spot> spots;
@@ -384,6 +385,13 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
   s.backActor->GetProperty()->EdgeVisibilityOn();
   s.frontActor->GetProperty()->SetEdgeColor(0.2, 0.2, 0.2);
   s.backActor->GetProperty()->SetEdgeColor(0.2, 0.2, 0.2);
+  for (std::size_t i = 0; i < opt.closeupsAt.size(); ++i) {
+    const CloseUp& c = opt.closeupsAt[i];
+    const double l = std::sqrt(c.direction[0] * c.direction[0] + c.direction[1] * c.direction[1] + c.direction[2] * c.direction[2]);
+    const V3 dir{c.direction[0] / l, c.direction[1] / l, c.direction[2] / l};
+    lookFrom(s, c.position, dir, c.up, c.radius, false);
+    if (!save("closeup_at_" + std::to_string(i + 1) + ".png", c.caption, "closeup")) return out;
+  }
   for (std::size_t i = 0; i < spots.size(); ++i) {
     const Spot& sp = spots[i];
     // Look along the face normal, tilted a little so folds and stacks show depth.
@@ -397,7 +405,7 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
   }
   // Cross-sections.
   std::vector<SectionPlane> planes = opt.sections;
-  if (planes.empty()) {
+  if (planes.empty() && opt.autoSection) {
     if (!res.intersections.empty())
       planes.push_back(sectionAcrossNearestBoundary(mesh, res.intersections.front().position, "at the first intersection"));
     else if (!res.nearContacts.empty())

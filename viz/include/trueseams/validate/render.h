@@ -2,6 +2,7 @@
 // Offscreen VTK pictures for the report: the whole mesh from several sides, close-ups at
 // the worst spots, and seam cross-section plots. Needs an X display (real or Xvfb:
 // `xvfb-run -a trueseams-validate ...`); without one, renderImages says so and draws nothing.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,15 @@
 #include "trueseams/validate/validation.h"
 
 namespace trueseams::validate {
+
+/// A close-up at a chosen place.
+struct CloseUp {
+  std::array<double, 3> position{};         ///< what to look at, mm
+  std::array<double, 3> direction{0, 0, 1};  ///< from where: the camera sits along it
+  std::array<double, 3> up{0, 1, 0};        ///< the picture's up
+  double radius = 10;                       ///< half the width shown, mm
+  std::string caption;
+};
 
 /// What to draw.
 struct RenderOptions {
@@ -22,6 +32,9 @@ struct RenderOptions {
   double thickness = 0.5;                ///< fabric thickness, mm (sets the automatic section radius)
   const ThreadSet* threads = nullptr;    ///< thread polylines to draw (dark lines; declared punctures
                                          ///< green, crossings red); not owned, may be null
+  bool views = true;                     ///< the six whole-mesh views (view_*.png)
+  std::vector<CloseUp> closeupsAt;       ///< close-ups at chosen places (closeup_at_<k>.png), first
+  bool autoSection = true;               ///< with no `sections`, one at the worst spot (else none)
 };
 
 /// True if an X display can be opened (DISPLAY set and reachable). `reason` gets a
