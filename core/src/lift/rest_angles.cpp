@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "trueseams/util/error.h"
 
@@ -23,25 +22,35 @@ std::vector<RestAngle> ironingRestAngles(const std::vector<std::array<int, 3>>& 
                                          const std::vector<Vec3d>& folded, const std::vector<Vec3d>& unfolded,
                                          double threshold) {
   TRUESEAMS_ASSERT(folded.size() == unfolded.size(), "folded and unfolded positions index the same nodes");
-  // Half-edge (a, b) -> the third corner of the triangle that has it.
-  std::unordered_map<long long, int> third;
-  third.reserve(triangles.size() * 3);
-  auto key = [](int a, int b) { return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b); };
+  // Half-edges keyed by their undirected edge, sorted so that the two of an interior edge
+  // are neighbours (faster than hashing millions of them).
+  struct HalfEdge {
+    long long key;  // (min, max) node pair
+    int from, to, third;
+  };
+  std::vector<HalfEdge> he;
+  he.reserve(triangles.size() * 3);
   for (const auto& t : triangles)
     for (int k = 0; k < 3; ++k) {
-      auto [it, fresh] = third.emplace(key(t[k], t[(k + 1) % 3]), t[(k + 2) % 3]);
-      if (!fresh) it->second = -1;  // non-manifold: skipped
+      const int a = t[k], b = t[(k + 1) % 3];
+      const long long key = (static_cast<long long>(std::min(a, b)) << 32) | static_cast<unsigned>(std::max(a, b));
+      he.push_back({key, a, b, t[(k + 2) % 3]});
     }
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
   std::vector<RestAngle> out;
-  for (const auto& [k, c] : third) {
-    const int a = static_cast<int>(k >> 32), b = static_cast<int>(k & 0xffffffff);
-    if (a > b || c < 0) continue;  // each edge once, from its lower-index side
-    auto it = third.find(key(b, a));
-    if (it == third.end() || it->second < 0) continue;
-    const int d = it->second;
-    const double angle = signedDihedral(folded[a], folded[b], folded[c], folded[d]) -
-                         signedDihedral(unfolded[a], unfolded[b], unfolded[c], unfolded[d]);
-    if (std::abs(angle) > threshold) out.push_back({a, b, angle});
+  for (size_t i = 0; i < he.size();) {
+    size_t j = i + 1;
+    while (j < he.size() && he[j].key == he[i].key) ++j;
+    // Exactly two half-edges, opposite ways round: an interior, manifold edge.
+    if (j - i == 2 && he[i].from == he[i + 1].to) {
+      const HalfEdge& x = he[i].from < he[i].to ? he[i] : he[i + 1];  // (a, b, c) with a < b
+      const HalfEdge& y = he[i].from < he[i].to ? he[i + 1] : he[i];  // (b, a, d)
+      const int a = x.from, b = x.to, c = x.third, d = y.third;
+      const double angle = signedDihedral(folded[a], folded[b], folded[c], folded[d]) -
+                           signedDihedral(unfolded[a], unfolded[b], unfolded[c], unfolded[d]);
+      if (std::abs(angle) > threshold) out.push_back({a, b, angle});
+    }
+    i = j;
   }
   std::sort(out.begin(), out.end(), [](const RestAngle& x, const RestAngle& y) {
     return x.a != y.a ? x.a < y.a : x.b < y.b;

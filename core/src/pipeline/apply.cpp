@@ -208,10 +208,17 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
     // §7.2: the fold's own bending, apart from the drape's.
     lift::LiftResult flat = lift::liftNodes(surface, out.normals.normals, prepared.restNodes);
     if (flat.status.ok()) {
+      // Only edges of triangles the seams moved can have bent: triangles with a node that
+      // left its cut place (the flat ones beside them share their edges, so those count).
+      std::vector<char> moved(out.positions.size(), 0);
+      for (size_t n = 0; n < moved.size(); ++n)
+        moved[n] = (out.positions[n] - flat.positions[n]).sqrnorm() > 0 ? 1 : 0;
       std::vector<std::array<int, 3>> tris;
       for (size_t pi = 0; pi < prepared.fabric.size(); ++pi)
-        for (const auto& t : prepared.fabric[pi].triangles)
-          tris.push_back({t[0] + prepared.nodeOffset[pi], t[1] + prepared.nodeOffset[pi], t[2] + prepared.nodeOffset[pi]});
+        for (const auto& t : prepared.fabric[pi].triangles) {
+          const std::array<int, 3> g{t[0] + prepared.nodeOffset[pi], t[1] + prepared.nodeOffset[pi], t[2] + prepared.nodeOffset[pi]};
+          if (moved[g[0]] || moved[g[1]] || moved[g[2]]) tris.push_back(g);
+        }
       out.restAngles = lift::ironingRestAngles(tris, out.positions, flat.positions);
     }
     out.timings.push_back({"rest angles", sr.seconds()});
