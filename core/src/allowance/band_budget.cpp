@@ -85,7 +85,9 @@ BandBudget estimateBandBudget(const AllowancePlan& cut, const ResolvedPlan& plan
   }
   const Group& g = *cause;
   const std::string what = g.fold ? "fold" : g.operations > 1 ? std::to_string(g.operations) + " seams" : "operation";
-  if (!g.fold && g.allowance >= g.inside && g.allowance > kUsualBandWidth / 2) {
+  // Seam types capture about as deep as their allowances fold (fold/capture_widths.h):
+  // an allowance that is most of the band width is its cause.
+  if (!g.fold && g.allowance >= 0.8 * g.inside && g.allowance > kUsualBandWidth / 2) {
     out.where = g.path + "/allowance";
     std::snprintf(buf, sizeof buf, "an allowance of %g mm makes the bands of %s %.3g mm wide (%g mm into the allowance, "
                   "%g mm into the piece), %.4g m long: %s", g.allowance, what == "operation" ? "this operation" : what.c_str(),

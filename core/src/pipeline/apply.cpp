@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "trueseams/allowance/band_budget.h"
 #include "trueseams/fabric/support.h"
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/util/atomic_file.h"
@@ -64,14 +65,11 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     return out;
   }
   if (options.maxFabricNodes > 0) {
-    const double estimate = estimateBandNodes(cutPlan, resolution);
-    if (estimate > options.maxFabricNodes) {
-      char msg[256];
-      std::snprintf(msg, sizeof msg,
-                    "resolution %g mm would make about %.3g M fabric nodes in the seam bands, over the budget of "
-                    "%.3g M (about 1.3 KiB of memory each); use a coarser resolution or raise the budget (--max-nodes)",
-                    resolution, estimate / 1e6, options.maxFabricNodes / 1e6);
-      out.status = fail(job, "/resolution", msg);
+    // Names what makes the bands large: an operation's allowance or capture, or the
+    // resolution (allowance/band_budget.h).
+    const BandBudget budget = estimateBandBudget(cutPlan, out.resolved, resolution, options.maxFabricNodes);
+    if (budget.overBudget) {
+      out.status = fail(job, budget.where, budget.message);
       return out;
     }
   }
