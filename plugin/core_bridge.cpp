@@ -123,7 +123,7 @@ BridgeResult applyPlanFile(const std::string& planPath, const std::string& outDi
     if (!result.status.ok()) return result;
     size_t nodes = 0;
     for (const auto& m : pf.fabric) nodes += m.positions.size();
-    result.lines.push_back("wrote " + outDir + "/fabric.ply, fabric.obj, report.json: " +
+    result.lines.push_back("wrote " + outDir + "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " +
                            std::to_string(pf.garment.pieces.size()) + " pieces, " + std::to_string(nodes) +
                            " fabric nodes");
     for (const auto& w : jr.job.warnings) result.lines.push_back("warning: " + w);

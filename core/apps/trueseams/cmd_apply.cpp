@@ -28,6 +28,12 @@ int run(const ApplyArgs& a) {
   opt.supportEdgeLength = a.supportEdge;
   opt.allowance.freeEdgeWidth = a.freeEdge;
   opt.maxFabricNodes = a.maxNodes;
+  // A progress line per stage on long runs: once the job has run a second, each stage that
+  // ends says so.
+  opt.onStage = [t0](const StageTiming& st) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (elapsed > 1.0) std::cerr << "apply: " << st.stage << " done (" << st.seconds << " s, " << elapsed << " s so far)\n";
+  };
   if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0))
     return fail(2, "--support-edge, --free-edge and --max-nodes must be >= 0");
   PreparedFabric pf = prepareFabric(jr.job, opt);
@@ -39,7 +45,7 @@ int run(const ApplyArgs& a) {
   size_t nodes = 0;
   for (const auto& m : pf.fabric) nodes += m.positions.size();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "wrote " << a.outDir << "/fabric.ply, fabric.obj, report.json: " << pf.garment.pieces.size()
+  std::cout << "wrote " << a.outDir << "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " << pf.garment.pieces.size()
             << " pieces, " << nodes << " fabric nodes in " << total << " s\n";
   for (const auto& w : jr.job.warnings) std::cout << "warning: " << w << "\n";
   for (const auto& op : pf.sewing.operations)

@@ -31,6 +31,11 @@ class Stopwatch {
   std::chrono::steady_clock::time_point t0_;
 };
 
+void record(std::vector<StageTiming>& timings, const ApplyOptions& options, StageTiming t) {
+  timings.push_back(t);
+  if (options.onStage) options.onStage(timings.back());
+}
+
 Status fail(const Job& job, const std::string& where, const std::string& message) {
   return Status::failure(ExitCode::BadInput, formatLocated(job.plan.path, where, message));
 }
@@ -107,7 +112,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.status = cutPlan.status;
       return out;
     }
-    out.timings.push_back({"support refinement", sw.seconds()});
+    record(out.timings, options, {"support refinement", sw.seconds()});
   }
 
   {
@@ -121,7 +126,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       }
       out.outlines.push_back(std::move(o));
     }
-    out.timings.push_back({"allowance outlines", sw.seconds()});
+    record(out.timings, options, {"allowance outlines", sw.seconds()});
   }
 
   {
@@ -140,7 +145,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       }
       out.fabric.push_back(std::move(fm));
     }
-    out.timings.push_back({"fabric meshing", sw.seconds()});
+    record(out.timings, options, {"fabric meshing", sw.seconds()});
   }
 
   std::vector<size_t> meshed;
@@ -156,7 +161,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.status = Status::failure(out.sewing.status.code, formatLocated(job.plan.path, "", out.sewing.status.message));
       return out;
     }
-    out.timings.push_back({"folding", sw.seconds()});
+    record(out.timings, options, {"folding", sw.seconds()});
   }
 
   for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
@@ -185,17 +190,17 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
   const lift::SeamedSurface surface = lift::buildSeamedSurface(prepared.garment);
   const std::vector<double> hmax = lift::triangleMaxHeights(surface, prepared.nodes);
   const lift::NormalFieldProblem problem = lift::prepareNormalField(surface, hmax);
-  out.timings.push_back({"seamed surface", sw.seconds()});
+  record(out.timings, options, {"seamed surface", sw.seconds()});
   Stopwatch sn;
   out.normals = lift::solveNormalField(problem, surface, options.normals);
-  out.timings.push_back({"normal field", sn.seconds()});
+  record(out.timings, options, {"normal field", sn.seconds()});
   if (out.normals.status.code == ExitCode::BadInput) {
     out.status = out.normals.status;
     return out;
   }
   Stopwatch sl;
   lift::LiftResult lr = lift::liftNodes(surface, out.normals.normals, prepared.nodes);
-  out.timings.push_back({"lift", sl.seconds()});
+  record(out.timings, options, {"lift", sl.seconds()});
   if (!lr.status.ok()) {
     out.status = lr.status;
     return out;
@@ -219,7 +224,7 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
         }
       out.restAngles = lift::ironingRestAngles(tris, out.positions, flat.positions);
     }
-    out.timings.push_back({"rest angles", sr.seconds()});
+    record(out.timings, options, {"rest angles", sr.seconds()});
   }
   return out;
 }

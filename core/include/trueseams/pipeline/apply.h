@@ -7,6 +7,7 @@
 //   not yet] -> world normal field (§7.1) -> lift (§7, Eq. 8).
 // Precompute / solve split: prepareFabric() is the 2D work, independent of the 3D drape;
 // liftFabric() is the per-frame 3D work.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,15 @@
 
 namespace trueseams {
 
+/// Wall time of one stage, for report.json.
+struct StageTiming {
+  std::string stage;
+  double seconds = 0;
+};
+
 struct ApplyOptions {
+  /// Called as each stage ends (progress lines on long runs); may be empty.
+  std::function<void(const StageTiming&)> onStage;
   /// Refine the garment's own triangles near seams before lifting (§9.3), so lifted
   /// fabric follows a smooth surface instead of the coarse draped facets.
   bool refineSupports = true;
@@ -49,11 +58,6 @@ struct ApplyOptions {
   lift::NormalFieldOptions normals;
 };
 
-/// Wall time of one stage, for report.json.
-struct StageTiming {
-  std::string stage;
-  double seconds = 0;
-};
 
 /// The 2D work of a job: reusable across animation frames of the same garment.
 struct PreparedFabric {
