@@ -104,6 +104,8 @@ report_of() {
   awk '
     /^[0-9]+ piece\(s\), / { on = 1 }
     !on || /^$/ { next }
+    # How pieces were named: from the PLY comments for the CLI, which MeshLab drops.
+    /^pieces found: / { sub(/, numbered piece_<k> \(no names in the file\)$/, "") }
     match($0, /^  [^ ][^:]*: [0-9]+ vertices, /) {
       n = substr($0, 3, index(substr($0, 3), ":") - 1)
       if (!(n in id)) id[n] = "P" k++

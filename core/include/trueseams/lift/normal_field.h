@@ -54,7 +54,9 @@ struct NormalFieldOptions {
   /// Solve only around the violated edges: the region starts `regionRings` rings of
   /// constrained edges around them and doubles its growth while violations remain at its
   /// border (exact, see the solver notes). <= 0 optimises every unknown at once.
-  int regionRings = 3;
+  /// 8: on a creased shirt (3,059 violated edges) 8 outer iterations instead of 66 at 3, half the
+  /// time; regions still stay local where violations are few.
+  int regionRings = 8;
 };
 
 struct NormalFieldResult {
