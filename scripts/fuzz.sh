@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of the garment readers with clang and runs each for
-# SECONDS (default 60) over tests/data/fuzz-corpus/<reader>/. New inputs go to a work
-# folder inside the build folder, never into the committed corpus; crashes are written
-# there too (crash-*, leak-*, timeout-*). Usage: scripts/fuzz.sh [SECONDS]
+# Builds the libFuzzer targets (garment readers, plan reader, the validator's mesh reader)
+# with clang and runs each for SECONDS (default 60) over tests/data/fuzz-corpus/<reader>/.
+# New inputs go to a work folder inside the build folder, never into the committed corpus;
+# crashes are written there too (crash-*, leak-*, timeout-*).
+# Usage: scripts/fuzz.sh [SECONDS [READER...]] (readers: obj ply garmentcode plan soup).
 set -euo pipefail
 SECS="${1:-60}"
+shift || true
+READERS=("$@")
+[ ${#READERS[@]} -eq 0 ] && READERS=(obj ply garmentcode plan soup)
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 BUILD="${TRUESEAMS_FUZZ_BUILD:-$ROOT/build-fuzz}"
 JOBS="${JOBS:-1}"
@@ -13,10 +17,10 @@ cmake -S "$ROOT" -B "$BUILD" -G Ninja \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DTRUESEAMS_BUILD_FUZZERS=ON -DTRUESEAMS_BUILD_TESTS=OFF \
   -DTRUESEAMS_BUILD_PLUGIN=OFF -DTRUESEAMS_BUILD_VIZ=OFF >/dev/null
-ninja -C "$BUILD" -j"$JOBS" fuzz_obj fuzz_ply fuzz_garmentcode
+ninja -C "$BUILD" -j"$JOBS" "${READERS[@]/#/fuzz_}"
 
 status=0
-for reader in obj ply garmentcode; do
+for reader in "${READERS[@]}"; do
   corpus="$ROOT/tests/data/fuzz-corpus/$reader"
   work="$BUILD/fuzz-work/$reader"
   mkdir -p "$work"

@@ -112,6 +112,10 @@ TEST_CASE("malformed plans fail with the file and JSON path", "[plan]") {
     requireError(R"({"format": "trueseams/1", "units": "m", "garment": {"mesh": "g"}, "fabrics": [{"name": "wall", "thickness": 10}],
       "defaults": {"seam": {"type": "SSa 1.01"}}})", "/fabrics/0/thickness", "\"wall\" would be 10000 mm thick");
   }
+  SECTION("a number beyond double's range (found by fuzz_plan)") {
+    requireError(R"({"format": "trueseams/1", "garment": {"mesh": "g"}, "resolution": 0.1e3082,
+      "defaults": {"seam": {"type": "SSa 1.01"}}})", "", "not valid JSON");
+  }
   SECTION("a seam with one side") {
     requireError(R"({"format": "trueseams/1", "garment": {"mesh": "g"}, "operations": [
       {"op": "seam", "type": "SSa 1.01", "sides": [[{"piece": "a", "loop": 0}]]}]})", "/operations/0/sides", "two sides");

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -209,6 +210,11 @@ void parsePly(const std::string& file, const std::string& bytes, TriangleSoup& s
       long long count = -1;
       ls >> el.name >> count;
       if (el.name.empty() || count < 0) hfail("expected 'element NAME COUNT'");
+      // A second vertex (or face) element would resize the mesh under its attributes
+      // (fuzz_soup).
+      for (const auto& other : elements)
+        if (other.name == el.name && (el.name == "vertex" || el.name == "face"))
+          hfail("a second '" + el.name + "' element");
       el.count = static_cast<std::size_t>(count);
       elements.push_back(el);
     } else if (kw == "property") {
@@ -237,6 +243,13 @@ void parsePly(const std::string& file, const std::string& bytes, TriangleSoup& s
   }
   if (!ended) hfail("file ends before 'end_header'");
   if (format.empty()) hfail("no 'format' line in the header");
+  // An element with properties takes at least a byte: larger counts are refused before
+  // anything is allocated (fuzz_soup: a count of 9e18 spun for minutes).
+  for (const PlyElement& el : elements)
+    if (!el.props.empty() && el.count > bytes.size() - std::min(pos, bytes.size()))
+      throw InputError(file, "header", "element '" + el.name + "' claims " + std::to_string(el.count) +
+                                           " entries, more than the file's " + std::to_string(bytes.size() - pos) +
+                                           " bytes of data can hold");
 
   PlyReader rd{file, format != "ascii", false, TextCursor{nullptr, nullptr, 1, &file}, bytes.data(), bytes.size(), pos, std::string(), 0};
   const bool littleHost = [] { std::uint16_t one = 1; char c; std::memcpy(&c, &one, 1); return c == 1; }();
@@ -288,6 +301,7 @@ void parsePly(const std::string& file, const std::string& bytes, TriangleSoup& s
       if (hasColor) soup.faceColor.reserve(el.count);
     }
     std::uint32_t poly[256];
+    if (el.props.empty()) continue;  // holds no data, whatever its count
     for (std::size_t e = 0; e < el.count; ++e) {
       rd.elementIndex = e;
       double vals[9] = {0, 0, 0, 200, 200, 200, 0, 0, 0};
@@ -302,9 +316,12 @@ void parsePly(const std::string& file, const std::string& bytes, TriangleSoup& s
           for (std::size_t k = 0; k < cnt; ++k) {
             const double v = rd.value(pr.type);
             if (slot[i] == 9) {
-              if (v < 0 || v >= static_cast<double>(points.size()) || v != std::floor(v))
-                rd.fail("vertex index " + std::to_string(static_cast<long long>(v)) + " out of range 0.." +
+              if (v < 0 || v >= static_cast<double>(points.size()) || v != std::floor(v)) {
+                char text[32];  // %g: v may be beyond any integer type (fuzz_soup)
+                std::snprintf(text, sizeof text, "%.15g", v);
+                rd.fail("vertex index " + std::string(text) + " out of range 0.." +
                         std::to_string(points.size() == 0 ? 0 : points.size() - 1));
+              }
               poly[k] = static_cast<std::uint32_t>(v);
             }
           }
@@ -314,6 +331,10 @@ void parsePly(const std::string& file, const std::string& bytes, TriangleSoup& s
           if (slot[i] >= 0) vals[slot[i]] = v;
         }
       }
+      // Colours, labels and heights become uint8, int32 and float: they must fit (fuzz_soup:
+      // an int property of 8.9e109 in an ASCII file).
+      for (int k = 3; k <= 8; ++k)
+        if (!(std::abs(vals[k]) <= 2147483647.0)) rd.fail("a colour, piece, side or height value is out of range");
       if (isVertex) {
         std::array<double, 3> q{vals[0], vals[1], vals[2]};
         if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2]))

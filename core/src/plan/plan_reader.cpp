@@ -336,6 +336,10 @@ class Parser {
       }
       throw InputError(file_, "line " + std::to_string(line) + ", column " + std::to_string(col),
                        "not valid JSON");
+    } catch (const json::exception&) {
+      // The parser's other failures (a number beyond double's range: out_of_range 406)
+      // carry no position. Found by fuzz_plan.
+      throw InputError(file_, "", "not valid JSON (a number out of range, or bad UTF-8)");
     }
     object(j, "");
     allowKeys(j, "", {"format", "units", "garment", "resolution", "fabrics", "pieces", "defaults", "operations", "comment"});
