@@ -91,7 +91,7 @@ expect_report() {
     grep -qF -- "$want" "$log" || { cat "$log" >&2; fail "report lacks '$want' ($log)"; }
   done
   # Exactly one seam and two pieces, not more.
-  [ "$(grep -cE '^ +detected seam [0-9]+ \[detected\]' "$log")" = 1 ] || { cat "$log" >&2; fail "not exactly one seam listed"; }
+  [ "$(grep -cE '^ +([0-9]+\. )?detected seam [0-9]+ \[detected\]' "$log")" = 1 ] || { cat "$log" >&2; fail "not exactly one seam listed"; }
   [ "$(grep -cE '^ *piece_[0-9]+: ' "$log")" -ge 2 ] || fail "pieces not listed"
   grep -qE '^ *piece_2: ' "$log" && fail "a third piece was reported"
   return 0

@@ -16,7 +16,7 @@ using namespace trueseams::validate;
 namespace fs = std::filesystem;
 
 TEST_CASE("fuzz corpus replays cleanly through the validator's mesh reader", "[viz]") {
-  const auto files = fuzz::corpusFiles(fs::path(__FILE__).parent_path().parent_path() / "data" / "fuzz-corpus" / "soup");
+  const auto files = fuzz::corpusFiles(fs::path(TRUESEAMS_SOURCE_DIR) / "tests" / "data" / "fuzz-corpus" / "soup");
   CHECK(files.size() >= 5);
   size_t read = 0;
   for (const fs::path& f : files) {

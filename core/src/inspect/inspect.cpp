@@ -166,9 +166,10 @@ std::string inspectionText(const InspectionReport& r) {
     if (!p.loopLengths2d.empty()) o << " (outer " << fmt("%.1f", p.loopLengths2d.front()) << " mm)";
     o << "\n";
   }
-  o << "\nseams:\n";
+  o << "\noperations, in construction order:\n";
+  int step = 0;
   for (const auto& s : r.seams) {
-    o << "  " << s.name << " [" << s.kind;
+    o << "  " << ++step << ". " << s.name << " [" << s.kind;
     if (!s.type.empty()) o << " " << s.type << " " << s.variation;
     if (s.stitch) o << ", stitch " << s.stitch;
     if (s.fromDefault) o << ", from default";

@@ -8,6 +8,8 @@
 #include <map>
 #include <set>
 
+#include "trueseams/garment/cyclic_seams.h"
+
 namespace trueseams {
 namespace {
 
@@ -181,6 +183,7 @@ class Resolver {
           for (const auto& e : rangeEdges(g_, r)) listed.insert(e);
       listedOps.push_back(std::move(ro));
     }
+    std::vector<int> defaulted;
     for (int si = 0; si < static_cast<int>(g_.seams.size()); ++si) {
       const auto& s = g_.seams[si];
       bool covered = false;
@@ -191,11 +194,39 @@ class Resolver {
         out.uncoveredSeams.push_back(si);
         continue;
       }
+      defaulted.push_back(si);
+    }
+    // A seamster sews the pieces of an assembly together first, then sews a loop round it
+    // in one pass (§6): closed chains of detected seams become cyclic multi-chunk seams,
+    // after the single seams that join their pieces.
+    std::vector<CyclicSeam> cycles;
+    if (opt_.groupCyclicSeams && plan_.defaultSeam) cycles = findCyclicSeams(g_, defaulted);
+    std::set<int> inCycle;
+    for (const auto& c : cycles) inCycle.insert(c.seams.begin(), c.seams.end());
+    for (int si : defaulted) {
+      if (inCycle.count(si)) continue;
+      const auto& s = g_.seams[si];
       ResolvedOperation ro;
       ro.op = *plan_.defaultSeam;
       ro.op.name = "default seam " + g_.pieces[s.a.piece].name + "/" + g_.pieces[s.b.piece].name;
       ro.sides = {{s.a}, {s.b}};
       ro.detectedSeam = si;
+      ro.detectedSeams = {si};
+      ro.fromDefault = true;
+      out.operations.push_back(std::move(ro));
+    }
+    for (const auto& c : cycles) {
+      ResolvedOperation ro;
+      ro.op = *plan_.defaultSeam;
+      auto names = [&](const std::vector<BoundaryRange>& side) {
+        std::string n;
+        for (const auto& r : side) n += (n.empty() ? "" : "+") + g_.pieces[r.piece].name;
+        return n;
+      };
+      ro.op.name = "default cyclic seam " + names(c.sides[0]) + "/" + names(c.sides[1]);
+      ro.sides = {c.sides[0], c.sides[1]};
+      ro.detectedSeam = c.seams.front();
+      ro.detectedSeams = c.seams;
       ro.fromDefault = true;
       out.operations.push_back(std::move(ro));
     }

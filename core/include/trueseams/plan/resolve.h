@@ -17,6 +17,8 @@ struct ResolvedOperation {
   Operation op;                                   ///< the plan's operation (or the default seam)
   std::vector<std::vector<BoundaryRange>> sides;  ///< same shape as op.sides
   int detectedSeam = -1;  ///< index into Garment::seams when the op came from the default seam
+  /// Every detected seam a default operation sews: one, or a cyclic chain's (in order).
+  std::vector<int> detectedSeams;
   bool fromDefault = false;
   int foldPiece = -1;     ///< piece index for folds
 };
@@ -28,11 +30,16 @@ struct ResolveOptions {
   /// Largest gap (fraction of the side's 3D length) between the 3D end points of two
   /// sides of a seam before they are rejected as not sewn together.
   double endGapFraction = 0.05;
+  /// Default seams that close a loop round pieces already joined to each other (an armhole,
+  /// a bag's base) are sewn as one cyclic multi-chunk seam (garment/cyclic_seams.h), after
+  /// the single seams; false: every detected seam on its own, in detection order.
+  bool groupCyclicSeams = true;
 };
 
 struct ResolvedPlan {
-  /// Construction order: default seams first (the garment's basic assembly, in detection
-  /// order), then the plan's operations as listed.
+  /// Construction order: default seams first (the garment's basic assembly: single seams in
+  /// detection order, then the cyclic seams that close loops round what they joined), then
+  /// the plan's operations as listed.
   std::vector<ResolvedOperation> operations;
   std::vector<int> uncoveredSeams;    ///< detected seams neither listed nor defaulted
   std::vector<std::string> warnings;  ///< one line each
