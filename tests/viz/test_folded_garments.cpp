@@ -147,3 +147,65 @@ TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections 
     CHECK(r.intersectingPairs == 0);
   }
 }
+
+TEST_CASE("the collar's three construction orders of Fig. 15 give three different collars, all clean",
+          "[fold][validate][slow]") {
+  // Fig. 15, left to right: sewing to itself, folding, sewing to the body (the fixture's
+  // order); folding first; folding last. Folding before the self seam sews the folded
+  // collar's two layers together, so the self seam's allowances are two layers each and
+  // stand open at the top edge: bulky there. Folding after it wraps the allowances round
+  // the top edge with the collar.
+  FoldCase c;
+  c.fixture = "collar";
+  c.thickness = 0.5;
+  const Job base = foldCaseJob(c);
+  REQUIRE(base.resolved.operations.size() == 3);
+  const std::vector<std::array<int, 3>> orders = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}};
+  std::vector<std::vector<int>> layers;
+  std::vector<int> topNodes;
+  for (const auto& order : orders) {
+    FoldedCase f{base, {}, {}};
+    f.job.resolved.operations.clear();
+    for (int k : order) f.job.resolved.operations.push_back(base.resolved.operations[k]);
+    INFO("order " << order[0] << order[1] << order[2]);
+    f.prepared = prepareFabric(f.job);
+    INFO(f.prepared.status.message);
+    REQUIRE(f.prepared.status.ok());
+    f.lifted = liftFabric(f.prepared);
+    REQUIRE(f.lifted.status.ok());
+    const validate::ValidationResult r = validateOutput(f, c.thickness);
+    REQUIRE(r.status.ok());
+    CHECK(r.intersectingPairs == 0);
+    std::vector<int> perOp;
+    for (const auto& op : f.prepared.sewing.operations) perOp.push_back(op.figures.maxLayers);
+    layers.push_back(perOp);
+    // Fabric at the collar's top edge (the top 3 mm in 3D) within 22 mm of the self seam
+    // (its 10 mm allowances included), counted in nodes of the one fabric mesh.
+    const int collar = f.job.garment.findPiece("collar");
+    REQUIRE(collar >= 0);
+    const FabricMesh& m = f.prepared.fabric[collar];
+    double sLo = 1e30, sHi = -1e30, zTop = -1e30;
+    for (size_t n = 0; n < m.positions.size(); ++n) {
+      sLo = std::min(sLo, m.positions[n][0]);
+      sHi = std::max(sHi, m.positions[n][0]);
+      zTop = std::max(zTop, f.lifted.positions[f.prepared.nodeOffset[collar] + n][2]);
+    }
+    int top = 0;
+    for (size_t n = 0; n < m.positions.size(); ++n) {
+      const bool nearSeam = m.positions[n][0] < sLo + 22 || m.positions[n][0] > sHi - 22;
+      if (nearSeam && f.lifted.positions[f.prepared.nodeOffset[collar] + n][2] > zTop - 3) ++top;
+    }
+    topNodes.push_back(top);
+  }
+  // Most layers stacked by each operation, as sewn: different in each order.
+  CHECK(layers[0] != layers[1]);
+  CHECK(layers[0] != layers[2]);
+  CHECK(layers[1] != layers[2]);
+  // Folding first leaves the most fabric at the top edge next to the self seam.
+  CHECK(topNodes[1] > 1.5 * topNodes[0]);
+  CHECK(topNodes[1] > 1.5 * topNodes[2]);
+  WARN("collar orders: layers per operation " << layers[0][0] << "," << layers[0][1] << "," << layers[0][2] << " / "
+       << layers[1][0] << "," << layers[1][1] << "," << layers[1][2] << " / " << layers[2][0] << "," << layers[2][1] << ","
+       << layers[2][2] << "; nodes at the top edge by the self seam " << topNodes[0] << " / " << topNodes[1] << " / "
+       << topNodes[2]);
+}
