@@ -49,6 +49,19 @@ GarmentReadResult readGarmentFromMemory(std::string_view bytes, const std::strin
                                                                "', expected .obj or .ply"));
     return r;
   }
+  if (!options.drapedPositions.empty()) {
+    // Only the 3D drape is replaced: same vertices, same order, or the faces would point
+    // at the wrong places. A silent mismatch would sew the wrong garment.
+    if (options.drapedPositions.size() != soup.positions.size()) {
+      r.status = Status::failure(
+          ExitCode::BadInput,
+          formatLocated(filename, "", "the draped mesh has " + std::to_string(options.drapedPositions.size()) +
+                                          " vertices, this garment file has " + std::to_string(soup.positions.size()) +
+                                          "; the drape must have the same vertices in the same order"));
+      return r;
+    }
+    soup.positions = options.drapedPositions;
+  }
   Unit unit = Unit::Millimetre;
   bool assumed = false;
   if (options.unit) unit = *options.unit;

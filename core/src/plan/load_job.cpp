@@ -26,6 +26,7 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
   ro.unit = job.plan.meshUnit;
   ro.layout = job.plan.layout;
   ro.weldTolerance = job.plan.weldTolerance;
+  ro.drapedPositions = options.drapedPositions;
   io::GarmentReadResult gr = io::readGarment(job.plan.meshPath, ro);
   if (!gr.status.ok()) {
     out.status = gr.status;

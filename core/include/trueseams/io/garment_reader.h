@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "trueseams/garment/garment.h"
 #include "trueseams/io/garment_assembly.h"
@@ -18,6 +19,12 @@ struct GarmentReadOptions {
   std::optional<Unit> unit;
   GarmentLayout layout = GarmentLayout::Auto;  ///< see GarmentLayout
   double weldTolerance = 0.0;  ///< mm, Pieces layout only; 0 = 1e-3 of the bounding-box diagonal
+  /// Another drape of the same garment: when not empty, these 3D positions (file units,
+  /// one per vertex `v` of the file, in the file's order) replace the file's own before
+  /// the pieces are built, e.g. a MeshLab layer the user moved or re-simulated. The
+  /// pattern (texture coordinates) and connectivity still come from the file. A count
+  /// other than the file's vertex count is BadInput naming both counts.
+  std::vector<Vec3d> drapedPositions;
 };
 
 struct GarmentReadResult {

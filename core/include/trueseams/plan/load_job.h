@@ -36,6 +36,9 @@ struct Job {
 struct JobLoadOptions {
   /// Resample both sides of every seam so each segment has a partner (seam/correspondence.h).
   bool resample = true;
+  /// Another drape of the plan's garment (io::GarmentReadOptions::drapedPositions): 3D
+  /// positions in the mesh file's unit, one per file vertex; empty = the file's own.
+  std::vector<Vec3d> drapedPositions;
 };
 
 struct JobLoadResult {
