@@ -2,7 +2,9 @@ cmake_minimum_required(VERSION 3.20)
 # C is enabled because VTK 9.1's CMake package needs MPI::MPI_C (see DESIGN.md §2).
 project(TrueSeams VERSION 0.1.0 LANGUAGES C CXX)
 
-option(TRUESEAMS_BUILD_PLUGIN "Build the MeshLab 2020.09 filter plugin" ON)
+option(TRUESEAMS_BUILD_PLUGIN "Build the MeshLab 2020.09 filter plugin (meshlabserver)" ON)
+option(TRUESEAMS_BUILD_PLUGIN_2025
+  "Build the MeshLab 2025.07 / PyMeshLab filter plugin when its SDK headers and libmeshlab-common.so are found" ON)
 option(TRUESEAMS_BUILD_VIZ "Build trueseams-validate (CGAL + VTK)" ON)
 option(TRUESEAMS_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(TRUESEAMS_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
@@ -35,7 +37,7 @@ if(TRUESEAMS_BUILD_VIZ)
   add_subdirectory(viz)
 endif()
 
-if(TRUESEAMS_BUILD_PLUGIN)
+if(TRUESEAMS_BUILD_PLUGIN OR TRUESEAMS_BUILD_PLUGIN_2025)
   add_subdirectory(plugin)
 endif()
 

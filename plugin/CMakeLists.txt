@@ -1,12 +1,38 @@
-# MeshLab 2020.09 filter plugin: a thin adapter over libtrueseams (DESIGN.md §2).
+# The MeshLab filter plugins: thin adapters over libtrueseams (DESIGN.md §2).
+#  - trueseams_meshlab_bridge: the core side shared by both (core_bridge, filter_catalog;
+#    no Qt, no MeshLab), over libtrueseams and the validator's libraries;
+#  - filter_trueseams: MeshLab 2020.09 (Debian's meshlab, meshlabserver), MeshFilterInterface;
+#  - filter_trueseams_2025: MeshLab 2025.07 / PyMeshLab 2025.7.post1, FilterPlugin
+#    (meshlab2025.cmake).
+# filter_runner.cpp and meshlab_conversion.cpp are the MeshLab side; they are compiled
+# once per MeshLab API, against that API's headers.
 #
-# Debian's MeshLab ships no headers, so the plugin compiles against the matching Debian
-# source package, which scripts/setup.sh unpacks (TRUESEAMS_MESHLAB_SRC), and links the
-# libmeshlab-common.so of the installed meshlab package. When either is missing,
-# configuring FAILS with a message saying what to do: the plugin is part of the product
-# (TRUESEAMS_BUILD_PLUGIN defaults ON), so a silent skip would ship a build without it.
-# Pass -DTRUESEAMS_BUILD_PLUGIN=OFF to build without it on purpose.
+# MeshLab 2020.09: Debian's MeshLab ships no headers, so the plugin compiles against the
+# matching Debian source package, which scripts/setup.sh unpacks (TRUESEAMS_MESHLAB_SRC),
+# and links the libmeshlab-common.so of the installed meshlab package. When either is
+# missing, configuring FAILS with a message saying what to do: the plugin is part of the
+# product (TRUESEAMS_BUILD_PLUGIN defaults ON), so a silent skip would ship a build without
+# it. Pass -DTRUESEAMS_BUILD_PLUGIN=OFF to build without it on purpose.
 
+if(NOT TARGET trueseams_validate_render)
+  message(FATAL_ERROR "TrueSeams plugins: the filters use the validator's libraries (viz/); configure with "
+    "-DTRUESEAMS_BUILD_VIZ=ON, or turn the plugins off (-DTRUESEAMS_BUILD_PLUGIN=OFF -DTRUESEAMS_BUILD_PLUGIN_2025=OFF)")
+endif()
+
+# The core side, once for both adapters. Hidden symbols: linked into a MeshLab module, our
+# copy of libtrueseams must not interpose on anything MeshLab has loaded.
+add_library(trueseams_meshlab_bridge STATIC
+  core_bridge.cpp core_bridge.h filter_catalog.cpp filter_catalog.h mesh_arrays.h)
+set_target_properties(trueseams_meshlab_bridge PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(trueseams_meshlab_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(trueseams_meshlab_bridge PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(trueseams_meshlab_bridge PUBLIC trueseams trueseams_validate_core trueseams_validate_render)
+
+set(_ts_plugins_built "")
+set(_ts_plugins_skipped "")
+
+if(TRUESEAMS_BUILD_PLUGIN)
 set(TRUESEAMS_MESHLAB_SRC "/usr/local/src/trueseams/meshlab-2020.09" CACHE PATH
   "MeshLab 2020.09 source tree (the Debian source package that scripts/setup.sh unpacks)")
 
@@ -54,8 +80,8 @@ find_package(GLEW REQUIRED)
 # the unit tests (tests/plugin) link the very same objects.
 add_library(trueseams_meshlab_adapter OBJECT
   filter_trueseams.cpp filter_trueseams.h
-  meshlab_conversion.cpp meshlab_conversion.h
-  core_bridge.cpp core_bridge.h mesh_arrays.h)
+  filter_runner.cpp filter_runner.h
+  meshlab_conversion.cpp meshlab_conversion.h)
 set_target_properties(trueseams_meshlab_adapter PROPERTIES
   AUTOMOC ON
   # Only qt_plugin_instance/qt_plugin_query_metadata (Q_DECL_EXPORT) leave the plugin:
@@ -69,7 +95,7 @@ target_include_directories(trueseams_meshlab_adapter PUBLIC ${CMAKE_CURRENT_SOUR
 target_compile_definitions(trueseams_meshlab_adapter PUBLIC MESHLAB_SCALAR=float)
 target_compile_options(trueseams_meshlab_adapter PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(trueseams_meshlab_adapter PUBLIC
-  trueseams Eigen3::Eigen
+  trueseams_meshlab_bridge Eigen3::Eigen
   ${TRUESEAMS_MESHLAB_COMMON_LIBRARY}
   Qt5::Core Qt5::Gui Qt5::Widgets Qt5::OpenGL Qt5::Xml GLEW::GLEW)
 
@@ -81,8 +107,8 @@ target_link_options(filter_trueseams PRIVATE "LINKER:--exclude-libs,ALL" "LINKER
 
 install(TARGETS filter_trueseams
   LIBRARY DESTINATION "${TRUESEAMS_MESHLAB_PLUGIN_INSTALL_DIR}" COMPONENT meshlab_plugin)
-install(FILES
-  ${PROJECT_SOURCE_DIR}/scripts/meshlab/inspect.mlx ${PROJECT_SOURCE_DIR}/scripts/meshlab/apply.mlx
+file(GLOB _ts_mlx ${PROJECT_SOURCE_DIR}/scripts/meshlab/*.mlx)
+install(FILES ${_ts_mlx} ${PROJECT_SOURCE_DIR}/scripts/meshlab/run.sh
   DESTINATION ${CMAKE_INSTALL_DATADIR}/trueseams/meshlab COMPONENT meshlab_plugin)
 
 # A private MeshLab for the tests, so nothing is installed to run them (DESIGN.md §2):
@@ -154,5 +180,42 @@ if(TRUESEAMS_BUILD_TESTS)
         $<TARGET_FILE:trueseams_cli>)
     set_tests_properties(plugin_meshlabserver_${_ts_case} PROPERTIES
       SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
+  endforeach()
+endif()
+list(APPEND _ts_plugins_built "MeshLab 2020.09 (filter_trueseams: MeshLab, meshlabserver)")
+else()
+  list(APPEND _ts_plugins_skipped "MeshLab 2020.09: TRUESEAMS_BUILD_PLUGIN=OFF")
+endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/meshlab2025.cmake)
+
+foreach(_ts_p IN LISTS _ts_plugins_built)
+  message(STATUS "TrueSeams MeshLab plugin: building for ${_ts_p}")
+endforeach()
+foreach(_ts_p IN LISTS _ts_plugins_skipped)
+  message(STATUS "TrueSeams MeshLab plugin: SKIPPED ${_ts_p}")
+endforeach()
+
+# PyMeshLab tests (tests/python): the 2025.07 plugin inside pymeshlab 2025.7.post1, run with
+# the project venv's Python. Registered whether or not the plugin was built: they skip (77,
+# with the reason) only when the venv is absent, and fail when it exists but the plugin is
+# missing.
+if(TRUESEAMS_BUILD_TESTS)
+  if(TRUESEAMS_HAVE_PLUGIN_2025)
+    set(_ts_py_plugin "$<TARGET_FILE:filter_trueseams_2025>")
+  else()
+    set(_ts_py_plugin "${CMAKE_CURRENT_BINARY_DIR}/meshlab-2025.07/libfilter_trueseams.so")
+  endif()
+  find_program(TRUESEAMS_XVFB_RUN xvfb-run)
+  foreach(_ts_case apply_skirt inspect select bad_input drape cross_section readme)
+    set(_ts_cmd bash ${PROJECT_SOURCE_DIR}/tests/python/run.sh "${TRUESEAMS_PYTHON}" ${_ts_case}
+      --plugin ${_ts_py_plugin} --cli $<TARGET_FILE:trueseams_cli> --source ${PROJECT_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/test-work/pymeshlab_${_ts_case} --shared ${PROJECT_SOURCE_DIR}/../shared/data)
+    # The cross-section is drawn with VTK, which needs a display.
+    if(_ts_case STREQUAL "cross_section" AND TRUESEAMS_XVFB_RUN)
+      set(_ts_cmd ${TRUESEAMS_XVFB_RUN} -a ${_ts_cmd})
+    endif()
+    add_test(NAME pymeshlab_${_ts_case} COMMAND ${_ts_cmd})
+    set_tests_properties(pymeshlab_${_ts_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "plugin;pymeshlab")
   endforeach()
 endif()

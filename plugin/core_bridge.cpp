@@ -1,6 +1,11 @@
 #include "core_bridge.h"
 
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <new>
 #include <sstream>
 
@@ -10,6 +15,10 @@
 #include "trueseams/io/ply_reader.h"
 #include "trueseams/pipeline/apply.h"
 #include "trueseams/plan/load_job.h"
+#include "trueseams/validate/cross_section.h"
+#include "trueseams/validate/render.h"
+#include "trueseams/validate/triangle_soup.h"
+#include "trueseams/validate/validation.h"
 
 namespace trueseams::plugin {
 namespace {
@@ -23,6 +32,21 @@ std::vector<std::string> splitLines(const std::string& text) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   return lines;
+}
+
+// Runs `body` and turns anything it throws into a one-line Status: no exception may
+// leave the bridge into MeshLab (or, through PyMeshLab, into Python).
+template <class Body>
+BridgeResult guarded(const std::string& what, Body&& body) {
+  BridgeResult result;
+  try {
+    body(result);
+  } catch (const std::bad_alloc&) {
+    result.status = Status::failure(ExitCode::Internal, what + ": out of memory");
+  } catch (const std::exception& e) {
+    result.status = Status::failure(ExitCode::Internal, what + ": internal error (a TrueSeams bug): " + e.what());
+  }
+  return result;
 }
 
 // A MeshLab layer is what MeshLab's PLY importer made of a PLY file, so it goes through
@@ -41,12 +65,11 @@ io::PlyData plyDataFromArrays(const MeshArrays& mesh) {
   return ply;
 }
 
-// Welded garment from the layer, in mm. On failure `status` says why and `out` is untouched.
-Status garmentFromArrays(const MeshArrays& mesh, Unit unit, Garment& out) {
+// Garment from the layer, in mm. On failure `status` says why and `out` is untouched.
+Status garmentFromArrays(const MeshArrays& mesh, Unit unit, io::GarmentLayout layout, Garment& out) {
   const io::GarmentSoup soup = io::soupFromPly(plyDataFromArrays(mesh), mesh.name);
   io::AssemblyOptions options;
-  // A MeshLab layer has no groups: pieces can only be its texcoord islands.
-  options.layout = io::GarmentLayout::Welded;
+  options.layout = layout;
   options.unitScale = millimetresPer(unit);
   Garment g;
   Status s = io::assembleGarment(soup, options, g);
@@ -56,20 +79,34 @@ Status garmentFromArrays(const MeshArrays& mesh, Unit unit, Garment& out) {
   return Status::success();
 }
 
-// The lifted fabric as one layer: each piece's fabric mesh, its nodes at their lifted
-// positions (LiftedFabric::positions is indexed like PreparedFabric::nodes).
-bool fabricArrays(const PreparedFabric& pf, const LiftedFabric& lf, MeshArrays& out) {
+std::array<unsigned char, 3> rgb(const Color& c) {
+  std::array<unsigned char, 3> out{};
+  for (int k = 0; k < 3; ++k)
+    out[k] = static_cast<unsigned char>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0));
+  return out;
+}
+
+// The lifted fabric as one layer (see ApplyOutcome::fabric). LiftedFabric::positions is
+// indexed like PreparedFabric::nodes, piece after piece from nodeOffset.
+bool fabricArrays(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf, MeshArrays& out) {
   MeshArrays m;
   m.name = "fabric";
+  if (job.plan.fabrics.empty()) return false;
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& fm = pf.fabric[pi];
-    if (pi >= pf.nodeOffset.size()) return false;
+    if (pi >= pf.nodeOffset.size() || pi >= pf.garment.pieces.size()) return false;
     const size_t offset = static_cast<size_t>(pf.nodeOffset[pi]);
-    if (offset + fm.positions.size() > lf.positions.size()) return false;
+    if (offset + fm.positions.size() > lf.positions.size() || offset + fm.positions.size() > pf.nodes.size() ||
+        fm.height.size() != fm.positions.size())
+      return false;
+    const Piece& piece = pf.garment.pieces[pi];
+    const Fabric& fab = job.plan.fabrics[std::clamp(piece.fabric, 0, int(job.plan.fabrics.size()) - 1)];
     const int base = static_cast<int>(m.positions.size());
     for (size_t n = 0; n < fm.positions.size(); ++n) {
       const Vec3d& p = lf.positions[offset + n];
       m.positions.push_back({p[0], p[1], p[2]});
+      m.vertexQuality.push_back(double(pi));
+      m.vertexColor.push_back(rgb(fab.right));
     }
     for (const auto& t : fm.triangles) {
       m.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
@@ -77,88 +114,300 @@ bool fabricArrays(const PreparedFabric& pf, const LiftedFabric& lf, MeshArrays& 
       for (int k = 0; k < 3; ++k) uv[k] = {fm.positions[t[k]][0], fm.positions[t[k]][1]};
       m.wedgeTexcoords.push_back(uv);
       m.faceIndex.push_back(static_cast<int>(m.faceIndex.size()));
+      // Layer index: the fold stacks whole thicknesses (§5.1: h' = h + layers x T), so the
+      // mean height in thicknesses, rounded, says which layer of the stack the face is.
+      const double h = (fm.height[t[0]] + fm.height[t[1]] + fm.height[t[2]]) / 3.0;
+      m.faceQuality.push_back(double(std::lround(h / fab.thickness)));
+      // Side seen from outside: the lifted face against the garment's own normal at the
+      // face's support. A fold turns the fabric over (180° turn of the profile path), so
+      // there the wrong side faces out.
+      const Vec3d& a = lf.positions[offset + t[0]];
+      const Vec3d& b = lf.positions[offset + t[1]];
+      const Vec3d& c = lf.positions[offset + t[2]];
+      const Vec3d faceNormal = (b - a) % (c - a);
+      const lift::FabricNodeSupport& s = pf.nodes[offset + t[0]];
+      bool turned = false;
+      if (s.piece >= 0 && s.piece < int(pf.garment.pieces.size())) {
+        const TriMesh& gm = pf.garment.pieces[s.piece].mesh;
+        if (s.face >= 0 && s.face < int(gm.n_faces()))
+          turned = (faceNormal | gm.calc_face_normal(gm.face_handle(s.face))) < 0;
+      }
+      m.faceColor.push_back(rgb(turned ? fab.wrong : fab.right));
     }
   }
   out = std::move(m);
   return true;
 }
 
+validate::TriangleSoup soupFromArrays(const MeshArrays& mesh) {
+  validate::TriangleSoup soup;
+  soup.points = mesh.positions;
+  soup.faces.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    soup.faces.push_back({std::uint32_t(t[0]), std::uint32_t(t[1]), std::uint32_t(t[2])});
+  // A TrueSeams fabric layer carries its piece as vertex quality: pieces then count as
+  // components for "between components" even where they touch.
+  if (mesh.vertexQuality.size() == mesh.positions.size() && !mesh.positions.empty()) {
+    soup.vertexPiece.reserve(mesh.positions.size());
+    for (double q : mesh.vertexQuality) soup.vertexPiece.push_back(std::int32_t(std::lround(q)));
+  }
+  soup.format = "meshlab layer";
+  return soup;
+}
+
+Status checkTriangles(const MeshArrays& mesh) {
+  if (mesh.triangles.empty())
+    return Status::failure(ExitCode::BadInput, "layer '" + mesh.name + "' has no faces");
+  for (size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.triangles[f][k] < 0 || size_t(mesh.triangles[f][k]) >= mesh.positions.size())
+        return Status::failure(ExitCode::BadInput, "layer '" + mesh.name + "': face " + std::to_string(f) +
+                                                       " uses vertex " + std::to_string(mesh.triangles[f][k]) +
+                                                       ", the layer has " + std::to_string(mesh.positions.size()));
+  return Status::success();
+}
+
+// The layer as the validator's mesh, after checking its indices; BadInput naming the layer.
+Status layerSoup(const MeshArrays& mesh, validate::TriangleSoup& soup) {
+  Status s = checkTriangles(mesh);
+  if (s.ok()) soup = soupFromArrays(mesh);
+  return s;
+}
+
+// validateMesh on the layer; its failure names the layer.
+Status validateLayer(const MeshArrays& mesh, const validate::TriangleSoup& soup, const validate::ValidationOptions& vo,
+                     validate::ValidationResult& vr) {
+  vr = validate::validateMesh(soup, vo);
+  if (vr.status.ok()) return vr.status;
+  return Status::failure(vr.status.code, "layer '" + mesh.name + "': " + vr.status.message);
+}
+
+std::string shortNumber(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+std::string fileStem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+
 }  // namespace
 
-BridgeResult applyPlanFile(const std::string& planPath, const std::string& outDir, MeshArrays* fabric,
-                           const ProgressFn& progress) {
-  BridgeResult result;
-  try {
+Status parseLengthOverride(const std::string& name, const std::string& text, double& value) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) {
+    value = 0;
+    return Status::success();
+  }
+  const std::string t = text.substr(first, text.find_last_not_of(" \t") - first + 1);
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size() || errno == ERANGE || !std::isfinite(v) || !(v > 0))
+    return Status::failure(ExitCode::BadInput, "parameter '" + name + "': '" + t +
+                                                   "' is not a length in mm > 0 (leave it empty for the plan's)");
+  value = v;
+  return Status::success();
+}
+
+BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const ProgressFn& progress) {
+  const std::string& planPath = request.planPath;
+  return guarded(planPath.empty() ? "apply" : planPath, [&](BridgeResult& result) {
     if (planPath.empty()) {
       result.status = Status::failure(ExitCode::BadInput, "parameter 'plan': no plan file given (a trueseams/1 plan JSON)");
-      return result;
+      return;
     }
-    if (outDir.empty()) {
+    if (request.outDir.empty()) {
       result.status = Status::failure(ExitCode::BadInput, "parameter 'outdir': no output folder given");
-      return result;
+      return;
     }
-    report(progress, 5, "TrueSeams: loading the plan and its garment");
-    JobLoadResult jr = loadJob(planPath);
+    double resolution = 0, thickness = 0;
+    result.status = parseLengthOverride("resolution", request.resolution, resolution);
+    if (result.status.ok()) result.status = parseLengthOverride("thickness", request.thickness, thickness);
+    if (!result.status.ok()) return;
+
+    report(progress, 2, "TrueSeams: loading the plan and its garment");
+    JobLoadOptions lo;
+    if (request.drape) {
+      result.status = checkTriangles(*request.drape);
+      if (!result.status.ok()) return;
+      lo.drapedPositions.reserve(request.drape->positions.size());
+      for (const auto& p : request.drape->positions) lo.drapedPositions.push_back(Vec3d(p[0], p[1], p[2]));
+    }
+    JobLoadResult jr = loadJob(planPath, lo);
     if (!jr.status.ok()) {
+      // The core names the mesh file; say which layer was compared with it.
       result.status = jr.status;
-      return result;
+      if (request.drape && jr.status.message.find("the draped mesh has") != std::string::npos)
+        result.status.message += " (current layer '" + request.drape->name + "')";
+      return;
     }
-    const ApplyOptions options;  // the CLI's defaults; the plan carries the rest
-    report(progress, 25, "TrueSeams: cutting and meshing the fabric (2D)");
-    const PreparedFabric pf = prepareFabric(jr.job, options);
+    Job& job = jr.job;
+    if (resolution > 0) job.plan.resolution = resolution;
+    if (thickness > 0)
+      for (Fabric& f : job.plan.fabrics) f.thickness = thickness;
+
+    ApplyOptions options;  // the CLI's defaults; the plan carries the rest
+    // The eight stages of pipeline/apply.h end one after the other: each moves the bar.
+    int stagesDone = 0;
+    options.onStage = [&](const StageTiming& st) {
+      ++stagesDone;
+      report(progress, std::min(90, 10 + 10 * stagesDone), "TrueSeams: " + st.stage + " done");
+    };
+    report(progress, 10, "TrueSeams: cutting, meshing and folding the fabric (2D)");
+    const PreparedFabric pf = prepareFabric(job, options);
     if (!pf.status.ok()) {
       result.status = pf.status;
-      return result;
+      return;
     }
-    report(progress, 60, "TrueSeams: lifting the fabric onto the garment (3D)");
+    report(progress, std::min(90, 10 + 10 * stagesDone), "TrueSeams: lifting the fabric onto the garment (3D)");
     const LiftedFabric lf = liftFabric(pf, options);
     if (!lf.status.ok()) {
       result.status = lf.status;
-      return result;
+      return;
     }
-    MeshArrays layer;
-    const bool haveLayer = fabric && fabricArrays(pf, lf, layer);
-    report(progress, 90, "TrueSeams: writing " + outDir);
-    result.status = writeApplyOutputs(outDir, jr.job, pf, lf);
-    if (!result.status.ok()) return result;
-    size_t nodes = 0;
-    for (const auto& m : pf.fabric) nodes += m.positions.size();
-    result.lines.push_back("wrote " + outDir + "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " +
-                           std::to_string(pf.garment.pieces.size()) + " pieces, " + std::to_string(nodes) +
-                           " fabric nodes");
-    for (const auto& w : jr.job.warnings) result.lines.push_back("warning: " + w);
+    ApplyOutcome made;
+    const bool haveLayer = outcome && fabricArrays(job, pf, lf, made.fabric);
+    report(progress, 92, "TrueSeams: writing " + request.outDir);
+    result.status = writeApplyOutputs(request.outDir, job, pf, lf);
+    if (!result.status.ok()) return;
+    for (const auto& m : pf.fabric) made.nodes += m.positions.size();
+    made.pieces = pf.garment.pieces.size();
+    made.layerName = fileStem(planPath) + " fabric";
+    result.lines.push_back("wrote " + request.outDir + "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " +
+                           std::to_string(made.pieces) + " pieces, " + std::to_string(made.nodes) + " fabric nodes");
+    if (resolution > 0) result.lines.push_back("resolution " + shortNumber(resolution) + " mm (parameter, not the plan's)");
+    if (thickness > 0) result.lines.push_back("thickness " + shortNumber(thickness) + " mm for every fabric (parameter, not the plan's)");
+    if (request.drape) result.lines.push_back("draped garment: layer '" + request.drape->name + "'");
+    for (const auto& w : job.warnings) result.lines.push_back("warning: " + w);
+    for (const auto& op : pf.sewing.operations)
+      for (const auto& w : op.warnings) result.lines.push_back("warning: " + w);
     if (!lf.normals.status.ok()) result.lines.push_back("warning: normal field: " + lf.normals.status.message);
-    if (fabric) {
-      if (haveLayer) *fabric = std::move(layer);
-      else result.lines.push_back("warning: the fabric could not be shown as a layer (inconsistent node counts)");
+    if (outcome) {
+      if (!haveLayer) {
+        made.fabric = MeshArrays{};
+        result.lines.push_back("warning: the fabric could not be shown as a layer (inconsistent node counts)");
+      }
+      *outcome = std::move(made);
     }
     report(progress, 100, "TrueSeams: apply done");
-  } catch (const std::bad_alloc&) {
-    result.status = Status::failure(ExitCode::Internal, planPath + ": out of memory while applying the plan");
-  } catch (const std::exception& e) {
-    result.status = Status::failure(ExitCode::Internal, planPath + ": internal error (a TrueSeams bug): " + e.what());
-  }
-  return result;
+  });
 }
 
-BridgeResult inspectMeshArrays(const MeshArrays& mesh, Unit unit, const ProgressFn& progress) {
-  BridgeResult result;
-  try {
+BridgeResult inspectMeshArrays(const MeshArrays& mesh, Unit unit, io::GarmentLayout layout, const ProgressFn& progress) {
+  return guarded(mesh.name, [&](BridgeResult& result) {
     report(progress, 10, "TrueSeams: reading the pattern from the texture coordinates");
     Garment garment;
-    result.status = garmentFromArrays(mesh, unit, garment);
-    if (!result.status.ok()) return result;
+    result.status = garmentFromArrays(mesh, unit, layout, garment);
+    if (!result.status.ok()) return;
     report(progress, 60, "TrueSeams: inspecting pieces and seams");
     const InspectionReport rep = inspectGarment(garment);
     result.lines = splitLines(inspectionText(rep));
     report(progress, 100, "TrueSeams: inspection done");
-  } catch (const std::bad_alloc&) {
-    result.status = Status::failure(ExitCode::Internal, mesh.name + ": out of memory while inspecting");
-  } catch (const std::exception& e) {
-    result.status = Status::failure(ExitCode::Internal,
-                                    mesh.name + ": internal error (a TrueSeams bug): " + e.what());
-  }
-  return result;
+  });
+}
+
+BridgeResult selectSelfIntersections(const MeshArrays& mesh, const SelectionRequest& request,
+                                     SelectionOutcome& outcome, const ProgressFn& progress) {
+  return guarded(mesh.name, [&](BridgeResult& result) {
+    if (!(request.clearance >= 0) || !std::isfinite(request.clearance)) {
+      result.status = Status::failure(ExitCode::BadInput, "parameter 'clearance': must be a distance >= 0 (0 = exact intersections only)");
+      return;
+    }
+    validate::TriangleSoup soup;
+    result.status = layerSoup(mesh, soup);
+    if (!result.status.ok()) return;
+    validate::ValidationOptions vo;
+    vo.clearance = request.clearance;  // 0 disables the near-contact pass
+    vo.maxOffenders = 1;
+    vo.progress = [&](const char* stage, double fraction) {
+      report(progress, int(std::lround(100 * std::clamp(fraction, 0.0, 1.0))), std::string("TrueSeams: ") + stage);
+    };
+    validate::ValidationResult vr;
+    result.status = validateLayer(mesh, soup, vo, vr);
+    if (!result.status.ok()) return;
+    SelectionOutcome out;
+    out.selected.assign(mesh.triangles.size(), 0);
+    for (size_t f = 0; f < out.selected.size(); ++f) {
+      const bool hit = (f < vr.faceIntersects.size() && vr.faceIntersects[f]) ||
+                       (request.clearance > 0 && f < vr.faceNearContact.size() && vr.faceNearContact[f]);
+      out.selected[f] = hit ? 1 : 0;
+      out.selectedFaces += hit ? 1 : 0;
+    }
+    out.intersectingPairs = vr.intersectingPairs;
+    out.intersectingPairsBetweenComponents = vr.intersectingPairsBetweenComponents;
+    out.nearContactPairs = vr.nearContactPairs;
+    out.components = vr.components;
+    std::ostringstream line;
+    line << "selected " << out.selectedFaces << " of " << mesh.triangles.size() << " faces: " << out.intersectingPairs
+         << " intersecting pairs (" << out.intersectingPairsBetweenComponents << " between components, "
+         << out.components << " components)";
+    if (request.clearance > 0) line << ", " << out.nearContactPairs << " near-contact pairs closer than " << request.clearance;
+    result.lines.push_back(line.str());
+    outcome = std::move(out);
+  });
+}
+
+BridgeResult drawCrossSection(const MeshArrays& mesh, const SectionRequest& request, std::string& picturePath,
+                              const ProgressFn& progress) {
+  return guarded(mesh.name, [&](BridgeResult& result) {
+    if (!(request.radius > 0) || !(request.thickness > 0)) {
+      result.status = Status::failure(ExitCode::BadInput, "parameters 'radius' and 'thickness' must be > 0");
+      return;
+    }
+    if (request.outDir.empty()) {
+      result.status = Status::failure(ExitCode::BadInput, "parameter 'outdir': no output folder given");
+      return;
+    }
+    validate::TriangleSoup soup;
+    result.status = layerSoup(mesh, soup);
+    if (!result.status.ok()) return;
+    validate::ValidationOptions vo;
+    vo.thickness = request.thickness;
+    vo.maxOffenders = 1;
+    validate::ValidationResult vr;
+    validate::RenderOptions ro;
+    ro.views = false;
+    ro.closeups = 0;
+    ro.thickness = request.thickness;
+    ro.sectionRadius = request.radius;
+    if (request.atWorstIntersection) {
+      // The renderer's automatic section: first intersection, else closest near-contact,
+      // else the mesh centre; it needs the validator's findings.
+      report(progress, 10, "TrueSeams: finding the worst intersection");
+      result.status = validateLayer(mesh, soup, vo, vr);
+      if (!result.status.ok()) return;
+      ro.autoSection = true;
+    } else {
+      for (double c : request.point)
+        if (!std::isfinite(c)) {
+          result.status = Status::failure(ExitCode::BadInput, "parameter 'point': not a finite point");
+          return;
+        }
+      ro.sections.push_back(validate::sectionAcrossNearestBoundary(soup, request.point, "at the picked point"));
+      ro.autoSection = false;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(request.outDir, ec);
+    if (ec) {
+      result.status = Status::failure(ExitCode::WriteFailed, request.outDir + ": cannot create the folder: " + ec.message());
+      return;
+    }
+    report(progress, 60, "TrueSeams: drawing the cross-section");
+    const validate::RenderOutcome ren = validate::renderImages(soup, vr, ro, request.outDir);
+    if (ren.status != "ok") {
+      result.status = Status::failure(ren.status == "failed" ? ExitCode::WriteFailed : ExitCode::BadInput,
+                                      "cross-section: " + ren.message);
+      return;
+    }
+    for (const auto& img : ren.images)
+      if (img.kind == "section") {
+        picturePath = (std::filesystem::path(request.outDir) / img.file).string();
+        result.lines.push_back("wrote " + picturePath + ": " + img.caption);
+        break;
+      }
+    if (picturePath.empty()) result.status = Status::failure(ExitCode::Internal, "cross-section: the renderer drew no section");
+    report(progress, 100, "TrueSeams: cross-section done");
+  });
 }
 
 }  // namespace trueseams::plugin

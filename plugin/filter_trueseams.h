@@ -1,9 +1,9 @@
 #pragma once
-// The TrueSeams filters for MeshLab 2020.09: a thin adapter over the core library.
-// Parameters in, one core call (core_bridge.h), progress through MeshLab's callback,
-// the report into MeshLab's log; on failure errorMessage is set, the message is also
-// logged (meshlabserver prints the log but not errorMessage) and applyFilter returns
-// false. Nothing here may throw into MeshLab.
+// The TrueSeams filters for MeshLab 2020.09 (MeshFilterInterface): a thin adapter. The
+// filters themselves (parameters, conversion, core calls) are filter_runner.h, shared with
+// the MeshLab 2025.07 adapter; this class only maps them onto this interface: failures
+// set errorMessage and are also logged (meshlabserver prints the log but not
+// errorMessage), and applyFilter returns false. Nothing here may throw into MeshLab.
 #include <common/interfaces.h>
 
 class FilterTrueSeamsPlugin : public QObject, public MeshFilterInterface {
@@ -12,7 +12,8 @@ class FilterTrueSeamsPlugin : public QObject, public MeshFilterInterface {
   Q_INTERFACES(MeshFilterInterface)
 
  public:
-  enum { INSPECT_GARMENT, APPLY_PLAN };
+  /// Action ids: the values of trueseams::plugin::FilterId.
+  enum { INSPECT_GARMENT, APPLY_PLAN, SELECT_SELF_INTERSECTIONS, SEAM_CROSS_SECTION };
 
   FilterTrueSeamsPlugin();
 
@@ -27,10 +28,4 @@ class FilterTrueSeamsPlugin : public QObject, public MeshFilterInterface {
   void initParameterSet(QAction* action, MeshModel& m, RichParameterList& parlst) override;
   bool applyFilter(QAction* action, MeshDocument& md, const RichParameterList& parlst,
                    vcg::CallBackPos* cb) override;
-
- private:
-  bool inspect(MeshDocument& md, const RichParameterList& parlst, vcg::CallBackPos* cb);
-  bool apply(MeshDocument& md, const RichParameterList& parlst, vcg::CallBackPos* cb);
-  /// Sets errorMessage, logs it, returns false.
-  bool fail(const QString& message);
 };

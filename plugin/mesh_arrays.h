@@ -26,6 +26,13 @@ struct MeshArrays {
   /// Per triangle, its index among the layer's faces counting deleted ones (what
   /// MeshLab's own "face N" selection tools show), for messages.
   std::vector<int> faceIndex;
+
+  // Attributes for layers the core makes (the fabric); empty when absent. The MeshLab
+  // side copies them into MeshLab's per-vertex / per-face quality and colour.
+  std::vector<double> vertexQuality;                      ///< one per position
+  std::vector<double> faceQuality;                        ///< one per triangle
+  std::vector<std::array<unsigned char, 3>> vertexColor;  ///< sRGB, one per position
+  std::vector<std::array<unsigned char, 3>> faceColor;    ///< sRGB, one per triangle
 };
 
 }  // namespace trueseams::plugin

@@ -1,6 +1,10 @@
 #include "meshlab_conversion.h"
 
+#ifdef TRUESEAMS_MESHLAB_2025
+#include <common/ml_document/mesh_document.h>
+#else
 #include <common/meshmodel.h>
+#endif
 #include <vcg/complex/allocate.h>
 
 #include <cmath>
@@ -8,7 +12,7 @@
 
 namespace trueseams::plugin {
 
-std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out) {
+std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out, LayerNeeds needs) {
   const CMeshO& cm = model.cm;
   const std::string name = model.label().toStdString();
   if (cm.fn == 0)
@@ -16,7 +20,7 @@ std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out) {
 
   const bool wedge = model.hasDataMask(MeshModel::MM_WEDGTEXCOORD);
   const bool perVertex = model.hasDataMask(MeshModel::MM_VERTTEXCOORD);
-  if (!wedge && !perVertex)
+  if (!wedge && !perVertex && needs == LayerNeeds::Texcoords)
     return "layer '" + name +
            "' has no texture coordinates; TrueSeams reads the sewing pattern (2D pieces) "
            "from them: load a PLY with per-wedge texcoords (face property 'texcoord') or "
@@ -34,7 +38,7 @@ std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out) {
     const Point3m p = cm.Tr * v.cP();
     remap[i] = static_cast<int>(arrays.positions.size());
     arrays.positions.push_back({double(p[0]), double(p[1]), double(p[2])});
-    if (!wedge)
+    if (!wedge && perVertex)
       arrays.vertexTexcoords.push_back({double(v.cT().U()), double(v.cT().V())});
   }
 
@@ -68,15 +72,31 @@ std::string meshArraysFromModel(const MeshModel& model, MeshArrays& out) {
 
 MeshModel* addLayerFromArrays(MeshDocument& md, const MeshArrays& arrays, const std::string& label) {
   MeshModel* mm = md.addNewMesh("", QString::fromStdString(label), true);
-  const bool wedge = arrays.wedgeTexcoords.size() == arrays.triangles.size() && !arrays.triangles.empty();
-  if (wedge) mm->updateDataMask(MeshModel::MM_WEDGTEXCOORD);
+  const size_t nv = arrays.positions.size(), nf = arrays.triangles.size();
+  const bool wedge = arrays.wedgeTexcoords.size() == nf && nf > 0;
+  const bool vq = arrays.vertexQuality.size() == nv && nv > 0;
+  const bool fq = arrays.faceQuality.size() == nf && nf > 0;
+  const bool vc = arrays.vertexColor.size() == nv && nv > 0;
+  const bool fc = arrays.faceColor.size() == nf && nf > 0;
+  int mask = 0;
+  if (wedge) mask |= MeshModel::MM_WEDGTEXCOORD;
+  if (vq) mask |= MeshModel::MM_VERTQUALITY;
+  if (fq) mask |= MeshModel::MM_FACEQUALITY;
+  if (vc) mask |= MeshModel::MM_VERTCOLOR;
+  if (fc) mask |= MeshModel::MM_FACECOLOR;
+  if (mask) mm->updateDataMask(mask);
   CMeshO& cm = mm->cm;
-  auto vi = vcg::tri::Allocator<CMeshO>::AddVertices(cm, arrays.positions.size());
-  for (size_t i = 0; i < arrays.positions.size(); ++i, ++vi)
+  auto vi = vcg::tri::Allocator<CMeshO>::AddVertices(cm, nv);
+  for (size_t i = 0; i < nv; ++i, ++vi) {
     vi->P() = Point3m(Scalarm(arrays.positions[i][0]), Scalarm(arrays.positions[i][1]),
                       Scalarm(arrays.positions[i][2]));
-  auto fi = vcg::tri::Allocator<CMeshO>::AddFaces(cm, arrays.triangles.size());
-  for (size_t f = 0; f < arrays.triangles.size(); ++f, ++fi) {
+    if (vq) vi->Q() = arrays.vertexQuality[i];
+    if (vc) vi->C() = vcg::Color4b(arrays.vertexColor[i][0], arrays.vertexColor[i][1], arrays.vertexColor[i][2], 255);
+  }
+  auto fi = vcg::tri::Allocator<CMeshO>::AddFaces(cm, nf);
+  for (size_t f = 0; f < nf; ++f, ++fi) {
+    if (fq) fi->Q() = arrays.faceQuality[f];
+    if (fc) fi->C() = vcg::Color4b(arrays.faceColor[f][0], arrays.faceColor[f][1], arrays.faceColor[f][2], 255);
     for (int k = 0; k < 3; ++k) {
       fi->V(k) = &cm.vert[static_cast<size_t>(arrays.triangles[f][k])];
       if (wedge) {
@@ -86,9 +106,23 @@ MeshModel* addLayerFromArrays(MeshDocument& md, const MeshArrays& arrays, const 
       }
     }
   }
+#ifdef TRUESEAMS_MESHLAB_2025
+  mm->updateBoxAndNormals();
+#else
   mm->UpdateBoxAndNormals();
+#endif
   md.setCurrentMesh(mm->id());
   return mm;
+}
+
+void selectFaces(MeshModel& model, const std::vector<int>& faceIndex, const std::vector<char>& selected) {
+  CMeshO& cm = model.cm;
+  for (auto& v : cm.vert) v.ClearS();
+  for (auto& f : cm.face) f.ClearS();
+  for (size_t i = 0; i < selected.size() && i < faceIndex.size(); ++i) {
+    const int f = faceIndex[i];
+    if (selected[i] && f >= 0 && size_t(f) < cm.face.size() && !cm.face[size_t(f)].IsD()) cm.face[size_t(f)].SetS();
+  }
 }
 
 }  // namespace trueseams::plugin

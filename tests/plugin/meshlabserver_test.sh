@@ -230,7 +230,7 @@ case "$case_name" in
       [ -s "$work/out/report.json" ] || fail "no report.json"
       nodes=$(sed -nE 's/.* ([0-9]+) fabric nodes.*/\1/p' "$work/cli.txt")
       [ -n "$nodes" ] || fail "no node count in the CLI's summary"
-      grep -qF "added layer 'TrueSeams fabric': $nodes vertices" "$work/log.txt" || { cat "$work/log.txt" >&2; fail "no fabric layer of $nodes vertices"; }
+      grep -qF "added layer 'two_panels fabric': $nodes vertices" "$work/log.txt" || { cat "$work/log.txt" >&2; fail "no fabric layer of $nodes vertices"; }
       grep -qE "saved as .*layer.ply \($nodes vn" "$work/log.txt" || fail "meshlabserver did not save the fabric layer"
       echo "  fabric: $nodes nodes, byte-identical to trueseams apply"
     fi

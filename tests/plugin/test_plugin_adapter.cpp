@@ -197,9 +197,13 @@ TEST_CASE("conversion: no texture coordinates or no faces is a message, output u
 
 TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a log line", "[plugin]") {
   FilterTrueSeamsPlugin plugin;
-  REQUIRE(plugin.actions().size() == 2);
+  REQUIRE(plugin.actions().size() == 4);
   QAction* inspect = plugin.actions().front();
-  CHECK(plugin.actions().back()->text() == "TrueSeams: Apply construction plan");
+  QAction* apply = plugin.actions().at(1);
+  CHECK(apply->text() == "TrueSeams: Apply construction plan");
+  CHECK(plugin.actions().at(2)->text() == "TrueSeams: Select self-intersecting faces");
+  CHECK(plugin.actions().at(3)->text() == "TrueSeams: Seam cross-section");
+  for (QAction* a : plugin.actions()) CHECK(plugin.getClass(a) != MeshFilterInterface::Generic);
   CHECK(inspect->text() == "TrueSeams: Inspect garment");
   CHECK(plugin.getClass(inspect) != MeshFilterInterface::Generic);  // MeshLab rejects Generic
 
@@ -242,8 +246,6 @@ TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a
   CHECK(plugin.errorMsg().contains("parameter 'units'"));
 
   // Apply without a plan, or with one that does not exist: false and a message, no layer.
-  QAction* apply = plugin.actions().back();
-  CHECK(plugin.getClass(apply) != MeshFilterInterface::Generic);
   RichParameterList ap;
   plugin.initParameterSet(apply, md, ap);
   const int layers = md.size();
