@@ -32,7 +32,7 @@ target_link_libraries(trueseams_meshlab_bridge PUBLIC trueseams trueseams_valida
 set(_ts_plugins_built "")
 set(_ts_plugins_skipped "")
 
-if(TRUESEAMS_BUILD_PLUGIN)
+if(TRUESEAMS_BUILD_PLUGIN)  # (body left unindented, as it was before this block existed)
 set(TRUESEAMS_MESHLAB_SRC "/usr/local/src/trueseams/meshlab-2020.09" CACHE PATH
   "MeshLab 2020.09 source tree (the Debian source package that scripts/setup.sh unpacks)")
 
@@ -147,7 +147,7 @@ if(TRUESEAMS_BUILD_TESTS)
 
   # End to end: the real meshlabserver in the sandbox, under xvfb-run.
   set(_ts_driver ${PROJECT_SOURCE_DIR}/tests/plugin/meshlabserver_test.sh)
-  foreach(_ts_case inspect units no_texcoords)
+  foreach(_ts_case inspect units no_texcoords select section)
     add_test(NAME plugin_meshlabserver_${_ts_case}
       COMMAND bash ${_ts_driver} ${_ts_case}
         ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlabserver
@@ -171,7 +171,7 @@ if(TRUESEAMS_BUILD_TESTS)
   set_tests_properties(plugin_meshlabserver_cli_parity PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
 
-  foreach(_ts_case apply apply_bad_plan)
+  foreach(_ts_case apply apply_bad_plan apply_overrides apply_drape)
     add_test(NAME plugin_meshlabserver_${_ts_case}
       COMMAND bash ${_ts_driver} ${_ts_case}
         ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlabserver
@@ -182,7 +182,7 @@ if(TRUESEAMS_BUILD_TESTS)
       SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
   endforeach()
 endif()
-list(APPEND _ts_plugins_built "MeshLab 2020.09 (filter_trueseams: MeshLab, meshlabserver)")
+  list(APPEND _ts_plugins_built "MeshLab 2020.09 (filter_trueseams: MeshLab, meshlabserver)")
 else()
   list(APPEND _ts_plugins_skipped "MeshLab 2020.09: TRUESEAMS_BUILD_PLUGIN=OFF")
 endif()

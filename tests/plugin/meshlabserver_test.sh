@@ -26,7 +26,18 @@
 #                 must be byte-identical to `trueseams apply`'s, and the fabric layer
 #                 meshlabserver saves must have as many vertices as the CLI's fabric nodes.
 #   apply_bad_plan  a plan path that does not exist: exit 255 with our message, no output.
-#                 Extra argument for both: <trueseams CLI>.
+#   apply_overrides  apply.mlx through scripts/meshlab/run.sh with resolution=2 and
+#                 thickness=0.8: fabric.ply byte-identical to `trueseams apply` on a copy of
+#                 the plan that says 2 mm and 0.8 mm; a bad override is exit 255 naming it.
+#   apply_drape   use_current_layer with the plan's own PLY garment as the input mesh:
+#                 the CLI's fabric byte for byte; with another mesh as input: exit 255 and
+#                 our message naming both vertex counts.
+#                 Extra argument for the apply cases: <trueseams CLI>.
+#   select        select.mlx via run.sh on a small crossing mesh: the log counts 4 of 5
+#                 faces and the saved PLY's face flags select exactly faces 0-3; on the
+#                 same mesh with the squares apart: 0 faces.
+#   section       section.mlx via run.sh at the worst intersection of the crossing mesh:
+#                 OUTDIR/section_1.png written (a PNG, > 5 kB) and its path logged.
 # Exit codes: 0 pass, 1 fail, 77 skip (xvfb-run missing: no display for meshlabserver).
 set -u
 
@@ -235,8 +246,126 @@ case "$case_name" in
       echo "  fabric: $nodes nodes, byte-identical to trueseams apply"
     fi
     ;;
+  apply_overrides|apply_drape)
+    cli=${5:?trueseams CLI}
+    runsh="$scripts/run.sh"
+    export TRUESEAMS_MESHLABSERVER=$server
+    "$cli" fixture two_panels --shape cylinder -o "$work/fx" >/dev/null || fail "trueseams fixture failed"
+    if [ "$case_name" = apply_overrides ]; then
+      python3 - "$work/fx/two_panels.json" "$work/fx/edited.json" <<'PY' || fail "cannot edit the plan"
+import json, sys
+plan = json.load(open(sys.argv[1]))
+plan["resolution"] = 2.0
+for f in plan["fabrics"]:
+    f["thickness"] = 0.8
+json.dump(plan, open(sys.argv[2], "w"))
+PY
+      "$cli" apply "$work/fx/edited.json" -o "$work/cli" >/dev/null || fail "trueseams apply failed"
+      (cd "$work" && timeout 200 bash "$runsh" apply plan="$work/fx/two_panels.json" outdir="$work/out" \
+        resolution=2 thickness=0.8) >"$work/log.txt" 2>&1 || { cat "$work/log.txt" >&2; fail "run.sh apply failed"; }
+      cmp -s "$work/cli/fabric.ply" "$work/out/fabric.ply" || fail "fabric.ply differs from trueseams apply's on the edited plan"
+      grep -qF "resolution 2 mm (parameter" "$work/log.txt" || fail "no log line for the resolution override"
+      (cd "$work" && timeout 200 bash "$runsh" apply plan="$work/fx/two_panels.json" outdir="$work/bad" \
+        resolution=fine) >"$work/bad.txt" 2>&1
+      rc=$?
+      [ "$rc" = 255 ] || { cat "$work/bad.txt" >&2; fail "bad override: expected exit 255, got $rc"; }
+      grep -qF "TrueSeams: parameter 'resolution': 'fine' is not a length" "$work/bad.txt" || fail "no message naming the bad override"
+      echo "  overrides: byte-identical to the CLI on the edited plan; a bad one is refused"
+    else
+      # MeshLab 2020.09 cannot open OBJ: the plan's garment as a PLY, the same file as input.
+      "$cli" fixture two_panels --shape cylinder -o "$work/fx" >/dev/null
+      write_ply "$work/other.ply" 1 1
+      helper_ply="$work/fx/two_panels.ply"
+      python3 - "$work/fx/two_panels.obj" "$helper_ply" <<'PY' || fail "cannot write the PLY garment"
+import sys
+# OBJ (v, vt, f v/vt, g) -> PLY with the same vertices in the same order, per-wedge
+# texcoords, and the groups as piece labels named in "comment trueseams piece" lines.
+v, vt, faces, groups = [], [], [], []
+for line in open(sys.argv[1]):
+    t = line.split()
+    if not t: continue
+    if t[0] == "v": v.append(t[1:4])
+    elif t[0] == "vt": vt.append(t[1:3])
+    elif t[0] == "g": groups.append(t[1])
+    elif t[0] == "f": faces.append(([c.split("/") for c in t[1:4]], len(groups) - 1))
+with open(sys.argv[2], "w") as out:
+    out.write("ply\nformat ascii 1.0\ncomment units mm\n")
+    for k, g in enumerate(groups): out.write("comment trueseams piece %d %s\n" % (k, g))
+    out.write("element vertex %d\nproperty double x\nproperty double y\nproperty double z\n" % len(v))
+    out.write("element face %d\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\n" % len(faces))
+    out.write("property int piece\nend_header\n")
+    # MeshLab 2020.09 holds positions as float: write float-exact values, so that the
+    # layer MeshLab hands back is the very garment the CLI reads.
+    import struct
+    f32 = lambda x: repr(struct.unpack("f", struct.pack("f", float(x)))[0])
+    for p in v: out.write(" ".join(f32(x) for x in p) + "\n")
+    for f, g in faces:
+        out.write("3 " + " ".join(str(int(c[0]) - 1) for c in f) + " 6 " + " ".join(" ".join(vt[int(c[1]) - 1]) for c in f) + " %d\n" % g)
+PY
+      sed -e 's|"two_panels.obj"|"two_panels.ply"|' "$work/fx/two_panels.json" > "$work/fx/ply_plan.json"
+      "$cli" apply "$work/fx/ply_plan.json" -o "$work/cli" >/dev/null || fail "trueseams apply on the PLY plan failed"
+      (cd "$work" && timeout 200 bash "$runsh" apply "$helper_ply" plan="$work/fx/ply_plan.json" outdir="$work/out" \
+        use_current_layer=true) >"$work/log.txt" 2>&1 || { cat "$work/log.txt" >&2; fail "run.sh apply with the drape failed"; }
+      cmp -s "$work/cli/fabric.ply" "$work/out/fabric.ply" || fail "the plan's own mesh as the drape: fabric.ply differs"
+      grep -qF "draped garment: layer 'two_panels.ply'" "$work/log.txt" || fail "no log line naming the drape layer"
+      (cd "$work" && timeout 200 bash "$runsh" apply "$work/other.ply" plan="$work/fx/ply_plan.json" outdir="$work/bad" \
+        use_current_layer=true) >"$work/bad.txt" 2>&1
+      rc=$?
+      [ "$rc" = 255 ] || { cat "$work/bad.txt" >&2; fail "other drape: expected exit 255, got $rc"; }
+      n=$(sed -nE 's/^element vertex ([0-9]+)/\1/p' "$helper_ply")
+      grep -qE "TrueSeams: .*two_panels.ply: the draped mesh has 6 vertices, this garment file has $n;.*\(current layer 'other.ply'\)" "$work/bad.txt" ||
+        { cat "$work/bad.txt" >&2; fail "no message naming both vertex counts"; }
+      [ -e "$work/bad" ] && fail "an output folder was created for a refused drape"
+      echo "  drape: the plan's PLY as the layer gives the CLI's fabric; 6 vs $n vertices refused"
+    fi
+    ;;
+  select|section)
+    export TRUESEAMS_MESHLABSERVER=$server
+    # write_crossing <file> <x of the vertical square>: a unit square in z = 0 (faces 0, 1),
+    # a vertical square through x (faces 2, 3), a far triangle (face 4).
+    write_crossing() {
+      { printf 'ply\nformat ascii 1.0\nelement vertex 11\nproperty float x\nproperty float y\nproperty float z\n'
+        printf 'element face 5\nproperty list uchar int vertex_indices\nend_header\n'
+        printf '0 0 0\n1 0 0\n1 1 0\n0 1 0\n%s -0.5 -1\n%s 1.5 -1\n%s 1.5 1\n%s -0.5 1\n10 0 0\n11 0 0\n10 1 0\n' "$2" "$2" "$2" "$2"
+        printf '3 0 1 2\n3 0 2 3\n3 4 5 6\n3 4 6 7\n3 8 9 10\n'; } > "$1"
+    }
+    write_crossing "$work/crossing.ply" 0.5
+    write_crossing "$work/clean.ply" 3.5
+    if [ "$case_name" = select ]; then
+      for m in crossing clean; do
+        (cd "$work" && timeout 100 bash "$scripts/run.sh" select "$work/$m.ply" clearance=0 -- -o "$work/$m.sel.ply" -m ff) \
+          >"$work/$m.txt" 2>&1 || { cat "$work/$m.txt" >&2; fail "run.sh select on $m failed"; }
+      done
+      grep -qF "selected 4 of 5 faces" "$work/crossing.txt" || { cat "$work/crossing.txt" >&2; fail "crossing: expected 4 of 5 faces selected"; }
+      grep -qF "selected 0 of 5 faces" "$work/clean.txt" || fail "clean: expected 0 faces selected"
+      sel=$(python3 - "$work/crossing.sel.ply" <<'PY'
+import struct, sys
+data = open(sys.argv[1], "rb").read()
+head, body = data.split(b"end_header\n", 1)
+assert b"property int flags" in head and b"binary_little_endian" in head
+nv = int(head.split(b"element vertex ")[1].split()[0]); nf = int(head.split(b"element face ")[1].split()[0])
+off, sel = nv * 12, []
+for f in range(nf):
+    n = body[off]; off += 1 + 4 * n
+    flags, = struct.unpack_from("<i", body, off); off += 4
+    if flags & 0x20: sel.append(f)   # vcg FaceBase::SELECTED
+print(",".join(map(str, sel)))
+PY
+)
+      [ "$sel" = "0,1,2,3" ] || fail "saved selection is '$sel', expected faces 0,1,2,3"
+      echo "  crossing: faces $sel selected and saved; clean: none"
+    else
+      (cd "$work" && timeout 100 bash "$scripts/run.sh" section "$work/crossing.ply" outdir="$work/sec" radius=2 thickness=0.1 \
+        at_worst_intersection=true) >"$work/log.txt" 2>&1 || { cat "$work/log.txt" >&2; fail "run.sh section failed"; }
+      png="$work/sec/section_1.png"
+      [ -f "$png" ] && [ "$(stat -c %s "$png")" -gt 5000 ] || fail "no drawn $png"
+      [ "$(head -c 4 "$png" | tail -c 3)" = "PNG" ] || fail "$png is not a PNG"
+      grep -qF "wrote $work/sec/section_1.png" "$work/log.txt" || fail "the picture's path is not logged"
+      echo "  section: $png ($(stat -c %s "$png") bytes)"
+    fi
+    ;;
   *)
-    fail "unknown case (inspect, units, no_texcoords)"
+    fail "unknown case (inspect, units, no_texcoords, cli_parity, apply, apply_bad_plan, apply_overrides, apply_drape, select, section)"
     ;;
 esac
 echo "PASS [plugin] $case_name"

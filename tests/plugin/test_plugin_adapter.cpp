@@ -257,6 +257,60 @@ TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a
   CHECK(md.size() == layers);
 }
 
+namespace {
+
+// A unit square in z = 0 (faces 0, 1), a vertical square through it at x = 0.5 + offset
+// (faces 2, 3) and a far triangle (face 4).
+MeshArrays crossing(double offset) {
+  MeshArrays m;
+  m.name = "crossing";
+  const double x = 0.5 + offset;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {x, -0.5, -1}, {x, 1.5, -1},
+                 {x, 1.5, 1}, {x, -0.5, 1}, {10, 0, 0}, {11, 0, 0}, {10, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}, {8, 9, 10}};
+  for (int f = 0; f < 5; ++f) m.faceIndex.push_back(f);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("bridge: self-intersections select exactly the crossing faces", "[plugin]") {
+  trueseams::plugin::SelectionOutcome out;
+  const auto r = trueseams::plugin::selectSelfIntersections(crossing(0), {}, out);
+  REQUIRE(r.status.ok());
+  CHECK(out.selected == std::vector<char>{1, 1, 1, 1, 0});
+  CHECK(out.selectedFaces == 4);
+  CHECK(out.intersectingPairsBetweenComponents == out.intersectingPairs);
+  REQUIRE(r.lines.size() == 1);
+  CHECK(r.lines[0].rfind("selected 4 of 5 faces", 0) == 0);
+  trueseams::plugin::SelectionOutcome clean;
+  REQUIRE(trueseams::plugin::selectSelfIntersections(crossing(3), {}, clean).status.ok());
+  CHECK(clean.selectedFaces == 0);
+  trueseams::plugin::SelectionOutcome untouched;
+  const auto bad = trueseams::plugin::selectSelfIntersections(crossing(0), {-1.0}, untouched);
+  CHECK(bad.status.code == ExitCode::BadInput);
+  CHECK(bad.status.message.find("parameter 'clearance'") != std::string::npos);
+  CHECK(untouched.selected.empty());
+  MeshArrays broken = crossing(0);
+  broken.triangles[4][2] = 99;
+  CHECK(trueseams::plugin::selectSelfIntersections(broken, {}, untouched).status.message ==
+        "layer 'crossing': face 4 uses vertex 99, the layer has 11");
+}
+
+TEST_CASE("bridge: length overrides are empty (the plan's) or a number > 0", "[plugin]") {
+  double v = -1;
+  CHECK(trueseams::plugin::parseLengthOverride("resolution", "", v).ok());
+  CHECK(v == 0);
+  CHECK(trueseams::plugin::parseLengthOverride("resolution", " 0.5 ", v).ok());
+  CHECK(v == 0.5);
+  for (const char* bad : {"fine", "0", "-1", "1e999", "nan", "2mm"}) {
+    INFO(bad);
+    const auto st = trueseams::plugin::parseLengthOverride("thickness", bad, v);
+    CHECK(st.code == ExitCode::BadInput);
+    CHECK(st.message.rfind("parameter 'thickness': '", 0) == 0);
+  }
+}
+
 int main(int argc, char** argv) {
   // QAction and the plugin's QObjects want an application object; no display is needed.
   if (!std::getenv("QT_QPA_PLATFORM")) setenv("QT_QPA_PLATFORM", "offscreen", 1);
