@@ -12,10 +12,16 @@
 #include <QApplication>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core_bridge.h"
+#include "trueseams/fixtures/fixture_plan.h"
+#include "trueseams/io/garment_writer.h"
+#include "trueseams/plan/plan_writer.h"
+#include "trueseams/util/atomic_file.h"
 #include "filter_trueseams.h"
 #include "meshlab_conversion.h"
 
@@ -309,6 +315,68 @@ TEST_CASE("bridge: length overrides are empty (the plan's) or a number > 0", "[p
     CHECK(st.code == ExitCode::BadInput);
     CHECK(st.message.rfind("parameter 'thickness': '", 0) == 0);
   }
+}
+
+TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds the fabric layer", "[plugin]") {
+  // The two-panel fixture on a cylinder, written as a user would have it.
+  const std::string dir = "/tmp/trueseams_plugin_apply_progress";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  trueseams::FixtureOptions fo;
+  fo.shape = trueseams::FixtureShape::Cylinder;
+  auto fx = trueseams::buildFixture("two_panels", fo);
+  REQUIRE(fx);
+  REQUIRE(trueseams::io::writeGarmentObj(fx->garment, dir + "/two_panels.obj").ok());
+  trueseams::FixturePlanOptions po;
+  po.resolution = 2.0;
+  const trueseams::Plan plan = trueseams::fixturePlan(*fx, dir + "/two_panels.obj", po);
+  REQUIRE(trueseams::writeFileAtomic(dir + "/two_panels.json", trueseams::planToJson(plan, dir)).ok());
+
+  FilterTrueSeamsPlugin plugin;
+  QAction* apply = plugin.actions().at(1);
+  MeshDocument md;
+  RichParameterList params;
+  plugin.initParameterSet(apply, md, params);
+  params.setValue("plan", FileValue(QString::fromStdString(dir + "/two_panels.json")));
+  params.setValue("outdir", StringValue(QString::fromStdString(dir + "/out")));
+  GLLogStream log;
+  plugin.setLog(&log);
+  static std::vector<std::pair<int, std::string>>* steps = nullptr;
+  std::vector<std::pair<int, std::string>> seen;
+  steps = &seen;
+  auto cb = [](const int pos, const char* what) {
+    steps->push_back({pos, what});
+    return true;
+  };
+  REQUIRE(plugin.applyFilter(apply, md, params, cb));
+  int stagesDone = 0;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    if (i) CHECK(seen[i].first >= seen[i - 1].first);
+    if (seen[i].second.size() > 5 && seen[i].second.compare(seen[i].second.size() - 5, 5, " done") == 0 &&
+        seen[i].second != "TrueSeams: apply done")
+      ++stagesDone;
+  }
+  CHECK(stagesDone == 8);  // the eight stages of pipeline/apply.h
+  REQUIRE_FALSE(seen.empty());
+  CHECK(seen.back().first == 100);
+
+  MeshModel* layer = md.mm();
+  REQUIRE(layer);
+  CHECK(layer->label() == "two_panels fabric");
+  CHECK(layer->hasDataMask(MeshModel::MM_VERTQUALITY));
+  CHECK(layer->hasDataMask(MeshModel::MM_FACEQUALITY));
+  CHECK(layer->hasDataMask(MeshModel::MM_FACECOLOR));
+  std::set<int> pieces, layers;
+  std::set<std::array<int, 3>> colours;
+  for (const auto& v : layer->cm.vert) pieces.insert(int(v.cQ()));
+  for (const auto& f : layer->cm.face) {
+    layers.insert(int(f.cQ()));
+    colours.insert({f.cC()[0], f.cC()[1], f.cC()[2]});
+  }
+  CHECK(pieces == std::set<int>{0, 1});
+  CHECK(layers.count(0) == 1);
+  CHECK(layers.count(-1) == 1);  // SSa 1.01 open/inside: each allowance one thickness inside
+  CHECK(colours.size() == 2);    // right side, and the wrong side where the fold turned it over
 }
 
 int main(int argc, char** argv) {

@@ -12,8 +12,9 @@ Cases:
                  names aside where MeshLab drops the groups that carry them).
   select         a small crossing mesh: exactly its crossing faces are selected, a far face is
                  not; a clean mesh: none; a near-contact only with a clearance above its gap.
-  bad_input      a bad plan, a missing plan, a bad override, a drape with other vertices:
-                 each raises pymeshlab.PyMeshLabException carrying our one-line message, and
+  bad_input      a drape without a layer, a bad plan, a missing plan, a bad override, a
+                 drape with other vertices, a negative clearance, a layer without texture
+                 coordinates, a cross-section without a display: each raises pymeshlab.PyMeshLabException carrying our one-line message, and
                  the interpreter goes on.
   drape          use_current_layer: the plan's own mesh as the layer gives the CLI's fabric
                  byte for byte; the layer moved by +10 mm in z moves the fabric by 10 mm.
@@ -214,6 +215,9 @@ def case_select():
 def case_bad_input():
     load_plugin()
     ms = pymeshlab.MeshSet()
+    plan = os.path.join(ARGS.source, "tests", "data", "plans", "garmentcode-skirt.json")
+    expect_error(lambda: ms.trueseams_apply_plan(plan=plan, outdir=os.path.join(ARGS.work, "out"), use_current_layer=True),
+                 "no current mesh", "drape without a layer")
     bad = os.path.join(ARGS.work, "bad_plan.json")
     with open(bad, "w") as f:
         f.write('{"format": "trueseams/1", "garment": ')
@@ -221,7 +225,6 @@ def case_bad_input():
     missing = os.path.join(ARGS.work, "no_such_plan.json")
     expect_error(lambda: ms.trueseams_apply_plan(plan=missing, outdir=os.path.join(ARGS.work, "out")), missing, "missing plan")
     check(not os.path.exists(os.path.join(ARGS.work, "out")), "an output folder was made for failed runs")
-    plan = os.path.join(ARGS.source, "tests", "data", "plans", "garmentcode-skirt.json")
     expect_error(lambda: ms.trueseams_apply_plan(plan=plan, outdir=os.path.join(ARGS.work, "out"), resolution="fine"),
                  "parameter 'resolution'", "bad resolution")
     # The skirt with its 80 unused vertices removed (a MeshLab cleaning filter) is no longer
@@ -236,7 +239,14 @@ def case_bad_input():
                  "the draped mesh has %d vertices, this garment file has %d" % (n, full), "drape with other vertices")
     expect_error(lambda: ms.trueseams_select_self_intersections(clearance=-1.0), "parameter 'clearance'", "negative clearance")
     check(ms.mesh_number() == 1, "a failed filter added a layer")
-    print("  the interpreter went on after %d errors" % 5)
+    tri = pymeshlab.Mesh(vertex_matrix=np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype=np.float64),
+                         face_matrix=np.array([[0, 1, 2]], dtype=np.int32))
+    ms.add_mesh(tri, "tri")
+    expect_error(lambda: ms.trueseams_inspect_garment(), "layer 'tri' has no texture coordinates", "no texcoords")
+    os.environ.pop("DISPLAY", None)  # the renderer reads it when it draws
+    expect_error(lambda: ms.trueseams_seam_cross_section(outdir=os.path.join(ARGS.work, "sec")), "no X display",
+                 "cross-section without a display")
+    print("  the interpreter went on after 8 errors")
 
 
 def case_drape():
