@@ -30,7 +30,7 @@ if(NOT TRUESEAMS_BUILD_PLUGIN_2025)
 elseif(NOT EXISTS "${TRUESEAMS_MESHLAB2025_SDK}/meshlab/src/common/plugins/interfaces/filter_plugin.h"
        OR NOT EXISTS "${TRUESEAMS_MESHLAB2025_SDK}/vcglib/vcg/complex/complex.h")
   set(_ts_2025_reason "no SDK headers at TRUESEAMS_MESHLAB2025_SDK='${TRUESEAMS_MESHLAB2025_SDK}' (expected \
-meshlab/src/common/plugins/interfaces/filter_plugin.h and vcglib/; see plugin/README.md)")
+meshlab/src/common/plugins/interfaces/filter_plugin.h and vcglib/, see plugin/README.md)")
 endif()
 
 # The wheel's library, through the venv's Python (no import: find_spec does not load Qt).
