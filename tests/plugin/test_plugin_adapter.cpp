@@ -12,10 +12,16 @@
 #include <QApplication>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core_bridge.h"
+#include "trueseams/fixtures/fixture_plan.h"
+#include "trueseams/io/garment_writer.h"
+#include "trueseams/plan/plan_writer.h"
+#include "trueseams/util/atomic_file.h"
 #include "filter_trueseams.h"
 #include "meshlab_conversion.h"
 
@@ -197,9 +203,13 @@ TEST_CASE("conversion: no texture coordinates or no faces is a message, output u
 
 TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a log line", "[plugin]") {
   FilterTrueSeamsPlugin plugin;
-  REQUIRE(plugin.actions().size() == 2);
+  REQUIRE(plugin.actions().size() == 4);
   QAction* inspect = plugin.actions().front();
-  CHECK(plugin.actions().back()->text() == "TrueSeams: Apply construction plan");
+  QAction* apply = plugin.actions().at(1);
+  CHECK(apply->text() == "TrueSeams: Apply construction plan");
+  CHECK(plugin.actions().at(2)->text() == "TrueSeams: Select self-intersecting faces");
+  CHECK(plugin.actions().at(3)->text() == "TrueSeams: Seam cross-section");
+  for (QAction* a : plugin.actions()) CHECK(plugin.getClass(a) != MeshFilterInterface::Generic);
   CHECK(inspect->text() == "TrueSeams: Inspect garment");
   CHECK(plugin.getClass(inspect) != MeshFilterInterface::Generic);  // MeshLab rejects Generic
 
@@ -242,8 +252,6 @@ TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a
   CHECK(plugin.errorMsg().contains("parameter 'units'"));
 
   // Apply without a plan, or with one that does not exist: false and a message, no layer.
-  QAction* apply = plugin.actions().back();
-  CHECK(plugin.getClass(apply) != MeshFilterInterface::Generic);
   RichParameterList ap;
   plugin.initParameterSet(apply, md, ap);
   const int layers = md.size();
@@ -253,6 +261,122 @@ TEST_CASE("filter: applyFilter logs the report, or fails with errorMessage and a
   CHECK_FALSE(plugin.applyFilter(apply, md, ap, cb));
   CHECK(plugin.errorMsg().contains("/nonexistent/plan.json"));
   CHECK(md.size() == layers);
+}
+
+namespace {
+
+// A unit square in z = 0 (faces 0, 1), a vertical square through it at x = 0.5 + offset
+// (faces 2, 3) and a far triangle (face 4).
+MeshArrays crossing(double offset) {
+  MeshArrays m;
+  m.name = "crossing";
+  const double x = 0.5 + offset;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {x, -0.5, -1}, {x, 1.5, -1},
+                 {x, 1.5, 1}, {x, -0.5, 1}, {10, 0, 0}, {11, 0, 0}, {10, 1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {4, 5, 6}, {4, 6, 7}, {8, 9, 10}};
+  for (int f = 0; f < 5; ++f) m.faceIndex.push_back(f);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("bridge: self-intersections select exactly the crossing faces", "[plugin]") {
+  trueseams::plugin::SelectionOutcome out;
+  const auto r = trueseams::plugin::selectSelfIntersections(crossing(0), {}, out);
+  REQUIRE(r.status.ok());
+  CHECK(out.selected == std::vector<char>{1, 1, 1, 1, 0});
+  CHECK(out.selectedFaces == 4);
+  CHECK(out.intersectingPairsBetweenComponents == out.intersectingPairs);
+  REQUIRE(r.lines.size() == 1);
+  CHECK(r.lines[0].rfind("selected 4 of 5 faces", 0) == 0);
+  trueseams::plugin::SelectionOutcome clean;
+  REQUIRE(trueseams::plugin::selectSelfIntersections(crossing(3), {}, clean).status.ok());
+  CHECK(clean.selectedFaces == 0);
+  trueseams::plugin::SelectionOutcome untouched;
+  const auto bad = trueseams::plugin::selectSelfIntersections(crossing(0), {-1.0}, untouched);
+  CHECK(bad.status.code == ExitCode::BadInput);
+  CHECK(bad.status.message.find("parameter 'clearance'") != std::string::npos);
+  CHECK(untouched.selected.empty());
+  MeshArrays broken = crossing(0);
+  broken.triangles[4][2] = 99;
+  CHECK(trueseams::plugin::selectSelfIntersections(broken, {}, untouched).status.message ==
+        "layer 'crossing': face 4 uses vertex 99, the layer has 11");
+}
+
+TEST_CASE("bridge: length overrides are empty (the plan's) or a number > 0", "[plugin]") {
+  double v = -1;
+  CHECK(trueseams::plugin::parseLengthOverride("resolution", "", v).ok());
+  CHECK(v == 0);
+  CHECK(trueseams::plugin::parseLengthOverride("resolution", " 0.5 ", v).ok());
+  CHECK(v == 0.5);
+  for (const char* bad : {"fine", "0", "-1", "1e999", "nan", "2mm"}) {
+    INFO(bad);
+    const auto st = trueseams::plugin::parseLengthOverride("thickness", bad, v);
+    CHECK(st.code == ExitCode::BadInput);
+    CHECK(st.message.rfind("parameter 'thickness': '", 0) == 0);
+  }
+}
+
+TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds the fabric layer", "[plugin]") {
+  // The two-panel fixture on a cylinder, written as a user would have it.
+  const std::string dir = "/tmp/trueseams_plugin_apply_progress";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  trueseams::FixtureOptions fo;
+  fo.shape = trueseams::FixtureShape::Cylinder;
+  auto fx = trueseams::buildFixture("two_panels", fo);
+  REQUIRE(fx);
+  REQUIRE(trueseams::io::writeGarmentObj(fx->garment, dir + "/two_panels.obj").ok());
+  trueseams::FixturePlanOptions po;
+  po.resolution = 2.0;
+  const trueseams::Plan plan = trueseams::fixturePlan(*fx, dir + "/two_panels.obj", po);
+  REQUIRE(trueseams::writeFileAtomic(dir + "/two_panels.json", trueseams::planToJson(plan, dir)).ok());
+
+  FilterTrueSeamsPlugin plugin;
+  QAction* apply = plugin.actions().at(1);
+  MeshDocument md;
+  RichParameterList params;
+  plugin.initParameterSet(apply, md, params);
+  params.setValue("plan", FileValue(QString::fromStdString(dir + "/two_panels.json")));
+  params.setValue("outdir", StringValue(QString::fromStdString(dir + "/out")));
+  GLLogStream log;
+  plugin.setLog(&log);
+  static std::vector<std::pair<int, std::string>>* steps = nullptr;
+  std::vector<std::pair<int, std::string>> seen;
+  steps = &seen;
+  auto cb = [](const int pos, const char* what) {
+    steps->push_back({pos, what});
+    return true;
+  };
+  REQUIRE(plugin.applyFilter(apply, md, params, cb));
+  int stagesDone = 0;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    if (i) CHECK(seen[i].first >= seen[i - 1].first);
+    if (seen[i].second.size() > 5 && seen[i].second.compare(seen[i].second.size() - 5, 5, " done") == 0 &&
+        seen[i].second != "TrueSeams: apply done")
+      ++stagesDone;
+  }
+  CHECK(stagesDone == 8);  // the eight stages of pipeline/apply.h
+  REQUIRE_FALSE(seen.empty());
+  CHECK(seen.back().first == 100);
+
+  MeshModel* layer = md.mm();
+  REQUIRE(layer);
+  CHECK(layer->label() == "two_panels fabric");
+  CHECK(layer->hasDataMask(MeshModel::MM_VERTQUALITY));
+  CHECK(layer->hasDataMask(MeshModel::MM_FACEQUALITY));
+  CHECK(layer->hasDataMask(MeshModel::MM_FACECOLOR));
+  std::set<int> pieces, layers;
+  std::set<std::array<int, 3>> colours;
+  for (const auto& v : layer->cm.vert) pieces.insert(int(v.cQ()));
+  for (const auto& f : layer->cm.face) {
+    layers.insert(int(f.cQ()));
+    colours.insert({f.cC()[0], f.cC()[1], f.cC()[2]});
+  }
+  CHECK(pieces == std::set<int>{0, 1});
+  CHECK(layers.count(0) == 1);
+  CHECK(layers.count(-1) == 1);  // SSa 1.01 open/inside: each allowance one thickness inside
+  CHECK(colours.size() == 2);    // right side, and the wrong side where the fold turned it over
 }
 
 int main(int argc, char** argv) {
