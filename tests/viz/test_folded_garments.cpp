@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "fold/fold_test_support.h"
+#include "trueseams/fixtures/shirt.h"
 #include "trueseams/validate/triangle_soup.h"
 #include "trueseams/validate/validation.h"
 
@@ -43,13 +44,14 @@ std::vector<TypeCase> typeCases(bool allVariations) {
   return v;
 }
 
-validate::ValidationResult validateOutput(const FoldedCase& f, double thickness) {
+validate::ValidationResult validateOutput(const FoldedCase& f, double thickness, std::size_t maxOffenders = 20) {
   const std::string dir = tempFolder("folded_validate");
   REQUIRE(writeApplyOutputs(dir, f.job, f.prepared, f.lifted).ok());
   validate::TriangleSoup soup;
   REQUIRE(validate::readTriangleSoup(dir + "/fabric.ply", soup).ok());
   validate::ValidationOptions vo;
   vo.thickness = thickness;
+  vo.maxOffenders = maxOffenders;
   std::filesystem::remove_all(dir);
   return validate::validateMesh(soup, vo);
 }
@@ -208,4 +210,38 @@ TEST_CASE("the collar's three construction orders of Fig. 15 give three differen
        << layers[1][0] << "," << layers[1][1] << "," << layers[1][2] << " / " << layers[2][0] << "," << layers[2][1] << ","
        << layers[2][2] << "; nodes at the top edge by the self seam " << topNodes[0] << " / " << topNodes[1] << " / "
        << topNodes[2]);
+}
+
+TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds them with fewer intersections",
+          "[fold][validate][slow]") {
+  // §6.1 at a shallow chunk transition (fold/sew.cpp, shareTransitionNormals): measured
+  // against the same garment with every chunk end only pinned along the earlier seam.
+  // The shirt (fixtures/shirt.h) is flat-packed: its side seams are 180° folds of the
+  // drape, and its shoulder points still intersect (the closing note of issue 9 says
+  // where); this test holds the underarms to what sharing achieves.
+  const std::string dir = tempFolder("shirt_underarms");
+  REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
+  std::array<std::size_t, 2> underarm{{0, 0}}, total{{0, 0}};
+  for (int share = 0; share < 2; ++share) {
+    JobLoadResult jr = loadJob(dir + "/shirt.json");
+    INFO(jr.status.message);
+    REQUIRE(jr.status.ok());
+    ApplyOptions ao;
+    ao.sew.shareTransitionNormals = share == 1;
+    FoldedCase f{jr.job, prepareFabric(jr.job, ao), {}};
+    INFO(f.prepared.status.message);
+    REQUIRE(f.prepared.status.ok());
+    f.lifted = liftFabric(f.prepared, ao);
+    REQUIRE(f.lifted.status.ok());
+    const validate::ValidationResult r = validateOutput(f, jr.job.plan.fabrics.at(0).thickness, 1u << 20);
+    REQUIRE(r.status.ok());
+    REQUIRE(r.intersections.size() == r.intersectingPairs);
+    for (const auto& p : r.intersections)
+      if (p.position[1] < 500) ++underarm[share];  // underarms ~430 mm up, shoulders ~610 mm
+    total[share] = r.intersectingPairs;
+  }
+  WARN("shirt intersecting pairs at the underarms / in all: pinned along the side seams " << underarm[0] << " / "
+       << total[0] << ", shared normals " << underarm[1] << " / " << total[1]);
+  CHECK(underarm[1] * 5 < underarm[0]);
+  std::filesystem::remove_all(dir);
 }

@@ -323,6 +323,7 @@ class Sewing {
       }
     }
     pinEndsOnEarlierSeams(op.seamline);
+    shareTransitionNormals(ro, op.seamline);
     for (int s = 0; s < sides; ++s) {
       auto& side = op.seamline.sides[s];
       // §4.2: normals whose capture lines do not cross within μ_max.
@@ -454,6 +455,147 @@ class Sewing {
           if (std::abs(along) < 0.3) continue;
           side.pinned[i] = along > 0 ? it->second : -it->second;
         }
+    }
+  }
+
+  /// The earlier seam that joins mesh vertex `va` of piece `pa` to vertex `vb` of `pb` at
+  /// one of its ends (Fig. 10's segments s_a, s_b): the directions of its segments incident
+  /// there, on each piece, pointing away from the junction (unit); nothing if no earlier
+  /// seam ends there joining the two.
+  std::optional<std::pair<Vec2d, Vec2d>> earlierSeamAt(int pa, int va, int pb, int vb) const {
+    for (const auto& earlier : ops_) {
+      if (earlier.seamline.sideCount != 2) continue;
+      for (int sa = 0; sa < 2; ++sa) {
+        const auto& A = earlier.seamline.sides[sa];
+        const auto& B = earlier.seamline.sides[1 - sa];
+        const int K = A.segments();
+        if (B.segments() != K) continue;
+        for (int k = 0; k < K; ++k)
+          for (int end = 0; end < 2; ++end) {
+            const int v = A.segmentStart[k] + end;
+            if (A.vertexPiece[v] != pa || A.vertexMesh[v] != va) continue;
+            // Segment k at α = end is segment K-1-k at α = 1 - end on the partner.
+            const int w = B.segmentStart[K - 1 - k] + (1 - end);
+            if (B.vertexPiece[w] != pb || B.vertexMesh[w] != vb) continue;
+            const Vec2d da = end == 0 ? A.points[v + 1] - A.points[v] : A.points[v - 1] - A.points[v];
+            const Vec2d db = end == 0 ? B.points[w - 1] - B.points[w] : B.points[w + 1] - B.points[w];
+            if (da.sqrnorm() == 0 || db.sqrnorm() == 0) continue;
+            return std::make_pair(da / da.norm(), db / db.norm());
+          }
+      }
+    }
+    return std::nullopt;
+  }
+
+  /// Pattern-to-world map of `piece` around mesh vertex `v`, as the world images of the
+  /// pattern's x and y unit vectors, averaged over the vertex's faces.
+  bool jacobianAt(int piece, int v, Vec3d& jx, Vec3d& jy) const {
+    const Piece& p = g_.pieces[piece];
+    jx = Vec3d(0, 0, 0);
+    jy = Vec3d(0, 0, 0);
+    int used = 0;
+    for (auto f : p.mesh.vf_range(VertexHandle(v))) {
+      std::array<VertexHandle, 3> t;
+      int k = 0;
+      for (auto w : p.mesh.fv_range(f)) t[k++] = w;
+      const Vec2d a = p.pattern(t[1]) - p.pattern(t[0]), b = p.pattern(t[2]) - p.pattern(t[0]);
+      const Vec3d A = p.mesh.point(t[1]) - p.mesh.point(t[0]), B = p.mesh.point(t[2]) - p.mesh.point(t[0]);
+      const double det = a[0] * b[1] - a[1] * b[0];
+      if (std::abs(det) < 1e-12 * (a.sqrnorm() + b.sqrnorm())) continue;
+      // [A B] = J [a b]
+      jx += (b[1] * A - a[1] * B) / det;
+      jy += (-b[0] * A + a[0] * B) / det;
+      ++used;
+    }
+    if (!used) return false;
+    jx /= used;
+    jy /= used;
+    return true;
+  }
+
+  /// The unit pattern direction of `piece` at mesh vertex `v` whose world image is nearest
+  /// to `m` (least squares through the local pattern-to-world map).
+  bool patternDirection(int piece, int v, const Vec3d& m, Vec2d& out) const {
+    Vec3d jx, jy;
+    if (!jacobianAt(piece, v, jx, jy)) return false;
+    const double a = jx | jx, b = jx | jy, c = jy | jy, det = a * c - b * b;
+    if (det <= 0) return false;
+    const double rx = jx | m, ry = jy | m;
+    const Vec2d d((c * rx - b * ry) / det, (a * ry - b * rx) / det);
+    if (d.norm() < 1e-12) return false;
+    out = d / d.norm();
+    return true;
+  }
+
+  static Vec2d rotated(const Vec2d& v, double angle) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    return Vec2d(c * v[0] - s * v[1], s * v[0] + c * v[1]);
+  }
+
+  /// §6.1: where one chunk of a side hands over to the next, and where a cyclic side
+  /// closes on its first chunk, the two normals are one normal seen from two pieces
+  /// (Fig. 10), fixed for the optimisation.
+  ///
+  /// Where the earlier seam meets the chunks closer to square (interior angles averaging
+  /// under 135°: shoulder points, a T junction), that normal runs along the earlier seam on
+  /// both pieces (the rotation R aligning the earlier seam's incident segments takes one to
+  /// the other): folds slide along the earlier seam, never across it.
+  ///
+  /// Where the chunks run on from the earlier seam at a shallow angle (a body's underarm,
+  /// 129° and 160° on the shirt's front and back) a normal along the earlier seam would lie
+  /// nearly on the seamline and skew the capture lines, and the paper's N_shared =
+  /// (N1 + Rᵀ N2)/|N1 + Rᵀ N2| unfolds the pieces flat across the earlier seam, which on a
+  /// drape folded 180° there (a flat-packed shirt's side seam) turns each normal 22° off a
+  /// smooth armhole. The shared direction is taken where the pieces really meet, in the
+  /// drape: the mean of the two natural normals' world images, each chunk keeping its
+  /// pattern preimage. Measured on the GarmentCode-layout shirt (intersecting pairs at the
+  /// two underarms): pinned along the side seam 667 / 799, N_shared by R 6,040 / 2,807,
+  /// world mean 24 / 93.
+  void shareTransitionNormals(const ResolvedOperation& ro, seamline::Seamline& sl) const {
+    if (!opt_.shareTransitionNormals) return;
+    for (int s = 0; s < sl.sideCount; ++s) {
+      auto& side = sl.sides[s];
+      const int chunks = static_cast<int>(side.chunkStart.size()) - 1;
+      if (side.closed || chunks < 2 || s >= static_cast<int>(ro.sides.size())) continue;
+      const std::vector<Vec2d> ref = seamline::averagedNormals(side);
+      auto firstVertex = [&](int c) { return side.segmentStart[side.chunkStart[c]]; };
+      auto lastVertex = [&](int c) { return side.segmentStart[side.chunkStart[c + 1] - 1] + 1; };
+      std::vector<std::pair<int, int>> transitions;
+      for (int c = 0; c + 1 < chunks; ++c) transitions.push_back({lastVertex(c), firstVertex(c + 1)});
+      transitions.push_back({lastVertex(chunks - 1), firstVertex(0)});  // kept only if an earlier seam closes it
+      for (const auto& [i, j] : transitions) {
+        const int pi = side.vertexPiece[i], pj = side.vertexPiece[j];
+        const int vi = side.vertexMesh[i], vj = side.vertexMesh[j];
+        if (vi < 0 || vj < 0) continue;
+        const auto earlier = earlierSeamAt(pi, vi, pj, vj);
+        if (!earlier) continue;
+        // Interior angle on each piece between the earlier seam and this chunk.
+        const Vec2d ci = (side.points[i - 1] - side.points[i]).normalized();
+        const Vec2d cj = (side.points[j + 1] - side.points[j]).normalized();
+        const double interior = 0.5 * (std::acos(std::clamp(ci | earlier->first, -1.0, 1.0)) +
+                                       std::acos(std::clamp(cj | earlier->second, -1.0, 1.0)));
+        const Vec2d da = earlier->first, db = earlier->second;
+        Vec2d ni, nj;
+        if (interior >= 0.75 * M_PI) {
+          // Shallow: one world direction, the mean of the two natural normals' images.
+          Vec3d ix, iy, jx, jy;
+          if (!jacobianAt(pi, vi, ix, iy) || !jacobianAt(pj, vj, jx, jy)) continue;
+          const Vec3d mi = ref[i][0] * ix + ref[i][1] * iy, mj = ref[j][0] * jx + ref[j][1] * jy;
+          if (mi.norm() < 1e-12 || mj.norm() < 1e-12) continue;
+          Vec3d m = mi / mi.norm() + mj / mj.norm();
+          if (m.norm() < 1e-6) continue;  // opposite normals: nothing to share
+          m /= m.norm();
+          if (!patternDirection(pi, vi, m, ni) || !patternDirection(pj, vj, m, nj)) continue;
+        } else {
+          // Closer to square: along the earlier seam, out of the piece, on both pieces
+          // (R takes one to the other: the shared normal of Fig. 10 along the seam).
+          ni = (da | ref[i]) > 0 ? da : -da;
+          nj = rotated(ni, std::atan2(db[1], db[0]) - std::atan2(da[1], da[0]));
+        }
+        if ((ni | ref[i]) <= 0 || (nj | ref[j]) <= 0) continue;  // must still point out of the piece
+        side.pinned[i] = ni;
+        side.pinned[j] = nj;
+      }
     }
   }
 

@@ -65,6 +65,11 @@ struct SewOptions {
   /// runs on through neighbouring allowances); < 0: twice the plan's largest allowance + 2
   /// resolutions.
   double extension = -1;
+  /// §6.1 shared normals where one chunk of a multi-chunk side hands over to the next (and
+  /// where a cyclic side closes): along the earlier seam where it meets the chunks closer
+  /// to square, one world direction where they run on at a shallow angle (sew.cpp says
+  /// why). false: every chunk end on an earlier seam is only pinned along it.
+  bool shareTransitionNormals = true;
   const Catalog* catalog = nullptr;  ///< null: defaultCatalog()
 };
 

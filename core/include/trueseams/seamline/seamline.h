@@ -26,7 +26,8 @@ struct SeamlineSide {
   std::vector<int> vertexMesh;    ///< mesh vertex of each vertex in its piece, or -1 (fold lines)
   /// Per vertex, a normal the optimisation must keep (unit), or (0, 0) for a free one: where
   /// a side ends on an earlier seam, its normal runs along that seam, so that folding
-  /// slides fabric along the earlier seam and never across it (§6.1).
+  /// slides fabric along the earlier seam and never across it; where two chunks meet, the
+  /// normal they share (§6.1, fold/sew.cpp).
   std::vector<Vec2d> pinned;
   std::vector<int> segmentStart;  ///< per segment: index of its first vertex (the next is +1)
   /// Per chunk: its first segment; one more entry at the end (= segment count).
