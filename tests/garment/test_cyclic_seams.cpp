@@ -176,6 +176,19 @@ TEST_CASE("the shirt's armholes are cyclic seams sewn after the body and sleeve 
   CHECK(resolvePlan(defaultPlan(), g, nullptr, single).operations.size() == 12);
 }
 
+TEST_CASE("the round bag's base, sewn to two panels joined at two side seams, is one cyclic seam", "[garment]") {
+  const Garment g = makeBag();
+  REQUIRE(g.seams.size() == 4);
+  const auto cycles = findCyclicSeams(g, allSeams(g));
+  REQUIRE(cycles.size() == 1);
+  CHECK(cycles[0].seams.size() == 2);
+  std::set<std::string> a = pieceNames(g, cycles[0].sides[0]), b = pieceNames(g, cycles[0].sides[1]);
+  if (a.count("base")) std::swap(a, b);
+  CHECK(a == std::set<std::string>{"front", "back"});
+  CHECK(b == std::set<std::string>{"base"});
+  requireClosedSides(g, cycles[0].sides);
+}
+
 TEST_CASE("open chains stay single seams: the T shape's bar bottom, the two-panel fixture", "[garment]") {
   // A|C and B|C meet end to end where A|B ends, but do not close: a construction choice
   // (the plan sews them as one two-chunk seam), not a cycle.

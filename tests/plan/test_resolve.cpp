@@ -56,7 +56,8 @@ TEST_CASE("the fixture plans resolve to the fixtures' own construction", "[plan]
         CHECK(ro.foldPiece == fx->garment.findPiece(fo.piece));
         continue;
       }
-      REQUIRE(ro.sides.size() == 2);
+      CHECK(ro.op.kind == (fo.kind == "hem" ? OperationKind::EdgeFinish : OperationKind::Seam));
+      REQUIRE(ro.sides.size() == (fo.kind == "hem" ? 1u : 2u));
       REQUIRE(ro.sides[0].size() == fo.sideA.size());
       for (size_t k = 0; k < fo.sideA.size(); ++k) CHECK(ro.sides[0][k] == *chunkRange(fx->garment, fo.sideA[k]));
       for (size_t k = 0; k < fo.sideB.size(); ++k) CHECK(ro.sides[1][k] == *chunkRange(fx->garment, fo.sideB[k]));

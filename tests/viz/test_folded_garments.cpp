@@ -125,6 +125,23 @@ TEST_CASE("the paper's fixtures fold without self-intersections on every shape",
       }
 }
 
+TEST_CASE("the round bag (base on a cyclic two-chunk seam, eased 3%; top hemmed all round) folds clean at 0.3, 1 and 2 mm",
+          "[fold][validate][slow]") {
+  for (double t : {0.3, 1.0, 2.0}) {
+    FoldCase c;
+    c.fixture = "bag";
+    c.thickness = t;
+    INFO("bag at " << t << " mm");
+    const FoldedCase f = sewCase(c);
+    REQUIRE(f.prepared.sewing.operations.size() == 4);
+    CHECK(f.prepared.sewing.operations[2].seamline.sides[0].chunkStart.size() == 3);  // two chunks a side
+    CHECK(f.prepared.sewing.operations[3].seamline.sides[0].chunkStart.size() == 3);
+    const validate::ValidationResult r = validateOutput(f, t);
+    REQUIRE(r.status.ok());
+    CHECK(r.intersectingPairs == 0);
+  }
+}
+
 TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections at 0.3, 1 and 2 mm",
           "[fold][validate][slow]") {
   const std::string planPath = std::string(TRUESEAMS_SOURCE_DIR) + "/tests/data/plans/garmentcode-skirt.json";

@@ -563,10 +563,21 @@ class Sewing {
       std::vector<std::pair<int, int>> transitions;
       for (int c = 0; c + 1 < chunks; ++c) transitions.push_back({lastVertex(c), firstVertex(c + 1)});
       transitions.push_back({lastVertex(chunks - 1), firstVertex(0)});  // kept only if an earlier seam closes it
-      for (const auto& [i, j] : transitions) {
+      for (size_t t = 0; t < transitions.size(); ++t) {
+        const auto [i, j] = transitions[t];
         const int pi = side.vertexPiece[i], pj = side.vertexPiece[j];
         const int vi = side.vertexMesh[i], vj = side.vertexMesh[j];
         if (vi < 0 || vj < 0) continue;
+        if (pi == pj && vi == vj) {
+          // Two chunks adjacent on one piece's boundary (a bag's base against two panels):
+          // one boundary vertex, one normal, as if the side ran on without a break. Where
+          // the side closes there, the crease does not run on past its ends either: past
+          // them lies its own first chunk.
+          const Vec2d n = ref[i] + ref[j];
+          if (n.norm() > 1e-9) side.pinned[i] = side.pinned[j] = n / n.norm();
+          if (t + 1 == transitions.size()) side.extendBefore = side.extendAfter = 0;
+          continue;
+        }
         const auto earlier = earlierSeamAt(pi, vi, pj, vj);
         if (!earlier) continue;
         // Interior angle on each piece between the earlier seam and this chunk.

@@ -58,7 +58,7 @@ std::string planToJson(const Plan& plan, const std::string& planFolder) {
   };
   auto seamFields = [&](const Operation& op, ordered_json& j) {
     j["type"] = op.seamType;
-    j["variation"] = op.variation;
+    if (!op.variation.empty()) j["variation"] = op.variation;  // empty: the type's first, as the reader reads it
     if (op.kind == OperationKind::PieceFold) return;
     j["stitch"] = op.stitchType;
     j["stitch_length"] = op.stitchLength * s;
