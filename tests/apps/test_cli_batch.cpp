@@ -141,18 +141,23 @@ TEST_CASE("batch: a rerun skips what is done and redoes stale and interrupted jo
   fs::create_directories(partial);
   writeText((partial / "fabric.ply").string(), "ply\nformat binary_little_endian 1.0\n");
   writeText((partial / ".trueseams-done").string(), "{\"format\": \"trueseams-batch-done/1\"");
+  // Job 4: its plan is as it was, but the garment mesh it names was re-exported since.
+  const std::string mesh4 = (fs::path(dir) / plans[4]).replace_extension(".obj").string();
+  REQUIRE(fs::exists(mesh4));
+  writeText(mesh4, slurp(mesh4) + "# re-exported\n");
 
   const auto r = runCli("batch " + dir + "/m.txt -o " + out);
   INFO(r.out << r.err);
   REQUIRE(r.exitCode == 0);
   const auto s = summary(out, 0, 1);
-  CHECK(s["counts"]["done"] == 2);
-  CHECK(s["counts"]["skipped"] == 4);
+  CHECK(s["counts"]["done"] == 3);
+  CHECK(s["counts"]["skipped"] == 3);
   for (const auto& j : s["jobs"]) {
     const int k = j["index"];
     INFO(k);
-    CHECK(j["state"] == ((k == 1 || k == 3) ? "done" : "skipped"));
-    if (k != 1 && k != 3) CHECK(fs::last_write_time(outputs.at(k) + "/fabric.ply") == mtime[k]);
+    const bool redo = k == 1 || k == 3 || k == 4;
+    CHECK(j["state"] == (redo ? "done" : "skipped"));
+    if (!redo) CHECK(fs::last_write_time(outputs.at(k) + "/fabric.ply") == mtime[k]);
   }
   CHECK(r.out.find("skipped 0 " + plans[0]) != std::string::npos);
   CHECK(r.out.find("done 1 " + plans[1]) != std::string::npos);
@@ -269,4 +274,30 @@ TEST_CASE("batch: bad --shard values and bad manifests are refused with one line
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK_FALSE(fs::exists(dir + "/out"));
   }
+}
+
+TEST_CASE("batch: the apply's flags mean what they mean for apply, and changing them redoes the jobs", "[batch]") {
+  const std::string dir = tempFolder("batch_flags");
+  const auto plans = makeDataset(dir);
+  writeText(dir + "/two.txt", plans[2] + "\n" + plans[3] + "\n");
+  const std::string out = dir + "/out";
+  const auto states = [&](const std::string& flags) {
+    const auto r = runCli("batch " + dir + "/two.txt -o " + out + " " + flags);
+    INFO(r.out << r.err);
+    CHECK(r.exitCode == 0);
+    const auto s = summary(out, 0, 1);
+    return std::make_pair(s["counts"]["done"].get<int>(), s["counts"]["skipped"].get<int>());
+  };
+  CHECK(states("") == std::make_pair(2, 0));
+  CHECK(states("--free-edge 4") == std::make_pair(2, 0));
+  CHECK(states("--free-edge 4") == std::make_pair(0, 2));
+  CHECK(states("--free-edge 4 --max-nodes 1e7") == std::make_pair(0, 2));  // a budget changes no output
+  REQUIRE(runCli("apply " + dir + "/" + plans[2] + " --free-edge 4 -o " + dir + "/direct").exitCode == 0);
+  CHECK(slurp(dir + "/direct/fabric.ply") == slurp(out + "/t_shape/fabric.ply"));
+  // A budget too small refuses each job as apply does (exit 2 each), and the shard exits 1.
+  const auto r = runCli("batch " + dir + "/two.txt -o " + dir + "/small --max-nodes 10");
+  CHECK(r.exitCode == 1);
+  CHECK(summary(dir + "/small", 0, 1)["jobs"][0]["exit_code"] == 2);
+  CHECK(r.out.find("failed 0 " + plans[2] + ": ") != std::string::npos);
+  CHECK(runCli("batch " + dir + "/two.txt --free-edge=-1").exitCode == 2);
 }

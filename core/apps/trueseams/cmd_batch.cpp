@@ -1,6 +1,7 @@
 // `trueseams batch MANIFEST [--shard I/N] [-o OUTROOT]`: one shard of a list of garments,
 // each sewn as `trueseams apply` sews it, resumably, so a scheduler's array job (Slurm,
 // GNU parallel, Kubernetes indexed jobs) spreads a dataset over machines (docs/batch.md).
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -15,7 +16,22 @@ struct BatchArgs {
   std::string manifest;
   std::string shard;  // empty: every job, written as shard 0/1
   std::string outRoot = ".";
+  // The apply flags, as `trueseams apply` has them.
+  bool noRefine = false;
+  double supportEdge = 0;
+  double freeEdge = 0;
+  double maxNodes = ApplyOptions{}.maxFabricNodes;
 };
+
+// The flags that change outputs, for the markers: rerunning with another --free-edge redoes
+// every job. --max-nodes only refuses jobs, so it is left out: raising it runs the refused
+// (failed) jobs and keeps the finished ones.
+std::string optionsTag(const BatchArgs& a) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "refine_supports=%d support_edge=%.17g free_edge=%.17g", a.noRefine ? 0 : 1,
+                a.supportEdge, a.freeEdge);
+  return buf;
+}
 
 int run(const BatchArgs& a) {
   Shard shard;
@@ -24,6 +40,8 @@ int run(const BatchArgs& a) {
     if (!sp.status.ok()) return fail(static_cast<int>(sp.status.code), sp.status.message);
     shard = sp.shard;
   }
+  if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0))
+    return fail(2, "--support-edge, --free-edge and --max-nodes must be >= 0");
   const BatchManifestResult mr = readBatchManifest(a.manifest, a.outRoot);
   if (!mr.status.ok()) return fail(static_cast<int>(mr.status.code), mr.status.message);
   std::error_code ec;
@@ -32,6 +50,11 @@ int run(const BatchArgs& a) {
 
   BatchOptions opt;
   opt.shard = shard;
+  opt.apply.refineSupports = !a.noRefine;
+  opt.apply.supportEdgeLength = a.supportEdge;
+  opt.apply.allowance.freeEdgeWidth = a.freeEdge;
+  opt.apply.maxFabricNodes = a.maxNodes;
+  opt.optionsTag = optionsTag(a);
   // One line per job as it ends, flushed: a scheduler's log shows how far a shard got.
   opt.onJob = [](const BatchJobOutcome& o) {
     std::cout << batchJobStateName(o.state) << " " << o.job.index << " " << o.job.planAsListed;
@@ -57,6 +80,11 @@ CommandRegistration reg("batch", [](CLI::App& app, int& exitCode) {
   sub->add_option("manifest", args->manifest, "Plan paths one a line, or a trueseams-batch/1 JSON manifest")->required();
   sub->add_option("--shard", args->shard, "I/N: the jobs k with k mod N == I (0 <= I < N); default all");
   sub->add_option("-o,--output", args->outRoot, "Output root: each job's folder, default OUTROOT/<plan stem>")
+      ->capture_default_str();
+  sub->add_flag("--no-refine", args->noRefine, "As apply: do not refine the garment's triangles near seams (§9.3)");
+  sub->add_option("--support-edge", args->supportEdge, "As apply: support edge length near seams, mm (0 = 2 x resolution)");
+  sub->add_option("--free-edge", args->freeEdge, "As apply: allowance of edges no operation names, mm")->capture_default_str();
+  sub->add_option("--max-nodes", args->maxNodes, "As apply: refuse jobs estimated above this many fabric nodes (0 = no limit)")
       ->capture_default_str();
   sub->callback([args, &exitCode] { exitCode = run(*args); });
 });

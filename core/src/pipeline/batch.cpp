@@ -22,7 +22,8 @@ nlohmann::ordered_json markerJson(const std::string& planPath, const JobFingerpr
           {"plan", planPath},
           {"plan_hash", fp.plan},
           {"mesh_hash", fp.mesh},
-          {"pattern_hash", fp.pattern}};
+          {"pattern_hash", fp.pattern},
+          {"options", fp.options}};
 }
 
 // Host and process make the temporary folder's name unique when two machines share the
@@ -74,11 +75,11 @@ void removeLeftovers(const JobPaths& p) {
   }
 }
 
-BatchJobOutcome runJob(const BatchJob& job, const ApplyOptions& applyOptions) {
+BatchJobOutcome runJob(const BatchJob& job, const BatchOptions& options) {
   BatchJobOutcome o;
   o.job = job;
   const JobPaths p = jobPaths(job.output);
-  const JobFingerprintResult fp = fingerprintJob(job.plan);
+  const JobFingerprintResult fp = fingerprintJob(job.plan, options.optionsTag);
   std::error_code ec;
   const bool outExists = fs::exists(p.out, ec);
   if (fp.status.ok() && outExists && isJobComplete(p.out.string(), fp.fingerprint)) {
@@ -102,7 +103,7 @@ BatchJobOutcome runJob(const BatchJob& job, const ApplyOptions& applyOptions) {
   removeLeftovers(p);
   // Without a fingerprint (a missing mesh, a malformed plan) the apply still runs, so the
   // job fails with the message `trueseams apply` gives for the same plan.
-  const ApplyJobResult ar = applyPlanFile(job.plan, p.partial.string(), applyOptions);
+  const ApplyJobResult ar = applyPlanFile(job.plan, p.partial.string(), options.apply);
   Status st = !ar.status.ok() ? ar.status : fp.status;
   if (st.ok())
     st = writeFileAtomic((p.partial / kBatchDoneMarker).string(), markerJson(job.plan, fp.fingerprint).dump(2) + "\n");
@@ -126,8 +127,9 @@ BatchJobOutcome runJob(const BatchJob& job, const ApplyOptions& applyOptions) {
 
 }  // namespace
 
-JobFingerprintResult fingerprintJob(const std::string& planPath) {
+JobFingerprintResult fingerprintJob(const std::string& planPath, const std::string& options) {
   JobFingerprintResult r;
+  r.fingerprint.options = options;
   r.status = hashFile(planPath, r.fingerprint.plan);
   if (!r.status.ok()) return r;
   const PlanReadResult pr = readPlan(planPath);
@@ -145,7 +147,8 @@ bool isJobComplete(const std::string& outDir, const JobFingerprint& fingerprint)
   if (!readFileToString((fs::path(outDir) / kBatchDoneMarker).string(), text).ok()) return false;
   const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != "trueseams-batch-done/1") return false;
-  const JobFingerprint recorded{j.value("plan_hash", ""), j.value("mesh_hash", ""), j.value("pattern_hash", "")};
+  const JobFingerprint recorded{j.value("plan_hash", ""), j.value("mesh_hash", ""), j.value("pattern_hash", ""),
+                                j.value("options", "")};
   return recorded == fingerprint;
 }
 
@@ -166,7 +169,7 @@ BatchResult runBatch(const BatchManifest& manifest, const BatchOptions& options)
     const auto j0 = std::chrono::steady_clock::now();
     BatchJobOutcome o;
     try {
-      o = runJob(job, options.apply);
+      o = runJob(job, options);
     } catch (const std::bad_alloc&) {
       o.job = job;
       o.status = Status::failure(ExitCode::Internal, formatLocated(job.plan, "", "out of memory"));

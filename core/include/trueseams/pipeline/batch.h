@@ -18,11 +18,14 @@ namespace trueseams {
 inline constexpr const char* kBatchDoneMarker = ".trueseams-done";
 
 /// What one job's output was made from: the content hashes of its plan, the garment mesh
-/// and the GarmentCode pattern the plan names (empty when it names none). A job is
-/// complete when its folder's marker holds the same fingerprint.
+/// and the GarmentCode pattern the plan names (empty when it names none), and the batch's
+/// BatchOptions::optionsTag. A job is complete when its folder's marker holds the same
+/// fingerprint.
 struct JobFingerprint {
-  std::string plan, mesh, pattern;
-  bool operator==(const JobFingerprint& o) const { return plan == o.plan && mesh == o.mesh && pattern == o.pattern; }
+  std::string plan, mesh, pattern, options;
+  bool operator==(const JobFingerprint& o) const {
+    return plan == o.plan && mesh == o.mesh && pattern == o.pattern && options == o.options;
+  }
 };
 
 struct JobFingerprintResult {
@@ -30,8 +33,9 @@ struct JobFingerprintResult {
   Status status;  ///< BadInput when the plan is malformed or a file it names cannot be read
 };
 
-/// Reads the plan (not the mesh's geometry) and hashes the files it names.
-JobFingerprintResult fingerprintJob(const std::string& planPath);
+/// Reads the plan (not the mesh's geometry) and hashes the files it names; `options` is
+/// copied into the fingerprint.
+JobFingerprintResult fingerprintJob(const std::string& planPath, const std::string& options = "");
 
 /// True when `outDir`/.trueseams-done exists and records `fingerprint`.
 bool isJobComplete(const std::string& outDir, const JobFingerprint& fingerprint);
@@ -53,6 +57,9 @@ struct BatchJobOutcome {
 struct BatchOptions {
   Shard shard;         ///< the jobs to run: those with shard.contains(index)
   ApplyOptions apply;  ///< every job's apply options
+  /// The options in `apply` that change outputs, written out (the CLI's flags): recorded in
+  /// each marker, so a rerun with other options redoes every job instead of skipping it.
+  std::string optionsTag;
   /// Called as each job ends (a progress line per job); may be empty.
   std::function<void(const BatchJobOutcome&)> onJob;
 };
