@@ -316,7 +316,30 @@ PY
       grep -qE "TrueSeams: .*two_panels.ply: the draped mesh has 6 vertices, this garment file has $n;.*\(current layer 'other.ply'\)" "$work/bad.txt" ||
         { cat "$work/bad.txt" >&2; fail "no message naming both vertex counts"; }
       [ -e "$work/bad" ] && fail "an output folder was created for a refused drape"
-      echo "  drape: the plan's PLY as the layer gives the CLI's fabric; 6 vs $n vertices refused"
+      # An animation frame: the garment moved by a rigid motion and bent a little (same
+      # vertices, same order). Through the plugin with the plan's garment as the pattern
+      # and the frame as the layer, the fabric must be the CLI's on a plan naming the frame.
+      python3 - "$helper_ply" "$work/fx/frame.ply" <<'PY' || fail "cannot write the frame"
+import math, struct, sys
+lines = open(sys.argv[1]).read().split("\n")
+n = next(int(l.split()[2]) for l in lines if l.startswith("element vertex"))
+start = lines.index("end_header") + 1
+f32 = lambda x: repr(struct.unpack("f", struct.pack("f", x))[0])
+c, s = math.cos(0.4), math.sin(0.4)
+for i in range(start, start + n):
+    x, y, z = (float(t) for t in lines[i].split())
+    z += 2e-4 * (x - 200.0) ** 2                       # a small bend
+    x, y = c * x - s * y + 30.0, s * x + c * y - 12.0  # turned about z and moved
+    lines[i] = " ".join(f32(t) for t in (x, y, z + 5.0))
+open(sys.argv[2], "w").write("\n".join(lines))
+PY
+      sed -e 's|"two_panels.obj"|"frame.ply"|' "$work/fx/two_panels.json" > "$work/fx/frame_plan.json"
+      "$cli" apply "$work/fx/frame_plan.json" -o "$work/cli_frame" >/dev/null || fail "trueseams apply on the frame failed"
+      (cd "$work" && timeout 200 bash "$runsh" apply "$work/fx/frame.ply" plan="$work/fx/ply_plan.json" outdir="$work/out_frame" \
+        use_current_layer=true) >"$work/frame_log.txt" 2>&1 || { cat "$work/frame_log.txt" >&2; fail "run.sh apply on the frame failed"; }
+      cmp -s "$work/cli_frame/fabric.ply" "$work/out_frame/fabric.ply" || fail "the frame re-lifted through the plugin differs from trueseams apply on the frame"
+      cmp -s "$work/cli/fabric.ply" "$work/out_frame/fabric.ply" && fail "the frame gave the unmoved garment's fabric"
+      echo "  drape: the plan's PLY as the layer gives the CLI's fabric; 6 vs $n vertices refused; a moved and bent frame = the CLI on that frame"
     fi
     ;;
   select|section)
