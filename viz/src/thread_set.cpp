@@ -64,8 +64,10 @@ Status parseThreadSet(const std::string& name, const std::string& text, ThreadSe
         if (!any) throw InputError(name, where, "'p' needs at least one vertex index");
       } else if (kw == "g" || kw == "o") {
         std::getline(ls >> std::ws, current);
+      } else if (kw == "mtllib" || kw == "usemtl") {
+        // Colours of `trueseams apply`'s threads.obj: for viewers, no geometry.
       } else {
-        throw InputError(name, where, "unknown statement '" + kw + "', expected v, l, p, g, o or #");
+        throw InputError(name, where, "unknown statement '" + kw + "', expected v, l, p, g, o, mtllib, usemtl or #");
       }
     }
     if (ts.polylines.empty()) throw InputError(name, "", "no thread polylines ('l' lines) found");

@@ -13,6 +13,7 @@ struct ApplyArgs {
   std::string plan;
   std::string outDir;
   bool noRefine = false;
+  bool threadTubes = false;
   double supportEdge = 0;
   double freeEdge = 0;
   double maxNodes = ApplyOptions{}.maxFabricNodes;
@@ -40,13 +41,17 @@ int run(const ApplyArgs& a) {
   if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
   LiftedFabric lf = liftFabric(pf, opt);
   if (!lf.status.ok()) return fail(static_cast<int>(lf.status.code), lf.status.message);
-  Status st = writeApplyOutputs(a.outDir, jr.job, pf, lf, {{"load job", loadSeconds}});
+  Status st = writeApplyOutputs(a.outDir, jr.job, pf, lf, {{"load job", loadSeconds}}, a.threadTubes);
   if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
   size_t nodes = 0;
   for (const auto& m : pf.fabric) nodes += m.positions.size();
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "wrote " << a.outDir << "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " << pf.garment.pieces.size()
-            << " pieces, " << nodes << " fabric nodes in " << total << " s\n";
+  std::cout << "wrote " << a.outDir << "/fabric.ply, fabric.obj, rest_angles.txt, report.json"
+            << (pf.stitching.threads.empty() ? "" : a.threadTubes ? ", threads.obj, threads.mtl, threads_tubes.ply" : ", threads.obj, threads.mtl")
+            << ": " << pf.garment.pieces.size() << " pieces, " << nodes << " fabric nodes, " << pf.stitching.threads.size()
+            << " threads in " << total << " s\n";
+  for (const auto& so : pf.stitching.operations)
+    for (const auto& w : so.warnings) std::cout << "warning: " << w << "\n";
   for (const auto& w : jr.job.warnings) std::cout << "warning: " << w << "\n";
   for (const auto& op : pf.sewing.operations)
     for (const auto& w : op.warnings) std::cout << "warning: " << w << "\n";
@@ -60,6 +65,7 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_option("plan", args->plan, "A trueseams/1 construction plan")->required();
   sub->add_option("-o,--output", args->outDir, "Output folder (created if missing)")->required();
   sub->add_flag("--no-refine", args->noRefine, "Do not refine the garment's triangles near seams (§9.3)");
+  sub->add_flag("--thread-tubes", args->threadTubes, "Also write threads_tubes.ply: the threads as tubes of their thickness");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "Allowance of edges no operation names, mm")->capture_default_str();
   sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")

@@ -15,6 +15,7 @@
 #include "trueseams/allowance/band_budget.h"
 #include "trueseams/fabric/support.h"
 #include "trueseams/fold/capture_widths.h"
+#include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
 
 namespace trueseams {
@@ -162,6 +163,16 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       return out;
     }
     record(out.timings, options, {"folding", sw.seconds()});
+    if (options.stitch) {
+      Stopwatch ss;
+      out.stitching = stitch::stitchGarment(out.garment, out.resolved, job.plan.fabrics, out.sewing, out.fabric, resolution,
+                                            options.stitching);
+      if (!out.stitching.status.ok()) {
+        out.status = Status::failure(out.stitching.status.code, formatLocated(job.plan.path, "", out.stitching.status.message));
+        return out;
+      }
+      record(out.timings, options, {"stitching", ss.seconds()});
+    }
   }
 
   for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
@@ -206,6 +217,7 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
     return out;
   }
   out.positions = std::move(lr.positions);
+  out.threads = stitch::threadWorldPoints(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions);
   if (!prepared.restNodes.empty()) {
     Stopwatch sr;
     // §7.2: the fold's own bending, apart from the drape's.
@@ -332,7 +344,7 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
 }  // namespace
 
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& pf,
-                         const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings) {
+                         const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings, bool threadTubes) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(outDir, ec);
@@ -349,7 +361,8 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   r["unit"] = "mm";
   r["resolution"] = job.plan.resolution;
   r["stage"] = pf.sewing.operations.empty() ? "cut fabric lifted to 3D, not folded (heights are 0)"
-                                             : "seams folded (§4-5) and lifted to 3D; stitches not yet built (§8)";
+                                             : pf.stitching.threads.empty() ? "seams folded (§4-5) and lifted to 3D; no threads"
+                                                                            : "seams folded (§4-5), stitched (§8) and lifted to 3D";
   size_t nodes = 0, tris = 0, bandNodes = 0;
   double maxBandEdge = 0;
   nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
@@ -377,7 +390,13 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                  {"max_band_edge", maxBandEdge},
                  {"support_vertices_before", pf.refinement.verticesBefore},
                  {"support_vertices_after", pf.refinement.verticesAfter},
-                 {"rest_angle_edges", lf.restAngles.size()}};
+                 {"rest_angle_edges", lf.restAngles.size()},
+                 {"threads", pf.stitching.threads.size()},
+                 {"stitch_nodes", [&] {
+                    size_t n = 0;
+                    for (const auto& so : pf.stitching.operations) n += so.stitchNodes;
+                    return n;
+                  }()}};
   r["pieces"] = pieces;
   {
     const fold::SewResult& sw = pf.sewing;
@@ -404,6 +423,30 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                                      {"iterations", n.iterations}}}});
       }
       const auto& ro = pf.resolved.operations[op.operation];
+      nlohmann::ordered_json stitching = nullptr;
+      for (const auto& so : pf.stitching.operations) {
+        if (so.operation != static_cast<int>(&op - sw.operations.data())) continue;
+        nlohmann::ordered_json threads = nlohmann::ordered_json::array();
+        for (const auto& t : pf.stitching.threads)
+          if (t.operation == so.operation) {
+            int punctures = 0;
+            for (const auto& p : t.points) punctures += p.kind == stitch::ThreadPointKind::Puncture;
+            threads.push_back({{"row", t.row}, {"thread", t.name}, {"points", t.points.size()}, {"stitch_nodes", punctures}});
+          }
+        stitching = {{"stitch", so.stitchType},
+                     {"stitch_length", so.stitchLength},
+                     {"thread_thickness", so.threadThickness},
+                     {"rows", so.rows},
+                     {"repeats", so.repeats},
+                     {"repeats_not_sewn", so.skipped},
+                     {"repeats_across_crease", so.acrossAxis},
+                     {"stitch_nodes", so.stitchNodes},
+                     {"thread_points", so.threadPoints},
+                     {"max_layers_pierced", so.maxLayers},
+                     {"threads", threads},
+                     {"warnings", so.warnings},
+                     {"seconds", so.seconds}};
+      }
       ops.push_back({{"name", op.name},
                      {"op", operationKindName(ro.op.kind)},
                      {"type", ro.op.seamType},
@@ -412,6 +455,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                      {"max_layers", f.maxLayers},
                      {"warnings", op.warnings},
                      {"rows", f.rows},
+                     {"stitching", stitching},
                      {"seconds", f.seconds}});
     }
     r["operations"] = ops;
@@ -445,6 +489,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   {
     auto warnings = job.warnings;
     for (const auto& op : pf.sewing.operations) warnings.insert(warnings.end(), op.warnings.begin(), op.warnings.end());
+    for (const auto& so : pf.stitching.operations) warnings.insert(warnings.end(), so.warnings.begin(), so.warnings.end());
     r["warnings"] = warnings;
   }
 
@@ -463,8 +508,16 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
     appendNumber(angles, ra.angle);
     angles += '\n';
   }
-  for (const auto& [name, content] : std::vector<std::pair<std::string, std::string>>{
-           {"fabric.ply", ply}, {"fabric.obj", obj}, {"rest_angles.txt", angles}, {"report.json", r.dump(2) + "\n"}}) {
+  std::vector<std::pair<std::string, std::string>> files{
+      {"fabric.ply", ply}, {"fabric.obj", obj}, {"rest_angles.txt", angles}, {"report.json", r.dump(2) + "\n"}};
+  if (!pf.stitching.threads.empty()) {
+    std::vector<std::string> names;
+    for (const auto& op : pf.sewing.operations) names.push_back(op.name);
+    files.push_back({"threads.obj", stitch::threadsObj(pf.stitching, lf.threads, names, "threads.mtl")});
+    files.push_back({"threads.mtl", stitch::threadsMtl(pf.stitching)});
+    if (threadTubes) files.push_back({"threads_tubes.ply", stitch::threadTubesPly(pf.stitching, lf.threads)});
+  }
+  for (const auto& [name, content] : files) {
     Status st = writeFileAtomic((fs::path(dir) / name).string(), content);
     if (!st.ok()) return st;
   }

@@ -4,9 +4,11 @@
 #include <cctype>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "../stitch/stitch_pattern_reader.h"
 #include "seam_profile_reader.h"
 #include "trueseams/util/atomic_file.h"
 
@@ -71,6 +73,16 @@ void readTable(const std::string& file, Catalog& out) {
       s.needles = field<int>(t, "needles", file, path);
       s.length = field<double>(t, "length", file, path);
       if (!(s.length > 0)) throw InputError(file, path + "/length", "must be > 0 mm");
+      if (t.contains("thread")) s.thread = field<double>(t, "thread", file, path);
+      if (!(s.thread > 0)) throw InputError(file, path + "/thread", "must be > 0 mm");
+      if (s.threads < 1) throw InputError(file, path + "/threads", "must be >= 1");
+      if (t.contains("paths"))
+        s.pattern = std::make_shared<const stitch::StitchPattern>(stitch::readStitchPattern(t, file, path, s.threads));
+      for (auto it = t.begin(); it != t.end(); ++it)
+        if (!std::set<std::string>{"code", "name", "threads", "needles", "length", "thread", "vars", "repeat", "edge",
+                                   "paths", "comment"}.count(it.key()))
+          throw InputError(file, path + "/" + it.key(),
+                           "unknown key (expected code, name, threads, needles, length, thread, vars, repeat, edge, paths, comment)");
       out.stitchTypes.push_back(s);
     } else {
       throw InputError(file, "/format", "expected \"trueseams/seam-types/1\" or \"trueseams/stitch-types/1\"");
@@ -119,10 +131,14 @@ Status loadCatalog(const std::string& dataDir, Catalog& out) {
   return Status::success();
 }
 
-Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out) {
+namespace {
+
+/// Adds the tables of `paths` (`what` names their kind in messages); a type whose code or a
+/// name is already taken (seam types) or whose code is (stitch types) is refused.
+Status addTables(const std::vector<std::string>& paths, const char* what, Catalog& out) {
   namespace fs = std::filesystem;
   Catalog result = out;
-  const size_t shipped = result.seamTypes.size();
+  const size_t shippedSeams = result.seamTypes.size(), shippedStitches = result.stitchTypes.size();
   try {
     for (const auto& p : paths) {
       std::error_code ec;
@@ -134,10 +150,10 @@ Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out) {
       } else if (fs::exists(p, ec)) {
         files.push_back(p);
       } else {
-        throw InputError(p, "", "no such seam-types file or folder (from $TRUESEAMS_SEAM_TYPES)");
+        throw InputError(p, "", std::string("no such ") + what);
       }
       for (const auto& f : files) {
-        const size_t before = result.seamTypes.size();
+        const size_t before = result.seamTypes.size(), stitchesBefore = result.stitchTypes.size();
         readTable(f.string(), result);
         for (size_t i = before; i < result.seamTypes.size(); ++i)
           for (size_t j = 0; j < i; ++j) {
@@ -148,9 +164,15 @@ Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out) {
               for (const auto& m : b.names) clash = clash || lower(n) == lower(m);
             if (clash)
               throw InputError(f.string(), "/types/" + std::to_string(i - before),
-                               "type " + a.code + " clashes with " + (j < shipped ? "the shipped type " : "type ") + b.code +
+                               "type " + a.code + " clashes with " + (j < shippedSeams ? "the shipped type " : "type ") + b.code +
                                    " (a code or a name is taken)");
           }
+        for (size_t i = stitchesBefore; i < result.stitchTypes.size(); ++i)
+          for (size_t j = 0; j < i; ++j)
+            if (result.stitchTypes[i].code == result.stitchTypes[j].code)
+              throw InputError(f.string(), "/types/" + std::to_string(i - stitchesBefore) + "/code",
+                               "stitch type " + std::to_string(result.stitchTypes[i].code) + " is taken" +
+                                   (j < shippedStitches ? " by a shipped type" : ""));
       }
     }
   } catch (const InputError& e) {
@@ -158,6 +180,33 @@ Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out) {
   }
   out = std::move(result);
   return Status::success();
+}
+
+std::vector<std::string> envPaths(const char* name) {
+  std::vector<std::string> paths;
+  const char* env = std::getenv(name);
+  if (!env) return paths;
+  std::string item;
+  for (const char* q = env;; ++q) {
+    if (*q == ':' || *q == 0) {
+      if (!item.empty()) paths.push_back(item);
+      item.clear();
+      if (*q == 0) break;
+    } else {
+      item += *q;
+    }
+  }
+  return paths;
+}
+
+}  // namespace
+
+Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out) {
+  return addTables(paths, "seam-types file or folder (from $TRUESEAMS_SEAM_TYPES)", out);
+}
+
+Status addStitchTypeTables(const std::vector<std::string>& paths, Catalog& out) {
+  return addTables(paths, "stitch-types file or folder (from $TRUESEAMS_STITCH_TYPES)", out);
 }
 
 namespace {
@@ -180,21 +229,11 @@ const Catalog& defaultCatalog() {
       Catalog c;
       Status st = loadCatalog(d, c);
       if (st.ok()) {
-        // Users' own types, from the folders or files of $TRUESEAMS_SEAM_TYPES.
-        if (const char* env = std::getenv("TRUESEAMS_SEAM_TYPES")) {
-          std::vector<std::string> paths;
-          std::string item;
-          for (const char* q = env;; ++q) {
-            if (*q == ':' || *q == 0) {
-              if (!item.empty()) paths.push_back(item);
-              item.clear();
-              if (*q == 0) break;
-            } else {
-              item += *q;
-            }
-          }
-          userTablesStatus = addSeamTypeTables(paths, c);
-        }
+        // Users' own types, from the folders or files of $TRUESEAMS_SEAM_TYPES and
+        // $TRUESEAMS_STITCH_TYPES.
+        if (std::getenv("TRUESEAMS_SEAM_TYPES")) userTablesStatus = addSeamTypeTables(envPaths("TRUESEAMS_SEAM_TYPES"), c);
+        if (userTablesStatus.ok() && std::getenv("TRUESEAMS_STITCH_TYPES"))
+          userTablesStatus = addStitchTypeTables(envPaths("TRUESEAMS_STITCH_TYPES"), c);
         return c;
       }
       why += (why.empty() ? "" : "; ") + st.message;

@@ -218,6 +218,9 @@ class Parser {
       if (!st) fail(path + "/stitch", "unknown ISO 4915 stitch type " + std::to_string(op.stitchType));
       op.stitchLength = st->length;
       if (j.contains("stitch_length")) op.stitchLength = length(j["stitch_length"], path + "/stitch_length", true);
+      op.threadThickness = st->thread;
+      if (j.contains("thread_thickness")) op.threadThickness = length(j["thread_thickness"], path + "/thread_thickness", true);
+      if (j.contains("thread_colour")) op.threadColour = color(j["thread_colour"], path + "/thread_colour");
       op.allowance = {10.0, 10.0};
       if (j.contains("allowance")) {
         const json& a = j["allowance"];
@@ -243,10 +246,10 @@ class Parser {
     const std::string kind = string(j["op"], path + "/op");
     if (kind == "seam") {
       op.kind = OperationKind::Seam;
-      allowKeys(j, path, {"op", "name", "type", "variation", "stitch", "stitch_length", "allowance", "sides", "between", "index", "pattern_stitch"});
+      allowKeys(j, path, {"op", "name", "type", "variation", "stitch", "stitch_length", "thread_thickness", "thread_colour", "allowance", "sides", "between", "index", "pattern_stitch"});
     } else if (kind == "hem" || kind == "edge_finish") {
       op.kind = OperationKind::EdgeFinish;
-      allowKeys(j, path, {"op", "name", "type", "variation", "stitch", "stitch_length", "allowance", "side"});
+      allowKeys(j, path, {"op", "name", "type", "variation", "stitch", "stitch_length", "thread_thickness", "thread_colour", "allowance", "side"});
     } else if (kind == "fold") {
       op.kind = OperationKind::PieceFold;
       allowKeys(j, path, {"op", "name", "type", "variation", "piece", "line", "cut_on_fold"});
@@ -429,7 +432,7 @@ class Parser {
       allowKeys(d, "/defaults", {"seam"});
       if (d.contains("seam")) {
         const json& s = object(d["seam"], "/defaults/seam");
-        allowKeys(s, "/defaults/seam", {"type", "variation", "stitch", "stitch_length", "allowance"});
+        allowKeys(s, "/defaults/seam", {"type", "variation", "stitch", "stitch_length", "thread_thickness", "thread_colour", "allowance"});
         Operation op;
         op.kind = OperationKind::Seam;
         op.jsonPath = "/defaults/seam";

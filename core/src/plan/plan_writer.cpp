@@ -62,6 +62,8 @@ std::string planToJson(const Plan& plan, const std::string& planFolder) {
     if (op.kind == OperationKind::PieceFold) return;
     j["stitch"] = op.stitchType;
     j["stitch_length"] = op.stitchLength * s;
+    if (op.threadThickness > 0) j["thread_thickness"] = op.threadThickness * s;
+    if (op.threadColour) j["thread_colour"] = *op.threadColour;
     j["allowance"] = {op.allowance[0] * s, op.allowance[1] * s};
   };
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "seam_profile_reader.h"
+#include "table_json.h"
 #include "trueseams/util/error.h"
 
 namespace trueseams {
@@ -28,17 +29,7 @@ class ProfileReader {
   ProfileReader(const std::string& file, SeamProfile& out) : file_(file), out_(out) {}
 
   Expression expression(const Json& j, const std::string& path) const {
-    if (j.is_number()) {
-      const double v = j.get<double>();
-      if (!std::isfinite(v)) throw InputError(file_, path, "expected a finite number");
-      return Expression::constant(v);
-    }
-    if (!j.is_string()) throw InputError(file_, path, "expected an expression (a string or a number)");
-    const std::string text = j.get<std::string>();
-    Expression e;
-    std::string error;
-    if (!Expression::parse(text, out_.variables, e, error)) throw InputError(file_, path, "\"" + text + "\": " + error);
-    return e;
+    return tableExpression(j, out_.variables, file_, path);
   }
 
   const Json& member(const Json& j, const char* key, const std::string& path) const {
@@ -47,16 +38,7 @@ class ProfileReader {
   }
 
   void checkKeys(const Json& j, const std::string& path, std::initializer_list<const char*> keys) const {
-    if (!j.is_object()) throw InputError(file_, path, "expected an object");
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      bool known = false;
-      for (const char* k : keys) known = known || it.key() == k;
-      if (!known) {
-        std::string list;
-        for (const char* k : keys) list += (list.empty() ? "" : ", ") + std::string(k);
-        throw InputError(file_, path + "/" + it.key(), "unknown key (expected one of: " + list + ")");
-      }
-    }
+    checkTableKeys(j, file_, path, keys);
   }
 
   ProfilePrimitive primitive(const Json& j, const std::string& path) const {

@@ -1,5 +1,7 @@
 #include "trueseams/util/units.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cctype>
 
@@ -32,6 +34,12 @@ const char* unitName(Unit unit) {
     case Unit::Metre: return "m";
   }
   return "mm";
+}
+
+std::string shortLength(double mm) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", mm);
+  return buf;
 }
 
 }  // namespace trueseams

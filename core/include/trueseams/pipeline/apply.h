@@ -3,8 +3,9 @@
 // the draped garment. Stages, in order (paper §):
 //   support refinement near seams (§9.3) -> allowance outlines (§3.3) -> fabric meshing
 //   with supports (§3.3, §9.3) -> per operation in construction order: seamline space and
-//   normals, capture, heightmap, fold, support update (§4-5; fold/sew.h) -> [stitching §8:
-//   not yet] -> world normal field (§7.1) -> lift (§7, Eq. 8).
+//   normals, capture, heightmap, fold, support update (§4-5; fold/sew.h) -> stitching (§8;
+//   stitch/stitch.h: threads attached to the fabric, so later folds and the lift carry
+//   them) -> world normal field (§7.1) -> lift (§7, Eq. 8), threads evaluated on it.
 // Precompute / solve split: prepareFabric() is the 2D work, independent of the 3D drape;
 // liftFabric() is the per-frame 3D work.
 #include <functional>
@@ -21,6 +22,7 @@
 #include "trueseams/lift/support_refinement.h"
 #include "trueseams/lift/surface.h"
 #include "trueseams/plan/load_job.h"
+#include "trueseams/stitch/stitch.h"
 
 namespace trueseams {
 
@@ -52,6 +54,9 @@ struct ApplyOptions {
   /// reference to compare against.
   bool fold = true;
   fold::SewOptions sew;
+  /// Lay the threads of every operation's stitch type (§8; needs `fold`).
+  bool stitch = true;
+  stitch::StitchOptions stitching;
   /// Plates of this many layers of each side's fabric size the fine bands (the seam type's
   /// capture widths, fold/capture_widths.h).
   double bandLayers = 3;
@@ -72,6 +77,7 @@ struct PreparedFabric {
   std::vector<int> nodeOffset;             ///< index of each piece's first node in `nodes`
   lift::SupportRefinementResult refinement;
   fold::SewResult sewing;                  ///< the construction (§4-5): operations, figures
+  stitch::StitchResult stitching;          ///< the threads (§8), attached to `fabric`
   std::vector<StageTiming> timings;
   Status status;  ///< on failure the message names the plan and the operation or piece
 };
@@ -92,6 +98,8 @@ struct LiftedFabric {
   /// `positions`.
   std::vector<lift::RestAngle> restAngles;
   lift::NormalFieldResult normals;       ///< the optimised field and its diagnostics
+  /// World polyline of every thread of PreparedFabric::stitching, mm.
+  std::vector<std::vector<Vec3d>> threads;
   std::vector<StageTiming> timings;
   Status status;
 };
@@ -107,8 +115,11 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
 /// uchar red green blue = right side, wrong_red wrong_green wrong_blue = wrong side),
 /// OUTDIR/fabric.obj (one group per piece, `vt` = fabric pattern coordinates in mm, vertex
 /// colours = right side) and OUTDIR/report.json (counts, stage timings, normal field
-/// diagnostics). Each file is written atomically; creates OUTDIR.
+/// diagnostics, threads per operation). With threads: OUTDIR/threads.obj + threads.mtl
+/// (stitch/thread_output.h) and, when `threadTubes`, OUTDIR/threads_tubes.ply. Each file
+/// is written atomically; creates OUTDIR.
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& prepared,
-                         const LiftedFabric& lifted, const std::vector<StageTiming>& extraTimings = {});
+                         const LiftedFabric& lifted, const std::vector<StageTiming>& extraTimings = {},
+                         bool threadTubes = false);
 
 }  // namespace trueseams

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "trueseams/plan/seam_profile.h"
+#include "trueseams/stitch/stitch_pattern.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams {
@@ -34,6 +35,10 @@ struct StitchTypeInfo {
   int threads = 2;       ///< threads per repeat
   int needles = 1;       ///< needle threads
   double length = 2.5;   ///< default stitch length, mm
+  double thread = 0.2;   ///< default thread thickness (diameter), mm
+  /// Each thread's path per repeat (§8; docs/stitch-types.md); null for a type listed
+  /// without one (it can be named in plans, but `apply` builds no threads for it).
+  std::shared_ptr<const stitch::StitchPattern> pattern;
 };
 
 struct Catalog {
@@ -54,15 +59,21 @@ Status loadCatalog(const std::string& dataDir, Catalog& out);
 /// missing path, or a type whose code or a name is already taken.
 Status addSeamTypeTables(const std::vector<std::string>& paths, Catalog& out);
 
+/// Adds the stitch types of every *.json table in `paths` (folders, or files) to `out`,
+/// like addSeamTypeTables: a malformed table, a missing path or a code already taken fails
+/// (BadInput naming the file and JSON path, `out` untouched).
+Status addStitchTypeTables(const std::vector<std::string>& paths, Catalog& out);
+
 /// The catalogue from the first folder that has tables: $TRUESEAMS_DATA_DIR, the source
 /// tree's core/ (for builds run in place), then the installed <datadir>/trueseams; plus the
 /// user's own seam types from the folders or files listed in $TRUESEAMS_SEAM_TYPES
-/// (separated by ':'). Loaded once per process. Throws ContractError if no shipped tables
+/// (separated by ':') and their stitch types from $TRUESEAMS_STITCH_TYPES. Loaded once per process. Throws ContractError if no shipped tables
 /// can be found or read, since that means a broken installation; a bad user table is
 /// reported by defaultCatalogStatus() instead (the shipped types are then used alone).
 const Catalog& defaultCatalog();
 
-/// Ok, or why the user's tables of $TRUESEAMS_SEAM_TYPES could not be added.
+/// Ok, or why the user's tables of $TRUESEAMS_SEAM_TYPES or $TRUESEAMS_STITCH_TYPES could
+/// not be added.
 const Status& defaultCatalogStatus();
 
 }  // namespace trueseams

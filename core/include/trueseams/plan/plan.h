@@ -52,6 +52,11 @@ struct Operation {
   std::string variation;   ///< one of the type's variations (default: its first)
   int stitchType = 301;    ///< ISO 4915 code; 0 for folds
   double stitchLength = 2.5;  ///< mm
+  /// Thread thickness (diameter), mm; 0 = the stitch type's default (plan key `thread_thickness`).
+  double threadThickness = 0;
+  /// One colour for every thread of the operation (`thread_colour`); unset: each thread's
+  /// colour from the stitch table.
+  std::optional<Color> threadColour;
   std::array<double, 2> allowance{10.0, 10.0};  ///< mm, per side (side B unused for one-sided ops)
   std::vector<std::vector<ChunkRef>> sides;     ///< 2 for seams, 1 for edge finishes, 0 for folds
   // Piece folds:

@@ -18,4 +18,7 @@ std::optional<Unit> parseUnit(const std::string& text);
 /// "mm", "cm" or "m".
 const char* unitName(Unit unit);
 
+/// A length for a message: 4 significant digits ("%.4g"), no unit.
+std::string shortLength(double mm);
+
 }  // namespace trueseams

@@ -20,7 +20,8 @@ struct ThreadSet {
 };
 
 /// Reads a threads file: `v x y z`, `l i j k ...` (1-based or negative indices, one
-/// polyline per `l`), `p i j ...` (declared punctures), `g`/`o` names; `#` comments.
+/// polyline per `l`), `p i j ...` (declared punctures), `g`/`o` names; `#` comments;
+/// `mtllib`/`usemtl` (colours, as `trueseams apply` writes them) are accepted and ignored.
 /// Any other statement is an error, since a typo would silently drop a thread.
 /// On failure returns BadInput "file: line N: ..." and leaves `out` untouched.
 Status readThreadSet(const std::string& path, ThreadSet& out);

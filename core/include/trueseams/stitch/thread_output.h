@@ -1,0 +1,35 @@
+#pragma once
+// Files for the threads of a sewn garment (§8): threads.obj (polylines, one group per
+// operation, row and thread, declared needle punctures as OBJ points, colours in
+// threads.mtl) for trueseams-validate --threads and viewers, and threads_tubes.ply (tube
+// meshes of the thread thickness, vertex colours) for renderers.
+#include <string>
+#include <vector>
+
+#include "trueseams/garment/mesh.h"
+#include "trueseams/stitch/stitch.h"
+
+namespace trueseams {
+namespace stitch {
+
+/// The world polyline of every thread of `result` (points in order), evaluated on the
+/// lifted fabric: `positions` are the fabric nodes, each mesh's from `nodeOffset[mesh]`.
+std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, const std::vector<FabricMesh>& fabric,
+                                                  const std::vector<int>& nodeOffset, const std::vector<Vec3d>& positions);
+
+/// threads.obj: `mtllib <mtlName>`, then per thread `g <operation>/row<k>/<thread>`,
+/// `usemtl thread_<rrggbb>`, its `v` lines, one `l` over them and one `p` naming its stitch
+/// nodes (where it crosses fabric). `operationNames[i]` names SewResult operation i.
+std::string threadsObj(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world,
+                       const std::vector<std::string>& operationNames, const std::string& mtlName);
+
+/// threads.mtl: one material `thread_<rrggbb>` (Kd = the colour) per colour in use.
+std::string threadsMtl(const StitchResult& result);
+
+/// threads_tubes.ply (binary): every thread as a tube of its thickness, `sides` vertices
+/// around (>= 3), rings at its points, frames carried along by parallel transport, ends
+/// capped; vertex colours.
+std::string threadTubesPly(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world, int sides = 8);
+
+}  // namespace stitch
+}  // namespace trueseams
