@@ -48,6 +48,15 @@ FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperatio
         else tri.p[k] = nodes_[i];
       }
       if (!all) continue;
+      // A cyclic side's nodes near its closing point come at σ ≈ 0 and σ ≈ its length: a
+      // triangle joining the two would span the whole seam. Such a triangle is not in the
+      // stack (its layer is there in the triangles beside it, each on one side of the join).
+      double a = tri.p[0][0], b = a;
+      for (int k = 1; k < 3; ++k) {
+        a = std::min(a, tri.p[k][0]);
+        b = std::max(b, tri.p[k][0]);
+      }
+      if (b - a > 0.5 * (hi_ - lo_)) continue;
       triIndex_[m][t] = static_cast<int>(tris_.size());
       tris_.push_back(tri);
     }

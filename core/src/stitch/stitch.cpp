@@ -487,7 +487,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     const int fi = std::clamp(garment.pieces[piece].fabric, 0, static_cast<int>(fabrics.size()) - 1);
     thickness[m] = fabrics[fi].thickness;
   }
-  const double spacing = options.sampleSpacing > 0 ? options.sampleSpacing : 0.5 * resolution;
+  const double spacing = options.sampleSpacing > 0 ? options.sampleSpacing : 0.2 * resolution;
   for (size_t oi = 0; oi < sewing.operations.size(); ++oi) {
     const auto ts = std::chrono::steady_clock::now();
     const fold::SewnOperation& op = sewing.operations[oi];
