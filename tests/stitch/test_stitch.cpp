@@ -67,6 +67,14 @@ std::vector<int> threadsNamed(const stitch::StitchResult& st, const std::string&
   return out;
 }
 
+/// The two panels sewn by a topstitched lapped seam (three flat layers under the row).
+std::unique_ptr<StitchedCase> lappedSeam(int stitchType) {
+  FoldCase c;
+  c.seamType = "LSb 2.02.01";
+  c.variation = "a-over-b";
+  return stitchCase(c, stitchType);
+}
+
 }  // namespace
 
 TEST_CASE("every stitch type on every seam type of the flat two panels: punctures cross exactly the layers there, "
@@ -159,10 +167,7 @@ TEST_CASE("301 looks the same on both sides: needle thread on top, bobbin undern
 }
 
 TEST_CASE("101 loops only on the underside", "[stitch]") {
-  FoldCase c;
-  c.seamType = "LSb 2.02.01";
-  c.variation = "a-over-b";
-  auto sc = stitchCase(c, 101);
+  auto sc = lappedSeam(101);
   const auto& st = sc->st();
   REQUIRE(st.threads.size() == 1);
   const auto& pts = st.threads[0].points;
@@ -229,10 +234,7 @@ TEST_CASE("504 wraps the raw edge of the allowance", "[stitch]") {
 }
 
 TEST_CASE("605 has three needle rows and a cover thread on top", "[stitch]") {
-  FoldCase c;
-  c.seamType = "LSb 2.02.01";
-  c.variation = "a-over-b";
-  auto sc = stitchCase(c, 605);
+  auto sc = lappedSeam(605);
   const auto& st = sc->st();
   const auto needles = threadsNamed(st, "needle"), cover = threadsNamed(st, "cover");
   REQUIRE(needles.size() == 3);

@@ -158,4 +158,18 @@ SectionPlane sectionAcrossNearestBoundary(const TriangleSoup& mesh, const std::a
   return SectionPlane{point, dir, std::move(label)};
 }
 
+void addThreadCuts(CrossSection& cs, const ThreadSet& threads) {
+  const V3 n = unit(cs.plane.normal);
+  for (const auto& pl : threads.polylines)
+    for (std::size_t i = 0; i + 1 < pl.size(); ++i) {
+      const V3& a = threads.points[pl[i]];
+      const V3& b = threads.points[pl[i + 1]];
+      const double da = dot(sub(a, cs.plane.point), n), db = dot(sub(b, cs.plane.point), n);
+      if ((da >= 0) == (db >= 0)) continue;
+      const V3 x = sub(add(a, mul(sub(b, a), da / (da - db))), cs.plane.point);
+      if (norm(x) > cs.radius) continue;
+      cs.threadPoints.push_back({dot(x, cs.uAxis), dot(x, cs.vAxis)});
+    }
+}
+
 }  // namespace trueseams::validate

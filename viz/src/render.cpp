@@ -410,7 +410,18 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
       planes.push_back(sectionAcrossNearestBoundary(mesh, res.intersections.front().position, "at the first intersection"));
     else if (!res.nearContacts.empty())
       planes.push_back(sectionAcrossNearestBoundary(mesh, res.nearContacts.front().position, "at the closest near-contact"));
-    else {
+    else if (opt.threads && !opt.threads->points.empty()) {
+      // Across the threads: at the declared puncture nearest the middle of the bounding box.
+      double best = 1e300;
+      V3 p = centre;
+      for (std::size_t k = 0; k < opt.threads->points.size(); ++k) {
+        if (!opt.threads->isPuncture[k]) continue;
+        const auto& c = opt.threads->points[k];
+        const double d = (c[0] - centre[0]) * (c[0] - centre[0]) + (c[1] - centre[1]) * (c[1] - centre[1]) + (c[2] - centre[2]) * (c[2] - centre[2]);
+        if (d < best) best = d, p = c;
+      }
+      planes.push_back(sectionAcrossNearestBoundary(mesh, p, "across the threads"));
+    } else {
       // The face centroid nearest the middle of the bounding box.
       double best = 1e300;
       V3 p = centre;
@@ -426,7 +437,8 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
   }
   const double radius = opt.sectionRadius > 0 ? opt.sectionRadius : 40 * opt.thickness;
   for (std::size_t i = 0; i < planes.size(); ++i) {
-    const CrossSection cs = computeCrossSection(mesh, planes[i], radius);
+    CrossSection cs = computeCrossSection(mesh, planes[i], radius);
+    if (opt.threads) addThreadCuts(cs, *opt.threads);
     vtkNew<vtkContextView> view;
     view->GetRenderWindow()->SetDisplayId(dpy);
     view->GetRenderWindow()->SetOffScreenRendering(1);
@@ -455,6 +467,20 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
       RGB c = pieceColour(poly.piece < 0 ? 0 : poly.piece);
       line->SetColor(c[0], c[1], c[2], 255);
       line->SetWidth(2.0);
+    }
+    if (!cs.threadPoints.empty()) {
+      // Threads cut by the plane: dark dots, about a thread's size.
+      vtkNew<vtkTable> table;
+      vtkNew<vtkDoubleArray> u, v;
+      u->SetName("thread u");
+      v->SetName("thread v");
+      for (const auto& q : cs.threadPoints) u->InsertNextValue(q[0]), v->InsertNextValue(q[1]);
+      table->AddColumn(u);
+      table->AddColumn(v);
+      vtkPlot* dots = chart->AddPlot(vtkChart::POINTS);
+      dots->SetInputData(table, 0, 1);
+      dots->SetColor(30, 30, 36, 255);
+      dots->SetWidth(6.0);
     }
     if (cs.polylines.empty()) {
       chart->SetTitle(chart->GetTitle() + std::string(" - the plane cuts no faces here"));

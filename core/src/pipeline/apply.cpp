@@ -218,6 +218,7 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
   }
   out.positions = std::move(lr.positions);
   out.threads = stitch::threadWorldPoints(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions);
+  out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
   if (!prepared.restNodes.empty()) {
     Stopwatch sr;
     // §7.2: the fold's own bending, apart from the drape's.
@@ -392,6 +393,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                  {"support_vertices_after", pf.refinement.verticesAfter},
                  {"rest_angle_edges", lf.restAngles.size()},
                  {"threads", pf.stitching.threads.size()},
+                 {"thread_pairs_slid_apart", lf.threadsSeparated},
                  {"stitch_nodes", [&] {
                     size_t n = 0;
                     for (const auto& so : pf.stitching.operations) n += so.stitchNodes;

@@ -410,6 +410,13 @@ class OperationStitcher {
   /// its stitch nodes, or two come closer than a thread's thickness (segments of one
   /// thread less than two thicknesses apart along it are neighbours, not a crossing).
   std::string conflict(const std::vector<Segment>& segs, const std::vector<Segment>& before) const {
+    return conflict(segs, before, {});
+  }
+
+  /// The same, also against `earlier`: the threads of earlier operations where this
+  /// operation's fold put them (earlierThreads).
+  std::string conflict(const std::vector<Segment>& segs, const std::vector<Segment>& before,
+                       const std::vector<Segment>& earlier) const {
     const double tol = 1e-3;
     for (const auto& sg : segs) {
       const double len = (sg.q - sg.p).norm();
@@ -432,8 +439,36 @@ class OperationStitcher {
           return "two threads would touch near (" + mm(segs[i].p[0]) + ", " + mm(segs[i].p[1]) + ")";
       for (const auto& b : before)
         if (touch(segs[i], b)) return "it would touch the repeat before near (" + mm(segs[i].p[0]) + ", " + mm(segs[i].p[1]) + ")";
+      const double lo = std::min(segs[i].p[0], segs[i].q[0]) - d_, hi = std::max(segs[i].p[0], segs[i].q[0]) + d_;
+      for (const auto& b : earlier)
+        if (std::max(b.p[0], b.q[0]) >= lo && std::min(b.p[0], b.q[0]) <= hi && touch(segs[i], b))
+          return "it would touch an earlier seam's thread near (" + mm(segs[i].p[0]) + ", " + mm(segs[i].p[1]) + ")";
     }
     return "";
+  }
+
+  /// The segments of `threads` (earlier operations') whose points lie on fabric this
+  /// operation's stack holds, at their place in its folded frame: a needle here must not
+  /// go through them (it slips by; the repeat is not sewn).
+  std::vector<Segment> earlierThreads(const std::vector<Thread>& threads) const {
+    std::vector<Segment> out;
+    for (size_t t = 0; t < threads.size(); ++t) {
+      bool havePrev = false;
+      Vec3d prev;
+      for (const auto& p : threads[t].points) {
+        Vec3d a, b, c;
+        if (!stack_.corners(p.anchor.mesh, p.anchor.triangle, a, b, c)) {
+          havePrev = false;
+          continue;
+        }
+        // The seamline frame is mirrored: the right side is −rightNormal (folded_stack.h).
+        const Vec3d x = p.anchor.bary[0] * a + p.anchor.bary[1] * b + p.anchor.bary[2] * c - p.anchor.offset * rightNormal(a, b, c);
+        if (havePrev) out.push_back({-1 - static_cast<int>(t), prev, x, 0, 0, false, false});
+        prev = x;
+        havePrev = true;
+      }
+    }
+    return out;
   }
 
   ThreadPoint attach(const Placed& p) const {
@@ -529,6 +564,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     FoldedStack stack(sewing, op, fabric, thickness, std::max(resolution, repeat));
     const size_t firstPierce = out.pierces.size();
     OperationStitcher sewer(op, stack, fabric, op.base.thickness, d, spacing, resolution);
+    const std::vector<Segment> earlier = sewer.earlierThreads(out.threads);
     const auto& sideA = op.seamline.sides[0];
     const double length = sideA.length();
     // Repeats centred on the seamline, half a repeat or more from its ends (the anchors of a
@@ -667,7 +703,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
             prev = &q;
           }
         }
-        std::string conflict = sewer.conflict(segs, lastSegs);
+        std::string conflict = sewer.conflict(segs, lastSegs, earlier);
         if (!conflict.empty()) {
           skip(conflict);
           continue;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <map>
 #include <set>
 
 namespace trueseams {
@@ -50,6 +51,92 @@ std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, co
     out.push_back(std::move(w));
   }
   return out;
+}
+
+int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
+                    const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds) {
+  // A stitch node slides along its layer only (it stays where it pierces the fabric).
+  auto slide = [&](int t, int i, const Vec3d& dv) {
+    const auto& p = result.threads[t].points[i];
+    if (p.kind != ThreadPointKind::Puncture) return dv;
+    const auto& tri = fabric[p.anchor.mesh].triangles[p.anchor.triangle];
+    const int o = nodeOffset[p.anchor.mesh];
+    const Vec3d n = rightNormal(positions[o + tri[0]], positions[o + tri[1]], positions[o + tri[2]]);
+    return dv - (dv | n) * n;
+  };
+  struct Seg {
+    int thread, index;
+    double s0, s1;
+  };
+  int moved = 0;
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<Seg> segs;
+    double cell = 0;
+    for (size_t t = 0; t < world.size(); ++t) {
+      double s = 0;
+      for (size_t i = 0; i + 1 < world[t].size(); ++i) {
+        const double l = (world[t][i + 1] - world[t][i]).norm();
+        segs.push_back({static_cast<int>(t), static_cast<int>(i), s, s + l});
+        s += l;
+        cell = std::max(cell, result.threads[t].thickness);
+      }
+    }
+    if (segs.empty()) return moved;
+    cell = std::max(4 * cell, 0.5);
+    std::map<std::array<long long, 3>, std::vector<int>> grid;
+    // Cells a segment's box, grown by a thread thickness, overlaps: two segments closer than
+    // that share one.
+    const double grow = 0.25 * cell;
+    auto key = [&](double v) { return static_cast<long long>(std::floor(v / cell)); };
+    for (size_t k = 0; k < segs.size(); ++k) {
+      const Vec3d& a = world[segs[k].thread][segs[k].index];
+      const Vec3d& b = world[segs[k].thread][segs[k].index + 1];
+      std::array<long long, 3> lo, hi;
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = key(std::min(a[c], b[c]) - grow);
+        hi[c] = key(std::max(a[c], b[c]) + grow);
+      }
+      for (long long x = lo[0]; x <= hi[0]; ++x)
+        for (long long y = lo[1]; y <= hi[1]; ++y)
+          for (long long z = lo[2]; z <= hi[2]; ++z) grid[{x, y, z}].push_back(static_cast<int>(k));
+    }
+    std::set<std::pair<int, int>> seen;
+    std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
+    for (const auto& [c, list] : grid)
+      for (size_t i = 0; i < list.size(); ++i)
+        for (size_t j = i + 1; j < list.size(); ++j) {
+          const Seg &u = segs[list[i]], &v = segs[list[j]];
+          const double d = 0.5 * (result.threads[u.thread].thickness + result.threads[v.thread].thickness);
+          if (u.thread == v.thread && std::abs(u.index - v.index) <= 1) continue;
+          if (u.thread == v.thread && (u.s0 < v.s1 + 2 * d && v.s0 < u.s1 + 2 * d)) continue;
+          if (!seen.insert({std::min(list[i], list[j]), std::max(list[i], list[j])}).second) continue;
+          const Vec3d &a0 = world[u.thread][u.index], &a1 = world[u.thread][u.index + 1];
+          const Vec3d &b0 = world[v.thread][v.index], &b1 = world[v.thread][v.index + 1];
+          // Closest points (clamped), as the validator measures.
+          const Vec3d d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
+          const double aa = d1 | d1, ee = d2 | d2, ff = d2 | r, cc = d1 | r, bb = d1 | d2;
+          const double den = aa * ee - bb * bb;
+          double sa = den > 1e-18 ? std::clamp((bb * ff - cc * ee) / den, 0.0, 1.0) : 0.0;
+          double tb = ee > 1e-18 ? (bb * sa + ff) / ee : 0.0;
+          if (tb < 0) tb = 0, sa = aa > 1e-18 ? std::clamp(-cc / aa, 0.0, 1.0) : 0.0;
+          else if (tb > 1) tb = 1, sa = aa > 1e-18 ? std::clamp((bb - cc) / aa, 0.0, 1.0) : 0.0;
+          const Vec3d gap = (a0 + sa * d1) - (b0 + tb * d2);
+          const double dist = gap.norm();
+          if (dist >= d || dist < 1e-12) continue;
+          // Each side takes half the shortfall at its closest point, its ends in proportion to
+          // how close each is (a little more than enough: the pushes of one round add up).
+          const Vec3d n = gap / dist * (0.5 * (1.02 * d - dist));
+          for (int e = 0; e < 2; ++e) {
+            const double wu = e == 0 ? 1 - sa : sa, wv = e == 0 ? 1 - tb : tb;
+            pushes.push_back({slide(u.thread, u.index + e, n * wu * 2), {u.thread, u.index + e}});
+            pushes.push_back({slide(v.thread, v.index + e, -n * wv * 2), {v.thread, v.index + e}});
+          }
+          ++moved;
+        }
+    if (pushes.empty()) break;
+    for (const auto& [dv, at] : pushes) world[at.first][at.second] += dv;
+  }
+  return moved;
 }
 
 std::string threadsObj(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world,

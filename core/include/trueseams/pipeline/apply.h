@@ -100,6 +100,9 @@ struct LiftedFabric {
   lift::NormalFieldResult normals;       ///< the optimised field and its diagnostics
   /// World polyline of every thread of PreparedFabric::stitching, mm.
   std::vector<std::vector<Vec3d>> threads;
+  /// Thread segment pairs later folds had pressed closer than a thread thickness, slid
+  /// apart on the lifted garment (stitch/thread_output.h separateThreads).
+  int threadsSeparated = 0;
   std::vector<StageTiming> timings;
   Status status;
 };

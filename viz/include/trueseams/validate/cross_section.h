@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "trueseams/validate/thread_set.h"
 #include "trueseams/validate/triangle_soup.h"
 
 namespace trueseams::validate {
@@ -29,11 +30,16 @@ struct CrossSection {
   };
   std::vector<Polyline> polylines;         ///< chained cut segments, longest first
   std::size_t segments = 0;                ///< number of face cuts kept
+  /// Where threads cross the plane within `radius`, (u, v) mm (addThreadCuts).
+  std::vector<std::array<double, 2>> threadPoints;
 };
 
 /// Cuts `mesh` with `plane`, keeping segments within `radius` (mm, > 0) of plane.point.
 /// Faces lying in the plane are skipped (their edges are cut by the neighbours).
 CrossSection computeCrossSection(const TriangleSoup& mesh, const SectionPlane& plane, double radius);
+
+/// Adds to `cs` where the segments of `threads` cross its plane within its radius.
+void addThreadCuts(CrossSection& cs, const ThreadSet& threads);
 
 /// A plane through `point`, perpendicular to the mesh's boundary edge nearest to it: in
 /// TrueSeams output, a seam allowance's raw edge and fold lines run along the seam, so
