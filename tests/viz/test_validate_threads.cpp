@@ -1,0 +1,62 @@
+// `trueseams-validate --threads` on the threads `trueseams apply` lays (§8): every fixture
+// and the GarmentCode skirt, as a user runs them: no thread crosses fabric away from its
+// declared punctures, no two threads come closer than a thread's thickness.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_runner.h"
+
+using namespace trueseams::test;
+
+namespace {
+
+/// Applies `plan` into dir/out and validates it with its threads; returns the report.
+nlohmann::json applyAndValidate(const std::string& plan, const std::string& dir) {
+  const auto applied = runCli("apply " + plan + " -o " + dir + "/out");
+  INFO(applied.out << applied.err);
+  REQUIRE(applied.exitCode == 0);
+  REQUIRE(std::filesystem::exists(dir + "/out/threads.obj"));
+  const auto v = runTool(TRUESEAMS_VALIDATE_CLI, dir + "/out/fabric.ply --threads " + dir + "/out/threads.obj --json");
+  INFO(v.err);
+  REQUIRE((v.exitCode == 0 || v.exitCode == 1));
+  return nlohmann::json::parse(v.out);
+}
+
+void checkThreads(const nlohmann::json& r) {
+  const auto& t = r["checks"]["threads"];
+  INFO(t.dump().substr(0, 2000));
+  CHECK(t["declared_punctures"].get<int>() > 100);
+  CHECK(t["fabric_crossings"]["count"] == 0);
+  CHECK(t["thread_crossings"]["count"] == 0);
+  CHECK(r["checks"]["self_intersections"]["count"] == 0);
+}
+
+}  // namespace
+
+TEST_CASE("trueseams-validate --threads: the threads of every fixture cross no fabric and no thread",
+          "[validate][stitch]") {
+  for (const char* name : {"two_panels", "t_shape", "tube", "asymmetric_curved", "collar"}) {
+    INFO(name);
+    const std::string dir = tempFolder(std::string("threads_") + name);
+    REQUIRE(runCli(std::string("fixture ") + name + " -o " + dir).exitCode == 0);
+    checkThreads(applyAndValidate(dir + "/" + name + ".json", dir));
+    std::filesystem::remove_all(dir);
+  }
+}
+
+TEST_CASE("trueseams-validate --threads: the GarmentCode skirt's threads cross no fabric and no thread",
+          "[validate][stitch][slow]") {
+  const std::string src = TRUESEAMS_SOURCE_DIR;
+  if (!std::filesystem::exists(src + "/../shared/data/garmentcode-skirt")) {
+    WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
+    return;
+  }
+  const std::string dir = tempFolder("threads_skirt");
+  const auto r = applyAndValidate(src + "/tests/data/plans/garmentcode-skirt.json", dir);
+  checkThreads(r);
+  CHECK(r["checks"]["threads"]["declared_punctures"].get<int>() > 10000);  // two side seams, two hems
+  std::filesystem::remove_all(dir);
+}
