@@ -22,9 +22,9 @@ struct Audit {
 /// its stitch nodes to the point after are exactly its stitch nodes (count and place); for a
 /// pierce from a face of a stack-through type, no layer lies beyond that face on the needle
 /// line. For every thread segment: it meets fabric only at a stitch node of its thread.
-/// `place`: how far (mm) a layer on the straight line may be from its stitch node (a later
-/// fold bends the strand).
-Audit audit(const StitchedCase& sc, bool wholeStack, double place = 0.01) {
+/// `bent`: later operations folded the threads, so a strand's layers are counted along the
+/// strand itself, and a layer may lie `place` mm from its stitch node.
+Audit audit(const StitchedCase& sc, bool wholeStack, bool bent = false, double place = 0.01) {
   Audit a;
   const auto& st = sc.st();
   for (const auto& pc : st.pierces) {
@@ -33,7 +33,16 @@ Audit audit(const StitchedCase& sc, bool wholeStack, double place = 0.01) {
     if (pc.first < 0 || pc.first + pc.layers + 1 >= static_cast<int>(w.size())) continue;
     ++a.pierces;
     const Vec3d from = w[pc.first], to = w[pc.first + pc.layers + 1];
-    const auto hits = sc.tree->hits(from, to, 0.05);
+    // Sewn last, the needle line is straight; a later fold bends it, and the layers are then
+    // those along the thread's own strand through its nodes.
+    std::vector<Vec3d> hits;
+    if (!bent) {
+      hits = sc.tree->hits(from, to, 0.05);
+    } else {
+      for (int k = pc.first; k <= pc.first + pc.layers; ++k)
+        for (const auto& x : sc.tree->hits(w[k], w[k + 1], 0.05))
+          if (hits.empty() || (x - hits.back()).norm() > 0.05) hits.push_back(x);
+    }
     bool ok = static_cast<int>(hits.size()) == pc.layers;
     for (size_t k = 0; ok && k < hits.size(); ++k) ok = (hits[k] - w[pc.first + 1 + k]).norm() < place;
     if (!ok) ++a.wrongLayers;
@@ -304,9 +313,9 @@ TEST_CASE("T shape: seam 1's threads in seam 2's capture are moved by seam 2 and
   }
   CHECK(carried > 50);
   CHECK(worst < 0.2);
-  // And seam 2's fold did not make any of them cross fabric; their punctures still take
-  // their layers (within half a fabric thickness of where the straight needle line would).
-  const Audit a = audit(*sc, true, 0.25);
+  // And seam 2's fold did not make any of them cross fabric; each strand still takes its
+  // layers, at its stitch nodes.
+  const Audit a = audit(*sc, true, true, 0.05);
   CHECK(a.strayCrossings == 0);
   CHECK(a.wrongLayers == 0);
 }

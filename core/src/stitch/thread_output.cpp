@@ -55,10 +55,11 @@ std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, co
 
 int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
                     const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds) {
-  // A stitch node slides along its layer only (it stays where it pierces the fabric).
+  // A point slides along the layer it is attached to only: a stitch node stays where it
+  // pierces the fabric, a thread on a face keeps its distance to it (pushed across, the
+  // threads pressed together on the inside of a turn would be pushed into the fabric).
   auto slide = [&](int t, int i, const Vec3d& dv) {
     const auto& p = result.threads[t].points[i];
-    if (p.kind != ThreadPointKind::Puncture) return dv;
     const auto& tri = fabric[p.anchor.mesh].triangles[p.anchor.triangle];
     const int o = nodeOffset[p.anchor.mesh];
     const Vec3d n = rightNormal(positions[o + tri[0]], positions[o + tri[1]], positions[o + tri[2]]);
@@ -67,6 +68,73 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   struct Seg {
     int thread, index;
     double s0, s1;
+  };
+  // The fabric's triangles near the threads, in cells of 1 mm.
+  const double fcell = 1.0;
+  auto fkey = [&](const Vec3d& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p[0] / fcell)), static_cast<long long>(std::floor(p[1] / fcell)),
+                                    static_cast<long long>(std::floor(p[2] / fcell))};
+  };
+  std::set<std::array<long long, 3>> near;
+  for (const auto& w : world)
+    for (const auto& p : w) {
+      const auto k = fkey(p);
+      for (long long x = -1; x <= 1; ++x)
+        for (long long y = -1; y <= 1; ++y)
+          for (long long z = -1; z <= 1; ++z) near.insert({k[0] + x, k[1] + y, k[2] + z});
+    }
+  std::map<std::array<long long, 3>, std::vector<std::array<int, 3>>> fabricCells;
+  for (size_t m = 0; m < fabric.size(); ++m)
+    for (const auto& t : fabric[m].triangles) {
+      const int o = nodeOffset[m];
+      const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
+      Vec3d lo = positions[g[0]], hi = lo;
+      for (int k = 1; k < 3; ++k) {
+        lo.minimize(positions[g[k]]);
+        hi.maximize(positions[g[k]]);
+      }
+      const auto a = fkey(lo), b = fkey(hi);
+      for (long long x = a[0]; x <= b[0]; ++x)
+        for (long long y = a[1]; y <= b[1]; ++y)
+          for (long long z = a[2]; z <= b[2]; ++z)
+            if (near.count({x, y, z})) fabricCells[{x, y, z}].push_back(g);
+    }
+  // Does a segment of point (t, i) meet fabric other than at a stitch node at its ends?
+  auto segmentCrosses = [&](const Vec3d& a, const Vec3d& b, bool aNode, bool bNode) {
+    // A segment longer than a few cells is a long run (an overedge looper's way to the
+    // edge): not moved.
+    if (!((b - a).norm() < 8 * fcell)) return true;
+    const auto ka = fkey(a), kb = fkey(b);
+    std::set<std::array<int, 3>> seen;
+    for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
+      for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
+        for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z) {
+          auto it = fabricCells.find({x, y, z});
+          if (it == fabricCells.end()) continue;
+          for (const auto& g : it->second) {
+            if (!seen.insert(g).second) continue;
+            const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
+            const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
+            const double det = e1 | pv;
+            if (std::abs(det) < 1e-18) continue;
+            const Vec3d tv = a - p0, qv = tv % e1;
+            const double u = (tv | pv) / det, v = (d | qv) / det, sp = (e2 | qv) / det;
+            if (u < 0 || v < 0 || u + v > 1 || sp < 0 || sp > 1) continue;
+            const double len = d.norm();
+            if ((aNode && sp * len < 1e-3) || (bNode && (1 - sp) * len < 1e-3)) continue;
+            return true;
+          }
+        }
+    return false;
+  };
+  auto crossesFabric = [&](int t, int i) {
+    const auto& pts = result.threads[t].points;
+    const bool node = pts[i].kind == ThreadPointKind::Puncture;
+    if (i > 0 && segmentCrosses(world[t][i - 1], world[t][i], pts[i - 1].kind == ThreadPointKind::Puncture, node)) return true;
+    if (i + 1 < static_cast<int>(world[t].size()) &&
+        segmentCrosses(world[t][i], world[t][i + 1], node, pts[i + 1].kind == ThreadPointKind::Puncture))
+      return true;
+    return false;
   };
   int moved = 0;
   for (int round = 0; round < rounds; ++round) {
@@ -125,7 +193,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           if (dist >= d || dist < 1e-12) continue;
           // Each side takes half the shortfall at its closest point, its ends in proportion to
           // how close each is (a little more than enough: the pushes of one round add up).
-          const Vec3d n = gap / dist * (0.5 * (1.02 * d - dist));
+          const Vec3d n = gap / dist * (0.5 * (1.05 * d - dist));
           for (int e = 0; e < 2; ++e) {
             const double wu = e == 0 ? 1 - sa : sa, wv = e == 0 ? 1 - tb : tb;
             pushes.push_back({slide(u.thread, u.index + e, n * wu * 2), {u.thread, u.index + e}});
@@ -134,7 +202,15 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           ++moved;
         }
     if (pushes.empty()) break;
-    for (const auto& [dv, at] : pushes) world[at.first][at.second] += dv;
+    // Every point's moves of the round together; a point whose move would make one of its
+    // two segments meet fabric (away from a stitch node) stays where it was.
+    std::map<std::pair<int, int>, Vec3d> total;
+    for (const auto& [dv, at] : pushes) total.emplace(at, Vec3d(0, 0, 0)).first->second += dv;
+    for (const auto& [at, dv] : total) {
+      const Vec3d old = world[at.first][at.second];
+      world[at.first][at.second] = old + dv;
+      if (crossesFabric(at.first, at.second)) world[at.first][at.second] = old;
+    }
   }
   return moved;
 }

@@ -19,13 +19,14 @@ std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, co
 
 /// Where later folds pressed two threads closer than a thread's thickness (the inside of a
 /// tight turn shortens every offset), slides them apart in `world` by the shortfall, as
-/// flexible threads would (stitch nodes slide along their layer only, so they stay where
-/// they pierce); up to `rounds` passes. `fabric`, `nodeOffset`, `positions` as for
+/// flexible threads would, each point along the layer it is attached to only (a stitch node
+/// stays where it pierces, a thread on a face keeps its distance to it), and never so that
+/// one of its segments would meet fabric; up to `rounds` passes. `fabric`, `nodeOffset`, `positions` as for
 /// threadWorldPoints.
 /// Pairs as trueseams-validate sees them: two segments of different threads, or of one
 /// thread more than two thicknesses apart along it. Returns the pairs moved.
 int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
-                    const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds = 8);
+                    const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds = 12);
 
 /// threads.obj: `mtllib <mtlName>`, then per thread `g <operation>/row<k>/<thread>`,
 /// `usemtl thread_<rrggbb>`, its `v` lines, one `l` over them and one `p` naming its stitch
