@@ -52,6 +52,11 @@ inline Job foldCaseJob(const FoldCase& c) {
   po.resolution = c.resolution * c.scale;
   po.allowance = c.allowance * c.scale;
   Plan plan = fixturePlan(*fx, mesh, po);
+  // The same garment at another scale has its stitches (§8) at that scale too.
+  for (auto& op : plan.operations) {
+    op.stitchLength *= c.scale;
+    op.threadThickness = 0.2 * c.scale;
+  }
   if (!c.hemType.empty()) addTwoPanelHem(plan, c.hemType, c.hemVariation, c.allowance * c.scale, c.scale);
   if (!c.foldVariation.empty()) addTwoPanelFold(plan, c.foldVariation, c.scale);
   REQUIRE(writeFileAtomic(dir + "/" + c.fixture + ".json", planToJson(plan, dir)).ok());

@@ -106,7 +106,7 @@ TEST_CASE("a malformed stitch table is refused naming the file, the JSON path an
   }
 }
 
-TEST_CASE("a user's stitch table is used without rebuilding; a bad one stops apply with exit 2", "[stitch][tables]") {
+TEST_CASE("a user's stitch table is used without rebuilding, and a bad one stops apply with exit 2", "[stitch][tables]") {
   const std::string dir = tempFolder("stitch_tables_user");
   REQUIRE(writeFileAtomic(dir + "/mine.json", kUserStitch).ok());
   REQUIRE(runCli("fixture two_panels -o " + dir).exitCode == 0);

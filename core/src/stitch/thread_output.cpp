@@ -69,21 +69,28 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     int thread, index;
     double s0, s1;
   };
-  // The fabric's triangles near the threads, in cells of 1 mm.
-  const double fcell = 1.0;
+  // The fabric's triangles near the threads, in cells of a few thread thicknesses (at least
+  // 1 mm); triangles larger than 8 cells (coarse fabric, a garment at another scale) are kept
+  // in one list that every query checks, if they come near the threads at all.
+  double fcell = 1.0;
+  for (const auto& t : result.threads) fcell = std::max(fcell, 4 * t.thickness);
   auto fkey = [&](const Vec3d& p) {
     return std::array<long long, 3>{static_cast<long long>(std::floor(p[0] / fcell)), static_cast<long long>(std::floor(p[1] / fcell)),
                                     static_cast<long long>(std::floor(p[2] / fcell))};
   };
   std::set<std::array<long long, 3>> near;
+  Vec3d tlo(1e300, 1e300, 1e300), thi(-1e300, -1e300, -1e300);
   for (const auto& w : world)
     for (const auto& p : w) {
+      tlo.minimize(p);
+      thi.maximize(p);
       const auto k = fkey(p);
       for (long long x = -1; x <= 1; ++x)
         for (long long y = -1; y <= 1; ++y)
           for (long long z = -1; z <= 1; ++z) near.insert({k[0] + x, k[1] + y, k[2] + z});
     }
   std::map<std::array<long long, 3>, std::vector<std::array<int, 3>>> fabricCells;
+  std::vector<std::array<int, 3>> large;
   for (size_t m = 0; m < fabric.size(); ++m)
     for (const auto& t : fabric[m].triangles) {
       const int o = nodeOffset[m];
@@ -93,7 +100,14 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         lo.minimize(positions[g[k]]);
         hi.maximize(positions[g[k]]);
       }
+      bool apart = false;
+      for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
+      if (apart) continue;
       const auto a = fkey(lo), b = fkey(hi);
+      if (b[0] - a[0] > 8 || b[1] - a[1] > 8 || b[2] - a[2] > 8) {
+        large.push_back(g);
+        continue;
+      }
       for (long long x = a[0]; x <= b[0]; ++x)
         for (long long y = a[1]; y <= b[1]; ++y)
           for (long long z = a[2]; z <= b[2]; ++z)
@@ -106,24 +120,26 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     if (!((b - a).norm() < 8 * fcell)) return true;
     const auto ka = fkey(a), kb = fkey(b);
     std::set<std::array<int, 3>> seen;
+    auto hit = [&](const std::array<int, 3>& g) {
+      const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
+      const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
+      const double det = e1 | pv;
+      if (std::abs(det) < 1e-18) return false;
+      const Vec3d tv = a - p0, qv = tv % e1;
+      const double u = (tv | pv) / det, v = (d | qv) / det, sp = (e2 | qv) / det;
+      if (u < 0 || v < 0 || u + v > 1 || sp < 0 || sp > 1) return false;
+      const double len = d.norm();
+      return !((aNode && sp * len < 1e-3) || (bNode && (1 - sp) * len < 1e-3));
+    };
+    for (const auto& g : large)
+      if (hit(g)) return true;
     for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
       for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
         for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z) {
           auto it = fabricCells.find({x, y, z});
           if (it == fabricCells.end()) continue;
-          for (const auto& g : it->second) {
-            if (!seen.insert(g).second) continue;
-            const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
-            const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
-            const double det = e1 | pv;
-            if (std::abs(det) < 1e-18) continue;
-            const Vec3d tv = a - p0, qv = tv % e1;
-            const double u = (tv | pv) / det, v = (d | qv) / det, sp = (e2 | qv) / det;
-            if (u < 0 || v < 0 || u + v > 1 || sp < 0 || sp > 1) continue;
-            const double len = d.norm();
-            if ((aNode && sp * len < 1e-3) || (bNode && (1 - sp) * len < 1e-3)) continue;
-            return true;
-          }
+          for (const auto& g : it->second)
+            if (seen.insert(g).second && hit(g)) return true;
         }
     return false;
   };
