@@ -1,0 +1,350 @@
+#include "trueseams/stitch/thread_output.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <map>
+#include <set>
+
+namespace trueseams {
+namespace stitch {
+namespace {
+
+std::string hex(const Color& c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%02x%02x%02x", int(std::lround(std::clamp(c[0], 0.0, 1.0) * 255)),
+                int(std::lround(std::clamp(c[1], 0.0, 1.0) * 255)), int(std::lround(std::clamp(c[2], 0.0, 1.0) * 255)));
+  return buf;
+}
+
+void number(std::string& s, double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 5);
+  if (r.ec != std::errc()) r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+std::string groupName(const std::string& op, int row, const std::string& thread) {
+  std::string g = op + "/row" + std::to_string(row) + "/" + thread;
+  for (char& c : g)
+    if (c == ' ' || c == '\t') c = '_';
+  return g;
+}
+
+template <class T>
+void put(std::string& s, T v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+}  // namespace
+
+std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, const std::vector<FabricMesh>& fabric,
+                                                  const std::vector<int>& nodeOffset, const std::vector<Vec3d>& positions) {
+  std::vector<std::vector<Vec3d>> out;
+  out.reserve(result.threads.size());
+  for (const auto& t : result.threads) {
+    std::vector<Vec3d> w;
+    w.reserve(t.points.size());
+    for (const auto& p : t.points) w.push_back(evaluateAnchor(p.anchor, fabric, nodeOffset, positions));
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
+                    const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds) {
+  // A point slides along the layer it is attached to only: a stitch node stays where it
+  // pierces the fabric, a thread on a face keeps its distance to it (pushed across, the
+  // threads pressed together on the inside of a turn would be pushed into the fabric).
+  auto slide = [&](int t, int i, const Vec3d& dv) {
+    const auto& p = result.threads[t].points[i];
+    const auto& tri = fabric[p.anchor.mesh].triangles[p.anchor.triangle];
+    const int o = nodeOffset[p.anchor.mesh];
+    const Vec3d n = rightNormal(positions[o + tri[0]], positions[o + tri[1]], positions[o + tri[2]]);
+    return dv - (dv | n) * n;
+  };
+  struct Seg {
+    int thread, index;
+    double s0, s1;
+  };
+  // The fabric's triangles near the threads, in cells of a few thread thicknesses (at least
+  // 1 mm); triangles larger than 8 cells (coarse fabric, a garment at another scale) are kept
+  // in one list that every query checks, if they come near the threads at all.
+  double fcell = 1.0;
+  for (const auto& t : result.threads) fcell = std::max(fcell, 4 * t.thickness);
+  auto fkey = [&](const Vec3d& p) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p[0] / fcell)), static_cast<long long>(std::floor(p[1] / fcell)),
+                                    static_cast<long long>(std::floor(p[2] / fcell))};
+  };
+  std::set<std::array<long long, 3>> near;
+  Vec3d tlo(1e300, 1e300, 1e300), thi(-1e300, -1e300, -1e300);
+  for (const auto& w : world)
+    for (const auto& p : w) {
+      tlo.minimize(p);
+      thi.maximize(p);
+      const auto k = fkey(p);
+      for (long long x = -1; x <= 1; ++x)
+        for (long long y = -1; y <= 1; ++y)
+          for (long long z = -1; z <= 1; ++z) near.insert({k[0] + x, k[1] + y, k[2] + z});
+    }
+  std::map<std::array<long long, 3>, std::vector<std::array<int, 3>>> fabricCells;
+  std::vector<std::array<int, 3>> large;
+  for (size_t m = 0; m < fabric.size(); ++m)
+    for (const auto& t : fabric[m].triangles) {
+      const int o = nodeOffset[m];
+      const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
+      Vec3d lo = positions[g[0]], hi = lo;
+      for (int k = 1; k < 3; ++k) {
+        lo.minimize(positions[g[k]]);
+        hi.maximize(positions[g[k]]);
+      }
+      bool apart = false;
+      for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
+      if (apart) continue;
+      const auto a = fkey(lo), b = fkey(hi);
+      if (b[0] - a[0] > 8 || b[1] - a[1] > 8 || b[2] - a[2] > 8) {
+        large.push_back(g);
+        continue;
+      }
+      for (long long x = a[0]; x <= b[0]; ++x)
+        for (long long y = a[1]; y <= b[1]; ++y)
+          for (long long z = a[2]; z <= b[2]; ++z)
+            if (near.count({x, y, z})) fabricCells[{x, y, z}].push_back(g);
+    }
+  // Does a segment of point (t, i) meet fabric other than at a stitch node at its ends?
+  auto segmentCrosses = [&](const Vec3d& a, const Vec3d& b, bool aNode, bool bNode) {
+    // A segment longer than a few cells is a long run (an overedge looper's way to the
+    // edge): not moved.
+    if (!((b - a).norm() < 8 * fcell)) return true;
+    const auto ka = fkey(a), kb = fkey(b);
+    std::set<std::array<int, 3>> seen;
+    auto hit = [&](const std::array<int, 3>& g) {
+      const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
+      const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
+      const double det = e1 | pv;
+      if (std::abs(det) < 1e-18) return false;
+      const Vec3d tv = a - p0, qv = tv % e1;
+      const double u = (tv | pv) / det, v = (d | qv) / det, sp = (e2 | qv) / det;
+      if (u < 0 || v < 0 || u + v > 1 || sp < 0 || sp > 1) return false;
+      const double len = d.norm();
+      return !((aNode && sp * len < 1e-3) || (bNode && (1 - sp) * len < 1e-3));
+    };
+    for (const auto& g : large)
+      if (hit(g)) return true;
+    for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
+      for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
+        for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z) {
+          auto it = fabricCells.find({x, y, z});
+          if (it == fabricCells.end()) continue;
+          for (const auto& g : it->second)
+            if (seen.insert(g).second && hit(g)) return true;
+        }
+    return false;
+  };
+  auto crossesFabric = [&](int t, int i) {
+    const auto& pts = result.threads[t].points;
+    const bool node = pts[i].kind == ThreadPointKind::Puncture;
+    if (i > 0 && segmentCrosses(world[t][i - 1], world[t][i], pts[i - 1].kind == ThreadPointKind::Puncture, node)) return true;
+    if (i + 1 < static_cast<int>(world[t].size()) &&
+        segmentCrosses(world[t][i], world[t][i + 1], node, pts[i + 1].kind == ThreadPointKind::Puncture))
+      return true;
+    return false;
+  };
+  int moved = 0;
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<Seg> segs;
+    double cell = 0;
+    for (size_t t = 0; t < world.size(); ++t) {
+      double s = 0;
+      for (size_t i = 0; i + 1 < world[t].size(); ++i) {
+        const double l = (world[t][i + 1] - world[t][i]).norm();
+        segs.push_back({static_cast<int>(t), static_cast<int>(i), s, s + l});
+        s += l;
+        cell = std::max(cell, result.threads[t].thickness);
+      }
+    }
+    if (segs.empty()) return moved;
+    cell = std::max(4 * cell, 0.5);
+    std::map<std::array<long long, 3>, std::vector<int>> grid;
+    // Cells a segment's box, grown by a thread thickness, overlaps: two segments closer than
+    // that share one.
+    const double grow = 0.25 * cell;
+    auto key = [&](double v) { return static_cast<long long>(std::floor(v / cell)); };
+    for (size_t k = 0; k < segs.size(); ++k) {
+      const Vec3d& a = world[segs[k].thread][segs[k].index];
+      const Vec3d& b = world[segs[k].thread][segs[k].index + 1];
+      std::array<long long, 3> lo, hi;
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = key(std::min(a[c], b[c]) - grow);
+        hi[c] = key(std::max(a[c], b[c]) + grow);
+      }
+      for (long long x = lo[0]; x <= hi[0]; ++x)
+        for (long long y = lo[1]; y <= hi[1]; ++y)
+          for (long long z = lo[2]; z <= hi[2]; ++z) grid[{x, y, z}].push_back(static_cast<int>(k));
+    }
+    std::set<std::pair<int, int>> seen;
+    std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
+    for (const auto& [c, list] : grid)
+      for (size_t i = 0; i < list.size(); ++i)
+        for (size_t j = i + 1; j < list.size(); ++j) {
+          const Seg &u = segs[list[i]], &v = segs[list[j]];
+          const double d = 0.5 * (result.threads[u.thread].thickness + result.threads[v.thread].thickness);
+          if (u.thread == v.thread && std::abs(u.index - v.index) <= 1) continue;
+          if (u.thread == v.thread && (u.s0 < v.s1 + 2 * d && v.s0 < u.s1 + 2 * d)) continue;
+          if (!seen.insert({std::min(list[i], list[j]), std::max(list[i], list[j])}).second) continue;
+          const Vec3d &a0 = world[u.thread][u.index], &a1 = world[u.thread][u.index + 1];
+          const Vec3d &b0 = world[v.thread][v.index], &b1 = world[v.thread][v.index + 1];
+          // Closest points (clamped), as the validator measures.
+          const Vec3d d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
+          const double aa = d1 | d1, ee = d2 | d2, ff = d2 | r, cc = d1 | r, bb = d1 | d2;
+          const double den = aa * ee - bb * bb;
+          double sa = den > 1e-18 ? std::clamp((bb * ff - cc * ee) / den, 0.0, 1.0) : 0.0;
+          double tb = ee > 1e-18 ? (bb * sa + ff) / ee : 0.0;
+          if (tb < 0) tb = 0, sa = aa > 1e-18 ? std::clamp(-cc / aa, 0.0, 1.0) : 0.0;
+          else if (tb > 1) tb = 1, sa = aa > 1e-18 ? std::clamp((bb - cc) / aa, 0.0, 1.0) : 0.0;
+          const Vec3d gap = (a0 + sa * d1) - (b0 + tb * d2);
+          const double dist = gap.norm();
+          if (dist >= d || dist < 1e-12) continue;
+          // Each side takes half the shortfall at its closest point, its ends in proportion to
+          // how close each is (a little more than enough: the pushes of one round add up).
+          const Vec3d n = gap / dist * (0.5 * (1.05 * d - dist));
+          for (int e = 0; e < 2; ++e) {
+            const double wu = e == 0 ? 1 - sa : sa, wv = e == 0 ? 1 - tb : tb;
+            pushes.push_back({slide(u.thread, u.index + e, n * wu * 2), {u.thread, u.index + e}});
+            pushes.push_back({slide(v.thread, v.index + e, -n * wv * 2), {v.thread, v.index + e}});
+          }
+          ++moved;
+        }
+    if (pushes.empty()) break;
+    // Every point's moves of the round together; a point whose move would make one of its
+    // two segments meet fabric (away from a stitch node) stays where it was.
+    std::map<std::pair<int, int>, Vec3d> total;
+    for (const auto& [dv, at] : pushes) total.emplace(at, Vec3d(0, 0, 0)).first->second += dv;
+    for (const auto& [at, dv] : total) {
+      const Vec3d old = world[at.first][at.second];
+      world[at.first][at.second] = old + dv;
+      if (crossesFabric(at.first, at.second)) world[at.first][at.second] = old;
+    }
+  }
+  return moved;
+}
+
+std::string threadsObj(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world,
+                       const std::vector<std::string>& operationNames, const std::string& mtlName) {
+  std::string s =
+      "# TrueSeams threads (paper §8), world positions in millimetres. One group per operation, needle row and\n"
+      "# thread; 'p' names the thread's stitch nodes (where it crosses fabric layers); colours in " + mtlName + ".\n"
+      "mtllib " + mtlName + "\n";
+  size_t base = 1;
+  for (size_t k = 0; k < result.threads.size(); ++k) {
+    const Thread& t = result.threads[k];
+    s += "g " + groupName(operationNames.at(t.operation), t.row, t.name) + "\n";
+    s += "usemtl thread_" + hex(t.colour) + "\n";
+    for (const auto& p : world[k]) {
+      s += "v ";
+      number(s, p[0]);
+      s += ' ';
+      number(s, p[1]);
+      s += ' ';
+      number(s, p[2]);
+      s += '\n';
+    }
+    s += 'l';
+    for (size_t i = 0; i < world[k].size(); ++i) s += ' ' + std::to_string(base + i);
+    s += '\n';
+    std::string p;
+    for (size_t i = 0; i < t.points.size(); ++i)
+      if (t.points[i].kind == ThreadPointKind::Puncture) p += ' ' + std::to_string(base + i);
+    if (!p.empty()) s += "p" + p + "\n";
+    base += world[k].size();
+  }
+  return s;
+}
+
+std::string threadsMtl(const StitchResult& result) {
+  std::set<std::string> seen;
+  std::string s = "# TrueSeams thread colours (sRGB), one material per colour\n";
+  for (const auto& t : result.threads) {
+    const std::string h = hex(t.colour);
+    if (!seen.insert(h).second) continue;
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "newmtl thread_%s\nKd %.4f %.4f %.4f\n", h.c_str(), t.colour[0], t.colour[1], t.colour[2]);
+    s += buf;
+  }
+  return s;
+}
+
+std::string threadTubesPly(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world, int sides) {
+  sides = std::max(3, sides);
+  std::vector<float> verts;                  // x y z
+  std::vector<std::array<std::uint8_t, 3>> colours;
+  std::vector<std::array<std::int32_t, 3>> faces;
+  for (size_t k = 0; k < result.threads.size(); ++k) {
+    const auto& pts = world[k];
+    // Drop repeated points: a tube needs a direction at every ring.
+    std::vector<Vec3d> p;
+    for (const auto& q : pts)
+      if (p.empty() || (q - p.back()).norm() > 1e-9) p.push_back(q);
+    if (p.size() < 2) continue;
+    const double r = 0.5 * result.threads[k].thickness;
+    const Color& c = result.threads[k].colour;
+    const std::array<std::uint8_t, 3> rgb{{std::uint8_t(std::lround(std::clamp(c[0], 0.0, 1.0) * 255)),
+                                            std::uint8_t(std::lround(std::clamp(c[1], 0.0, 1.0) * 255)),
+                                            std::uint8_t(std::lround(std::clamp(c[2], 0.0, 1.0) * 255))}};
+    const int first = static_cast<int>(verts.size() / 3);
+    // Parallel transport of a normal along the polyline.
+    Vec3d tan0 = (p[1] - p[0]).normalized();
+    Vec3d nrm = std::abs(tan0[2]) < 0.9 ? tan0 % Vec3d(0, 0, 1) : tan0 % Vec3d(1, 0, 0);
+    nrm.normalize();
+    for (size_t i = 0; i < p.size(); ++i) {
+      Vec3d tan = i == 0 ? p[1] - p[0] : i + 1 == p.size() ? p[i] - p[i - 1] : (p[i + 1] - p[i]).normalized() + (p[i] - p[i - 1]).normalized();
+      if (tan.norm() < 1e-12) tan = p[i] - p[i - 1];
+      tan.normalize();
+      nrm = nrm - (nrm | tan) * tan;
+      if (nrm.norm() < 1e-9) nrm = std::abs(tan[2]) < 0.9 ? tan % Vec3d(0, 0, 1) : tan % Vec3d(1, 0, 0);
+      nrm.normalize();
+      const Vec3d bin = tan % nrm;
+      for (int j = 0; j < sides; ++j) {
+        const double a = 2 * M_PI * j / sides;
+        const Vec3d q = p[i] + r * (std::cos(a) * nrm + std::sin(a) * bin);
+        verts.insert(verts.end(), {float(q[0]), float(q[1]), float(q[2])});
+        colours.push_back(rgb);
+      }
+    }
+    const int rings = static_cast<int>(p.size());
+    for (int i = 0; i + 1 < rings; ++i)
+      for (int j = 0; j < sides; ++j) {
+        const int a = first + i * sides + j, b = first + i * sides + (j + 1) % sides;
+        const int c2 = a + sides, d2 = b + sides;
+        faces.push_back({a, b, d2});
+        faces.push_back({a, d2, c2});
+      }
+    // Caps: a fan from each end ring's first vertex.
+    for (int j = 1; j + 1 < sides; ++j) {
+      faces.push_back({first, first + j + 1, first + j});
+      const int e = first + (rings - 1) * sides;
+      faces.push_back({e, e + j, e + j + 1});
+    }
+  }
+  std::string s = "ply\nformat binary_little_endian 1.0\ncomment TrueSeams thread tubes, units mm\nelement vertex " +
+                  std::to_string(colours.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+                  "property uchar blue\nelement face " + std::to_string(faces.size()) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (size_t v = 0; v < colours.size(); ++v) {
+    put(s, verts[3 * v]);
+    put(s, verts[3 * v + 1]);
+    put(s, verts[3 * v + 2]);
+    for (auto c : colours[v]) put(s, c);
+  }
+  for (const auto& f : faces) {
+    put(s, std::uint8_t(3));
+    for (auto i : f) put(s, i);
+  }
+  return s;
+}
+
+}  // namespace stitch
+}  // namespace trueseams
