@@ -18,6 +18,7 @@ struct BatchArgs {
   std::string outRoot = ".";
   // The apply flags, as `trueseams apply` has them.
   bool noRefine = false;
+  bool threadTubes = false;
   double supportEdge = 0;
   double freeEdge = 0;
   double maxNodes = ApplyOptions{}.maxFabricNodes;
@@ -28,8 +29,8 @@ struct BatchArgs {
 // (failed) jobs and keeps the finished ones.
 std::string optionsTag(const BatchArgs& a) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "refine_supports=%d support_edge=%.17g free_edge=%.17g", a.noRefine ? 0 : 1,
-                a.supportEdge, a.freeEdge);
+  std::snprintf(buf, sizeof buf, "refine_supports=%d support_edge=%.17g free_edge=%.17g thread_tubes=%d", a.noRefine ? 0 : 1,
+                a.supportEdge, a.freeEdge, a.threadTubes ? 1 : 0);
   return buf;
 }
 
@@ -55,6 +56,7 @@ int run(const BatchArgs& a) {
   opt.apply.allowance.freeEdgeWidth = a.freeEdge;
   opt.apply.maxFabricNodes = a.maxNodes;
   opt.optionsTag = optionsTag(a);
+  opt.threadTubes = a.threadTubes;
   // One line per job as it ends, flushed: a scheduler's log shows how far a shard got.
   opt.onJob = [](const BatchJobOutcome& o) {
     std::cout << batchJobStateName(o.state) << " " << o.job.index << " " << o.job.planAsListed;
@@ -82,6 +84,7 @@ CommandRegistration reg("batch", [](CLI::App& app, int& exitCode) {
   sub->add_option("-o,--output", args->outRoot, "Output root: each job's folder, default OUTROOT/<plan stem>")
       ->capture_default_str();
   sub->add_flag("--no-refine", args->noRefine, "As apply: do not refine the garment's triangles near seams (§9.3)");
+  sub->add_flag("--thread-tubes", args->threadTubes, "As apply: also write threads_tubes.ply");
   sub->add_option("--support-edge", args->supportEdge, "As apply: support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "As apply: allowance of edges no operation names, mm")->capture_default_str();
   sub->add_option("--max-nodes", args->maxNodes, "As apply: refuse jobs estimated above this many fabric nodes (0 = no limit)")

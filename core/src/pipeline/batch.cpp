@@ -103,7 +103,7 @@ BatchJobOutcome runJob(const BatchJob& job, const BatchOptions& options) {
   removeLeftovers(p);
   // Without a fingerprint (a missing mesh, a malformed plan) the apply still runs, so the
   // job fails with the message `trueseams apply` gives for the same plan.
-  const ApplyJobResult ar = applyPlanFile(job.plan, p.partial.string(), options.apply);
+  const ApplyJobResult ar = applyPlanFile(job.plan, p.partial.string(), options.apply, options.threadTubes);
   Status st = !ar.status.ok() ? ar.status : fp.status;
   if (st.ok())
     st = writeFileAtomic((p.partial / kBatchDoneMarker).string(), markerJson(job.plan, fp.fingerprint).dump(2) + "\n");

@@ -20,8 +20,10 @@ struct ApplyJobResult {
 };
 
 /// loadJob(planPath) -> prepareFabric -> liftFabric -> writeApplyOutputs(outDir): writes
-/// outDir/fabric.ply, fabric.obj, rest_angles.txt and report.json (each atomically;
-/// creates outDir). `options.onStage` is called as each stage ends.
-ApplyJobResult applyPlanFile(const std::string& planPath, const std::string& outDir, const ApplyOptions& options = {});
+/// outDir/fabric.ply, fabric.obj, rest_angles.txt, report.json and, when the plan's seams
+/// are stitched, threads.obj/.mtl (and threads_tubes.ply with `threadTubes`), each
+/// atomically; creates outDir. `options.onStage` is called as each stage ends.
+ApplyJobResult applyPlanFile(const std::string& planPath, const std::string& outDir, const ApplyOptions& options = {},
+                             bool threadTubes = false);
 
 }  // namespace trueseams

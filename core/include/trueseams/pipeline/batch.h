@@ -60,6 +60,7 @@ struct BatchOptions {
   /// The options in `apply` that change outputs, written out (the CLI's flags): recorded in
   /// each marker, so a rerun with other options redoes every job instead of skipping it.
   std::string optionsTag;
+  bool threadTubes = false;  ///< also write threads_tubes.ply (as `apply --thread-tubes`)
   /// Called as each job ends (a progress line per job); may be empty.
   std::function<void(const BatchJobOutcome&)> onJob;
 };
