@@ -28,9 +28,11 @@ echo "== trueseams apply: seam allowances cut, folded by seam type in constructi
 "$ts" apply "$out/t_shape.json" -o "$out/apply"
 
 echo
-echo "== trueseams-validate: self-intersections, near-contacts, report"
+echo "== trueseams-validate: self-intersections, near-contacts, threads through fabric, report"
 set +e
-xvfb-run -a "$build/bin/trueseams-validate" "$out/apply/fabric.ply" --report "$out/validate"
+threads=()
+[ -f "$out/apply/threads.obj" ] && threads=(--threads "$out/apply/threads.obj")
+xvfb-run -a "$build/bin/trueseams-validate" "$out/apply/fabric.ply" "${threads[@]}" --report "$out/validate"
 rc=$?
 set -e
 case $rc in
