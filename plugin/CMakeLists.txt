@@ -213,7 +213,7 @@ if(TRUESEAMS_BUILD_TESTS)
       --work ${CMAKE_CURRENT_BINARY_DIR}/test-work/pymeshlab_${_ts_case} --shared ${PROJECT_SOURCE_DIR}/../shared/data)
     # The cross-section is drawn with VTK, which needs a display.
     if(_ts_case STREQUAL "cross_section" AND TRUESEAMS_XVFB_RUN)
-      set(_ts_cmd ${TRUESEAMS_XVFB_RUN} -a ${_ts_cmd})
+      set(_ts_cmd bash ${PROJECT_SOURCE_DIR}/tests/under_xvfb.sh ${_ts_cmd})
     endif()
     add_test(NAME pymeshlab_${_ts_case} COMMAND ${_ts_cmd})
     set_tests_properties(pymeshlab_${_ts_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "plugin;pymeshlab")

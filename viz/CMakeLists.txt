@@ -68,7 +68,7 @@ if(TRUESEAMS_BUILD_TESTS)
   # or self-intersects.
   if(XVFB_RUN)
     add_test(NAME trueseams_gallery_four_types
-      COMMAND ${XVFB_RUN} -a $<TARGET_FILE:trueseams_gallery> -o ${CMAKE_CURRENT_BINARY_DIR}/gallery_test
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/under_xvfb.sh $<TARGET_FILE:trueseams_gallery> -o ${CMAKE_CURRENT_BINARY_DIR}/gallery_test
               --types "LSc 2.04.01,EFb 6.03.01,fold,BSa")
   else()
     add_test(NAME trueseams_gallery_four_types
@@ -77,7 +77,7 @@ if(TRUESEAMS_BUILD_TESTS)
   endif()
   if(XVFB_RUN)
     add_test(NAME trueseams_validate_render_xvfb
-      COMMAND ${XVFB_RUN} -a $<TARGET_FILE:trueseams_validate_tests> "[render]"
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/under_xvfb.sh $<TARGET_FILE:trueseams_validate_tests> "[render]"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
 endif()

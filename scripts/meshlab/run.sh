@@ -16,6 +16,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
+# shellcheck source=under_xvfb.sh
+. "$here/under_xvfb.sh"
 die() { echo "run.sh: $*" >&2; exit 2; }
 
 [ $# -ge 1 ] || die "usage: run.sh SCRIPT [INPUT.ply] [NAME=VALUE ...] [-- MESHLABSERVER ARGS...]"
@@ -71,5 +73,5 @@ done
 args=()
 [ -z "$input" ] || args+=(-i "$input")
 rc=0
-xvfb-run -a "$server" ${args[@]+"${args[@]}"} -s "$copy" "$@" || rc=$?
+under_xvfb "$server" ${args[@]+"${args[@]}"} -s "$copy" "$@" || rc=$?
 exit "$rc"

@@ -44,6 +44,8 @@ set -u
 case_name=${1:?case}
 server=${2:?sandbox meshlabserver}
 scripts=${3:?scripts/meshlab dir}
+# shellcheck source=../../scripts/meshlab/under_xvfb.sh
+. "$scripts/under_xvfb.sh"
 work=${4:?work dir}
 
 fail() { echo "FAIL [plugin] $case_name: $*" >&2; exit 1; }
@@ -84,7 +86,7 @@ write_ply() {
 
 # run_server <ply> <mlx> <log>: meshlabserver's exit code in $rc, its output in <log>.
 run_server() {
-  (cd "$work" && timeout 90 xvfb-run -a "$server" -i "$1" -s "$2") >"$3" 2>&1
+  (cd "$work" && under_xvfb timeout 90 "$server" -i "$1" -s "$2") >"$3" 2>&1
   rc=$?
 }
 
@@ -203,7 +205,7 @@ case "$case_name" in
     for ply in $plys; do
       base=$(basename "$ply" .ply)
       "$cli" inspect "$ply" > "$work/$base.cli.txt" || fail "trueseams inspect $ply failed"
-      (cd "$work" && timeout 90 xvfb-run -a "$server" -i "$ply" -s "$scripts/inspect.mlx") \
+      (cd "$work" && under_xvfb timeout 90 "$server" -i "$ply" -s "$scripts/inspect.mlx") \
         >"$work/$base.ml.txt" 2>"$work/$base.ml.err"
       rc=$?
       [ "$rc" = 0 ] || { cat "$work/$base.ml.txt" "$work/$base.ml.err" >&2; fail "meshlabserver on $base exited with $rc"; }
@@ -226,7 +228,7 @@ case "$case_name" in
         -e "s|name=\"outdir\" value=\"[^\"]*\"|name=\"outdir\" value=\"$work/out\"|" \
         "$scripts/apply.mlx" > "$work/apply.mlx" || fail "cannot write $work/apply.mlx"
     grep -qF "$work/out" "$work/apply.mlx" || fail "could not set the paths in a copy of apply.mlx"
-    (cd "$work" && timeout 200 xvfb-run -a "$server" -s "$work/apply.mlx" -o "$work/layer.ply") >"$work/log.txt" 2>&1
+    (cd "$work" && under_xvfb timeout 200 "$server" -s "$work/apply.mlx" -o "$work/layer.ply") >"$work/log.txt" 2>&1
     rc=$?
     if [ "$case_name" = apply_bad_plan ]; then
       [ "$rc" = 255 ] || { cat "$work/log.txt" >&2; fail "expected exit 255, got $rc"; }
