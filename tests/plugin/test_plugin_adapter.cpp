@@ -19,6 +19,7 @@
 
 #include "core_bridge.h"
 #include "trueseams/fixtures/fixture_plan.h"
+#include "trueseams/pipeline/apply.h"
 #include "trueseams/io/garment_writer.h"
 #include "trueseams/plan/plan_writer.h"
 #include "trueseams/util/atomic_file.h"
@@ -356,7 +357,15 @@ TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds
         seen[i].second != "TrueSeams: apply done")
       ++stagesDone;
   }
-  CHECK(stagesDone == 8);  // the eight stages of pipeline/apply.h
+  // One progress step per stage the core itself reports on this job (pipeline/apply.h).
+  const trueseams::JobLoadResult jr = trueseams::loadJob(dir + "/two_panels.json");
+  REQUIRE(jr.status.ok());
+  const trueseams::PreparedFabric pf = trueseams::prepareFabric(jr.job);
+  REQUIRE(pf.status.ok());
+  const trueseams::LiftedFabric lf = trueseams::liftFabric(pf);
+  REQUIRE(lf.status.ok());
+  CHECK(pf.timings.size() >= 5);
+  CHECK(stagesDone == static_cast<int>(pf.timings.size() + lf.timings.size()));
   REQUIRE_FALSE(seen.empty());
   CHECK(seen.back().first == 100);
 
