@@ -196,9 +196,13 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
 }
 
 LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options) {
+  return liftFabric(prepared, prepared.garment, options);
+}
+
+LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const ApplyOptions& options) {
   LiftedFabric out;
   Stopwatch sw;
-  const lift::SeamedSurface surface = lift::buildSeamedSurface(prepared.garment);
+  const lift::SeamedSurface surface = lift::buildSeamedSurface(drape);
   const std::vector<double> hmax = lift::triangleMaxHeights(surface, prepared.nodes);
   const lift::NormalFieldProblem problem = lift::prepareNormalField(surface, hmax);
   record(out.timings, options, {"seamed surface", sw.seconds()});
@@ -217,8 +221,12 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
     return out;
   }
   out.positions = std::move(lr.positions);
-  out.threads = stitch::threadWorldPoints(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions);
-  out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
+  if (!prepared.stitching.threads.empty()) {
+    Stopwatch st;
+    out.threads = stitch::threadWorldPoints(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions);
+    out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
+    record(out.timings, options, {"threads", st.seconds()});
+  }
   if (!prepared.restNodes.empty()) {
     Stopwatch sr;
     // §7.2: the fold's own bending, apart from the drape's.
@@ -345,7 +353,8 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
 }  // namespace
 
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& pf,
-                         const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings, bool threadTubes) {
+                         const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings, bool threadTubes,
+                         const std::string& framePath) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(outDir, ec);
@@ -359,6 +368,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   r["format"] = "trueseams/apply-report/1";
   r["plan"] = job.plan.path;
   r["garment"] = job.garment.source;
+  if (!framePath.empty()) r["frame"] = framePath;
   r["unit"] = "mm";
   r["resolution"] = job.plan.resolution;
   r["stage"] = pf.sewing.operations.empty() ? "cut fabric lifted to 3D, not folded (heights are 0)"
@@ -482,12 +492,18 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
     for (const auto& t : ts) { timings[t.stage] = t.seconds; total += t.seconds; }
   };
   addTimings(extraTimings);
-  addTimings(pf.timings);
+  // A frame's 2D work was done once for every frame: it is not this frame's time.
+  if (framePath.empty()) addTimings(pf.timings);
   addTimings(lf.timings);
   timings["format outputs"] = sw.seconds();
   total += sw.seconds();
   timings["total"] = total;
   r["timings_s"] = timings;
+  if (!framePath.empty()) {
+    nlohmann::ordered_json once = nlohmann::ordered_json::object();
+    for (const auto& t : pf.timings) once[t.stage] = t.seconds;
+    r["prepared_timings_s"] = once;
+  }
   {
     auto warnings = job.warnings;
     for (const auto& op : pf.sewing.operations) warnings.insert(warnings.end(), op.warnings.begin(), op.warnings.end());

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>
 #include <set>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace trueseams {
 namespace stitch {
@@ -65,59 +68,97 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     const Vec3d n = rightNormal(positions[o + tri[0]], positions[o + tri[1]], positions[o + tri[2]]);
     return dv - (dv | n) * n;
   };
-  struct Seg {
-    int thread, index;
-    double s0, s1;
+  using Cell = std::array<long long, 3>;
+  struct CellHash {
+    size_t operator()(const Cell& k) const {
+      return std::hash<long long>()(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+    }
   };
-  // The fabric's triangles near the threads, in cells of a few thread thicknesses (at least
-  // 1 mm); triangles larger than 8 cells (coarse fabric, a garment at another scale) are kept
-  // in one list that every query checks, if they come near the threads at all.
+
+  // The fabric's triangles near the threads as laid, in cells of a few thread thicknesses
+  // (at least 1 mm); triangles larger than 8 cells (coarse fabric, a garment at another
+  // scale) are kept in one list that every query checks, if they come near the threads at
+  // all. Cells are indexed when a move first asks for them: most threads need no move, and
+  // a garment has a million triangles.
   double fcell = 1.0;
   for (const auto& t : result.threads) fcell = std::max(fcell, 4 * t.thickness);
   auto fkey = [&](const Vec3d& p) {
-    return std::array<long long, 3>{static_cast<long long>(std::floor(p[0] / fcell)), static_cast<long long>(std::floor(p[1] / fcell)),
-                                    static_cast<long long>(std::floor(p[2] / fcell))};
+    return Cell{static_cast<long long>(std::floor(p[0] / fcell)), static_cast<long long>(std::floor(p[1] / fcell)),
+                static_cast<long long>(std::floor(p[2] / fcell))};
   };
-  std::set<std::array<long long, 3>> near;
+  std::unordered_set<Cell, CellHash> pointCells;  // cells holding a thread point as laid
   Vec3d tlo(1e300, 1e300, 1e300), thi(-1e300, -1e300, -1e300);
   for (const auto& w : world)
     for (const auto& p : w) {
       tlo.minimize(p);
       thi.maximize(p);
-      const auto k = fkey(p);
-      for (long long x = -1; x <= 1; ++x)
-        for (long long y = -1; y <= 1; ++y)
-          for (long long z = -1; z <= 1; ++z) near.insert({k[0] + x, k[1] + y, k[2] + z});
+      pointCells.insert(fkey(p));
     }
-  std::map<std::array<long long, 3>, std::vector<std::array<int, 3>>> fabricCells;
+  auto nearThreads = [&](const Cell& c) {  // within one cell of a thread point
+    for (long long x = -1; x <= 1; ++x)
+      for (long long y = -1; y <= 1; ++y)
+        for (long long z = -1; z <= 1; ++z)
+          if (pointCells.count({c[0] + x, c[1] + y, c[2] + z})) return true;
+    return false;
+  };
+  std::unordered_map<Cell, std::vector<std::array<int, 3>>, CellHash> fabricCells;  // indexed cells only
   std::vector<std::array<int, 3>> large;
-  for (size_t m = 0; m < fabric.size(); ++m)
-    for (const auto& t : fabric[m].triangles) {
-      const int o = nodeOffset[m];
-      const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
-      Vec3d lo = positions[g[0]], hi = lo;
-      for (int k = 1; k < 3; ++k) {
-        lo.minimize(positions[g[k]]);
-        hi.maximize(positions[g[k]]);
+  bool scanned = false;
+  // Indexes `wanted` (cells not indexed yet) in one pass over the fabric, triangles in order.
+  auto indexCells = [&](const std::unordered_set<Cell, CellHash>& wanted) {
+    for (const Cell& c : wanted) fabricCells[c];
+    std::unordered_set<Cell, CellHash> fresh;
+    for (const Cell& c : wanted)
+      if (nearThreads(c)) fresh.insert(c);
+    const bool first = !scanned;
+    scanned = true;
+    if (fresh.empty() && !first) return;
+    Cell flo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, fhi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
+    for (const Cell& c : fresh)
+      for (int k = 0; k < 3; ++k) flo[k] = std::min(flo[k], c[k]), fhi[k] = std::max(fhi[k], c[k]);
+    for (size_t m = 0; m < fabric.size(); ++m)
+      for (const auto& t : fabric[m].triangles) {
+        const int o = nodeOffset[m];
+        const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
+        Vec3d lo = positions[g[0]], hi = lo;
+        for (int k = 1; k < 3; ++k) {
+          lo.minimize(positions[g[k]]);
+          hi.maximize(positions[g[k]]);
+        }
+        bool apart = false;
+        for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
+        if (apart) continue;
+        const Cell ca = fkey(lo), cb = fkey(hi);
+        if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
+          if (first) large.push_back(g);
+          continue;
+        }
+        if (fresh.empty()) continue;
+        for (int k = 0; k < 3; ++k)
+          if (cb[k] < flo[k] || ca[k] > fhi[k]) apart = true;
+        if (apart) continue;
+        for (long long x = ca[0]; x <= cb[0]; ++x)
+          for (long long y = ca[1]; y <= cb[1]; ++y)
+            for (long long z = ca[2]; z <= cb[2]; ++z)
+              if (fresh.count({x, y, z})) fabricCells[{x, y, z}].push_back(g);
       }
-      bool apart = false;
-      for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
-      if (apart) continue;
-      const auto a = fkey(lo), b = fkey(hi);
-      if (b[0] - a[0] > 8 || b[1] - a[1] > 8 || b[2] - a[2] > 8) {
-        large.push_back(g);
-        continue;
-      }
-      for (long long x = a[0]; x <= b[0]; ++x)
-        for (long long y = a[1]; y <= b[1]; ++y)
-          for (long long z = a[2]; z <= b[2]; ++z)
-            if (near.count({x, y, z})) fabricCells[{x, y, z}].push_back(g);
-    }
-  // Does a segment of point (t, i) meet fabric other than at a stitch node at its ends?
+  };
+  auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
+    if (!((b - a).norm() < 8 * fcell)) return;  // a long run: never tested (below)
+    const Cell ka = fkey(a), kb = fkey(b);
+    for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
+      for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
+        for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z)
+          if (!fabricCells.count({x, y, z})) out.insert({x, y, z});
+  };
+  // Does a segment meet fabric other than at a stitch node at its ends?
   auto segmentCrosses = [&](const Vec3d& a, const Vec3d& b, bool aNode, bool bNode) {
     // A segment longer than a few cells is a long run (an overedge looper's way to the
     // edge): not moved.
     if (!((b - a).norm() < 8 * fcell)) return true;
+    std::unordered_set<Cell, CellHash> missing;
+    segmentCells(a, b, missing);
+    if (!missing.empty() || !scanned) indexCells(missing);
     const auto ka = fkey(a), kb = fkey(b);
     std::set<std::array<int, 3>> seen;
     auto hit = [&](const std::array<int, 3>& g) {
@@ -152,48 +193,87 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       return true;
     return false;
   };
-  int moved = 0;
-  for (int round = 0; round < rounds; ++round) {
-    std::vector<Seg> segs;
-    double cell = 0;
-    for (size_t t = 0; t < world.size(); ++t) {
-      double s = 0;
-      for (size_t i = 0; i + 1 < world[t].size(); ++i) {
-        const double l = (world[t][i + 1] - world[t][i]).norm();
-        segs.push_back({static_cast<int>(t), static_cast<int>(i), s, s + l});
-        s += l;
-        cell = std::max(cell, result.threads[t].thickness);
-      }
+
+  // Segments, with their arc length along the thread as laid (which neighbours along one
+  // thread are exempt does not change as points slide).
+  struct Seg {
+    int thread, index;
+    double s0, s1;
+  };
+  std::vector<Seg> segs;
+  std::vector<int> firstSeg(world.size() + 1, 0);
+  double cell = 0;
+  for (size_t t = 0; t < world.size(); ++t) {
+    firstSeg[t] = static_cast<int>(segs.size());
+    double s = 0;
+    for (size_t i = 0; i + 1 < world[t].size(); ++i) {
+      const double l = (world[t][i + 1] - world[t][i]).norm();
+      segs.push_back({static_cast<int>(t), static_cast<int>(i), s, s + l});
+      s += l;
+      cell = std::max(cell, result.threads[t].thickness);
     }
-    if (segs.empty()) return moved;
-    cell = std::max(4 * cell, 0.5);
-    std::map<std::array<long long, 3>, std::vector<int>> grid;
-    // Cells a segment's box, grown by a thread thickness, overlaps: two segments closer than
-    // that share one.
-    const double grow = 0.25 * cell;
-    auto key = [&](double v) { return static_cast<long long>(std::floor(v / cell)); };
-    for (size_t k = 0; k < segs.size(); ++k) {
+  }
+  firstSeg[world.size()] = static_cast<int>(segs.size());
+  if (segs.empty()) return 0;
+  cell = std::max(4 * cell, 0.5);
+  const double grow = 0.25 * cell;
+  auto key = [&](double v) { return static_cast<long long>(std::floor(v / cell)); };
+  // A pair is looked at again only if one of its segments moved or pushed in the round
+  // before: every other pair has the same ends as when it was found far enough apart.
+  std::vector<char> active(segs.size(), 1);
+  int moved = 0;
+  const long long nsegs = static_cast<long long>(segs.size());
+  for (int round = 0; round < rounds; ++round) {
+    // (cell, segment) entries of the cells an active segment's box, grown by a thread
+    // thickness, overlaps (two segments closer than that share one), sorted by cell and
+    // within a cell by segment.
+    auto segBox = [&](size_t k, Cell& lo, Cell& hi) {
       const Vec3d& a = world[segs[k].thread][segs[k].index];
       const Vec3d& b = world[segs[k].thread][segs[k].index + 1];
-      std::array<long long, 3> lo, hi;
       for (int c = 0; c < 3; ++c) {
         lo[c] = key(std::min(a[c], b[c]) - grow);
         hi[c] = key(std::max(a[c], b[c]) + grow);
       }
+    };
+    std::unordered_set<Cell, CellHash> activeCells;
+    const bool all = round == 0;
+    if (!all)
+      for (size_t k = 0; k < segs.size(); ++k) {
+        if (!active[k]) continue;
+        Cell lo, hi;
+        segBox(k, lo, hi);
+        for (long long x = lo[0]; x <= hi[0]; ++x)
+          for (long long y = lo[1]; y <= hi[1]; ++y)
+            for (long long z = lo[2]; z <= hi[2]; ++z) activeCells.insert({x, y, z});
+      }
+    if (!all && activeCells.empty()) break;
+    std::vector<std::pair<Cell, int>> entries;
+    for (size_t k = 0; k < segs.size(); ++k) {
+      Cell lo, hi;
+      segBox(k, lo, hi);
       for (long long x = lo[0]; x <= hi[0]; ++x)
         for (long long y = lo[1]; y <= hi[1]; ++y)
-          for (long long z = lo[2]; z <= hi[2]; ++z) grid[{x, y, z}].push_back(static_cast<int>(k));
+          for (long long z = lo[2]; z <= hi[2]; ++z)
+            if (all || activeCells.count({x, y, z})) entries.push_back({{x, y, z}, static_cast<int>(k)});
     }
-    std::set<std::pair<int, int>> seen;
+    std::sort(entries.begin(), entries.end());
+    std::unordered_set<long long> seen;
     std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
-    for (const auto& [c, list] : grid)
+    std::vector<char> pushed(segs.size(), 0);
+    std::vector<int> list;
+    for (size_t e0 = 0; e0 < entries.size();) {
+      size_t e1 = e0;
+      list.clear();
+      while (e1 < entries.size() && entries[e1].first == entries[e0].first) list.push_back(entries[e1++].second);
+      e0 = e1;
       for (size_t i = 0; i < list.size(); ++i)
         for (size_t j = i + 1; j < list.size(); ++j) {
+          if (!active[list[i]] && !active[list[j]]) continue;
           const Seg &u = segs[list[i]], &v = segs[list[j]];
           const double d = 0.5 * (result.threads[u.thread].thickness + result.threads[v.thread].thickness);
           if (u.thread == v.thread && std::abs(u.index - v.index) <= 1) continue;
           if (u.thread == v.thread && (u.s0 < v.s1 + 2 * d && v.s0 < u.s1 + 2 * d)) continue;
-          if (!seen.insert({std::min(list[i], list[j]), std::max(list[i], list[j])}).second) continue;
+          if (!seen.insert(std::min(list[i], list[j]) * nsegs + std::max(list[i], list[j])).second) continue;
           const Vec3d &a0 = world[u.thread][u.index], &a1 = world[u.thread][u.index + 1];
           const Vec3d &b0 = world[v.thread][v.index], &b1 = world[v.thread][v.index + 1];
           // Closest points (clamped), as the validator measures.
@@ -215,17 +295,46 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
             pushes.push_back({slide(u.thread, u.index + e, n * wu * 2), {u.thread, u.index + e}});
             pushes.push_back({slide(v.thread, v.index + e, -n * wv * 2), {v.thread, v.index + e}});
           }
+          pushed[list[i]] = pushed[list[j]] = 1;
           ++moved;
         }
+    }
     if (pushes.empty()) break;
     // Every point's moves of the round together; a point whose move would make one of its
     // two segments meet fabric (away from a stitch node) stays where it was.
     std::map<std::pair<int, int>, Vec3d> total;
     for (const auto& [dv, at] : pushes) total.emplace(at, Vec3d(0, 0, 0)).first->second += dv;
+    {
+      // The cells the round's fabric tests may ask for, indexed in one pass: each moved
+      // point's two segments, either end old or new.
+      std::unordered_set<Cell, CellHash> wanted;
+      auto ends = [&](int t, int i) {
+        const Vec3d p = world[t][i];
+        auto it = total.find({t, i});
+        return std::make_pair(p, it == total.end() ? p : Vec3d(p + it->second));
+      };
+      for (const auto& [at, dv] : total)
+        for (int nb : {at.second - 1, at.second + 1}) {
+          if (nb < 0 || nb >= static_cast<int>(world[at.first].size())) continue;
+          const auto [p0, p1] = ends(at.first, at.second);
+          const auto [q0, q1] = ends(at.first, nb);
+          for (const Vec3d& p : {p0, p1})
+            for (const Vec3d& q : {q0, q1}) segmentCells(p, q, wanted);
+        }
+      if (!wanted.empty() || !scanned) indexCells(wanted);
+    }
+    std::fill(active.begin(), active.end(), 0);
+    for (size_t k = 0; k < segs.size(); ++k) active[k] = pushed[k];
     for (const auto& [at, dv] : total) {
       const Vec3d old = world[at.first][at.second];
       world[at.first][at.second] = old + dv;
-      if (crossesFabric(at.first, at.second)) world[at.first][at.second] = old;
+      if (crossesFabric(at.first, at.second)) {
+        world[at.first][at.second] = old;
+        continue;
+      }
+      const int k = firstSeg[at.first] + at.second;  // the segments the point ends
+      if (at.second > 0) active[k - 1] = 1;
+      if (k < firstSeg[at.first + 1]) active[k] = 1;
     }
   }
   return moved;

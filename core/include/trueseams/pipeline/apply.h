@@ -111,6 +111,10 @@ struct LiftedFabric {
 /// nodes with h != 0) and the lift of every node.
 LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options = {});
 
+/// The same on another drape of prepared.garment (an animation frame, pipeline/frames.h):
+/// `drape` has its pieces, connectivity, pattern and world ids, other world positions.
+LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const ApplyOptions& options = {});
+
 /// Writes OUTDIR/rest_angles.txt too: the ironing rest angle (§7.2) of every fabric edge
 /// the seams fold ("v0 v1 angle", vertex indices of fabric.ply from 0, radians, > 0 when the
 /// faces turn towards their right side; edges not listed rest flat, at their drape angle).
@@ -120,9 +124,10 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
 /// colours = right side) and OUTDIR/report.json (counts, stage timings, normal field
 /// diagnostics, threads per operation). With threads: OUTDIR/threads.obj + threads.mtl
 /// (stitch/thread_output.h) and, when `threadTubes`, OUTDIR/threads_tubes.ply. Each file
-/// is written atomically; creates OUTDIR.
+/// is written atomically; creates OUTDIR. `framePath`, when given, is the animation frame
+/// `lf` was lifted on (pipeline/frames.h), recorded in report.json as "frame".
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& prepared,
                          const LiftedFabric& lifted, const std::vector<StageTiming>& extraTimings = {},
-                         bool threadTubes = false);
+                         bool threadTubes = false, const std::string& framePath = "");
 
 }  // namespace trueseams
