@@ -213,3 +213,55 @@ TEST_CASE("support refinement on the fixtures keeps every seam conforming", "[li
       CHECK(g->pieces[p].patternArea() == Approx(areas[p]).epsilon(1e-12));
   }
 }
+
+TEST_CASE("support refinement replayed on another drape: the refined garment's own drape bit for bit, "
+          "a moved drape on its own edge curves", "[lift]") {
+  for (const double s : {1e-3, 1.0, 1e3}) {
+    CAPTURE(s);
+    const Garment in = scaled(twoPanels(10, 10, 4, 10.0, cylinder(40.0)), s);
+    Garment refined = in;
+    SupportRefinementOptions o;
+    o.targetEdgeLength = 2.0 * s;
+    const auto r = refineSupports(refined, seamBands(in, 8.0 * s), o);
+    REQUIRE(r.status.ok());
+    REQUIRE(r.rounds > 1);  // later rounds' normals depend on the earlier rounds' vertices
+    size_t recorded = 0;
+    for (const auto& round : r.record.rounds)
+      for (const auto& grp : round) recorded += grp.size();
+    CHECK(recorded == size_t(r.splits));
+
+    const ReplayedRefinement same = replayRefinement(in, r.record, o);
+    REQUIRE(same.status.ok());
+    REQUIRE(same.positions.size() == refined.pieces.size());
+    for (size_t p = 0; p < refined.pieces.size(); ++p) {
+      REQUIRE(same.positions[p].size() == refined.pieces[p].mesh.n_vertices());
+      size_t differ = 0;
+      for (auto v : refined.pieces[p].mesh.vertices()) differ += same.positions[p][v.idx()] != refined.pieces[p].mesh.point(v);
+      CHECK(differ == 0);
+    }
+
+    // The same garment on a cylinder of another radius: old vertices where that drape has
+    // them, new ones on its curve (as close as refining it directly would put them).
+    const double R2 = 60.0;
+    const Garment other = scaled(twoPanels(10, 10, 4, 10.0, cylinder(R2)), s);
+    const ReplayedRefinement moved = replayRefinement(other, r.record, o);
+    REQUIRE(moved.status.ok());
+    double worst = 0;
+    for (size_t p = 0; p < other.pieces.size(); ++p) {
+      for (auto v : other.pieces[p].mesh.vertices()) CHECK(moved.positions[p][v.idx()] == other.pieces[p].mesh.point(v));
+      for (const Vec3d& q : moved.positions[p]) worst = std::max(worst, std::abs(std::hypot(q[0], q[2]) - R2 * s));
+    }
+    CHECK(worst < 0.02 * s);  // the chord sag of 10 mm facets on R = 60 is ~0.21 mm
+  }
+
+  // A record made on another garment is refused.
+  const Garment small = twoPanels(4, 4, 4, 10.0, cylinder(40.0));
+  Garment big = twoPanels(10, 10, 4, 10.0, cylinder(40.0));
+  SupportRefinementOptions o;
+  o.targetEdgeLength = 2.0;
+  const auto r = refineSupports(big, seamBands(big, 8.0), o);
+  REQUIRE(r.status.ok());
+  const ReplayedRefinement wrong = replayRefinement(small, r.record, o);
+  CHECK(wrong.status.code == ExitCode::BadInput);
+  CHECK(wrong.positions.empty());
+}

@@ -1,10 +1,15 @@
 // `trueseams apply PLAN.json -o OUTDIR`: cuts the fabric with its seam allowances, meshes
 // it finely near seams and lifts it onto the draped garment (paper §3.3, §7, §9.3).
+#include <glob.h>
+
 #include <chrono>
+#include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "command.h"
 #include "trueseams/pipeline/apply.h"
+#include "trueseams/pipeline/frames.h"
 
 namespace trueseams::cli {
 namespace {
@@ -17,7 +22,39 @@ struct ApplyArgs {
   double supportEdge = 0;
   double freeEdge = 0;
   double maxNodes = ApplyOptions{}.maxFabricNodes;
+  std::string frames;  ///< glob of animation frames, empty = the plan's own drape
 };
+
+double since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// The frames a --frames pattern names, sorted, with the output folder of each (its file
+/// name without extension). Checked against the garment before any work, so a bad frame
+/// refuses the run with nothing written.
+int collectFrames(const std::string& pattern, const Job& job, FrameReference& reference,
+                  std::vector<std::pair<std::string, std::string>>& frames) {
+  glob_t g{};
+  const int rc = ::glob(pattern.c_str(), 0, nullptr, &g);
+  std::vector<std::string> paths;
+  if (rc == 0)
+    for (size_t i = 0; i < g.gl_pathc; ++i) paths.push_back(g.gl_pathv[i]);
+  ::globfree(&g);
+  if (paths.empty()) return fail(2, "--frames '" + pattern + "': no file matches");
+  Status st = readFrameReference(job.plan.meshPath, reference);
+  if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
+  std::map<std::string, std::string> byStem;
+  for (const auto& p : paths) {
+    const std::string stem = std::filesystem::path(p).stem().string();
+    if (byStem.count(stem)) return fail(2, "--frames: " + byStem[stem] + " and " + p + " would both write the folder '" + stem + "'");
+    byStem[stem] = p;
+    FrameDrape f;
+    st = readFrame(p, reference, f);
+    if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
+    frames.push_back({p, stem});
+  }
+  return 0;
+}
 
 int run(const ApplyArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -37,8 +74,39 @@ int run(const ApplyArgs& a) {
   };
   if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0))
     return fail(2, "--support-edge, --free-edge and --max-nodes must be >= 0");
+  FrameReference reference;
+  std::vector<std::pair<std::string, std::string>> frames;
+  if (!a.frames.empty())
+    if (int rc = collectFrames(a.frames, jr.job, reference, frames)) return rc;
   PreparedFabric pf = prepareFabric(jr.job, opt);
   if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
+  if (!frames.empty()) {
+    // The 2D work once, then per frame: its drape, the lift, the files (pipeline/frames.h).
+    const double prepared = since(t0);
+    std::cout << "prepared " << pf.garment.pieces.size() << " pieces in " << prepared << " s\n";
+    for (const auto& [path, stem] : frames) {
+      const auto tf = std::chrono::steady_clock::now();
+      FrameDrape fd;
+      Status st = readFrame(path, reference, fd);
+      if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
+      const double readSeconds = since(tf);
+      const LiftedFrame lfr = liftFrame(jr.job, pf, fd, opt);
+      if (!lfr.status.ok()) return fail(static_cast<int>(lfr.status.code), lfr.status.message);
+      const auto tw = std::chrono::steady_clock::now();
+      const std::string dir = (std::filesystem::path(a.outDir) / stem).string();
+      st = writeApplyOutputs(dir, jr.job, pf, lfr.lifted,
+                             {{"read frame", readSeconds}, {"frame drape", lfr.loadSeconds}, {"frame support refinement", lfr.refineSeconds}},
+                             a.threadTubes, path);
+      if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
+      double liftSeconds = 0;
+      for (const auto& t : lfr.lifted.timings) liftSeconds += t.seconds;
+      std::cout << "frame " << path << " -> " << dir << ": read " << readSeconds << " s, drape " << lfr.loadSeconds
+                << " s, refinement " << lfr.refineSeconds << " s, lift " << liftSeconds << " s, write " << since(tw) << " s, " << since(tf) << " s in all\n";
+      if (!lfr.lifted.normals.status.ok()) std::cout << "warning: " << path << ": normal field: " << lfr.lifted.normals.status.message << "\n";
+    }
+    std::cout << "wrote " << frames.size() << " frames in " << since(t0) << " s\n";
+    return 0;
+  }
   LiftedFabric lf = liftFabric(pf, opt);
   if (!lf.status.ok()) return fail(static_cast<int>(lf.status.code), lf.status.message);
   Status st = writeApplyOutputs(a.outDir, jr.job, pf, lf, {{"load job", loadSeconds}}, a.threadTubes);
@@ -68,6 +136,9 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_flag("--thread-tubes", args->threadTubes, "Also write threads_tubes.ply: the threads as tubes of their thickness");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "Allowance of edges no operation names, mm")->capture_default_str();
+  sub->add_option("--frames", args->frames,
+                  "Animation frames (a glob, quoted: 'frames/*.obj'): the garment's vertices moved; the 2D work is done "
+                  "once and each frame is lifted into OUTDIR/<frame name>/");
   sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")
       ->capture_default_str();
   sub->callback([args, &exitCode] { exitCode = run(*args); });

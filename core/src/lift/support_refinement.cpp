@@ -83,6 +83,70 @@ struct Instance {
   EdgeHandle edge;
 };
 
+
+/// An edge to split, by its end points on one piece.
+struct EdgeEnds {
+  int piece;
+  VertexHandle a, b;
+};
+
+/// World positions of a round's new vertices, from the round's starting state: the
+/// midpoint of the cubic edge curve that the end points' normals define (PN triangles'
+/// edge curve), normal part only. Normals are the merged surface's (summed over every
+/// piece sharing a world id), so a seam edge bends the same way from both sides. Shared by
+/// refinement and its replay on another drape, so both compute bit for bit alike.
+std::vector<Vec3d> splitPositions(const Garment& g, const std::vector<EdgeEnds>& edges, bool smooth) {
+  const int np = static_cast<int>(g.pieces.size());
+  std::unordered_map<int, Vec3d> worldNormal;
+  std::vector<std::vector<Vec3d>> localNormal(np);
+  if (smooth) {
+    for (int p = 0; p < np; ++p) {
+      const TriMesh& m = g.pieces[p].mesh;
+      auto& ln = localNormal[p];
+      ln.assign(m.n_vertices(), Vec3d(0, 0, 0));
+      for (auto f : m.faces()) {
+        Vec3d c[3];
+        int vi[3], k = 0;
+        for (auto v : m.fv_range(f)) { c[k] = m.point(v); vi[k++] = v.idx(); }
+        const Vec3d n = OpenMesh::cross(c[1] - c[0], c[2] - c[0]);
+        for (int i = 0; i < 3; ++i) ln[vi[i]] += n;
+      }
+      for (auto v : m.vertices()) {
+        const int id = g.pieces[p].worldId(v);
+        if (id < 0) continue;
+        auto it = worldNormal.find(id);
+        if (it == worldNormal.end()) worldNormal.emplace(id, ln[v.idx()]);
+        else it->second += ln[v.idx()];
+      }
+    }
+  }
+  auto vertexNormal = [&](int p, VertexHandle v) {
+    const int id = g.pieces[p].worldId(v);
+    Vec3d n = id >= 0 ? worldNormal[id] : localNormal[p][v.idx()];
+    const double l = n.norm();
+    return l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
+  };
+  std::vector<Vec3d> out;
+  out.reserve(edges.size());
+  for (const EdgeEnds& e : edges) {
+    const TriMesh& m = g.pieces[e.piece].mesh;
+    const Vec3d a = m.point(e.a), b = m.point(e.b);
+    const Vec3d mid = 0.5 * (a + b);
+    out.push_back(mid);
+    if (!smooth) continue;
+    const Vec3d na = vertexNormal(e.piece, e.a), nb = vertexNormal(e.piece, e.b);
+    Vec3d n = na + nb;
+    const double nl = n.norm();
+    if (!(nl > 1e-6)) continue;  // opposite normals: a fold back onto itself, keep linear
+    n /= nl;
+    // Cubic Bézier with control points (2a + b − ((b−a)·n_a) n_a)/3 and its mirror: its
+    // midpoint is mid − ((b−a)·n_a n_a + (a−b)·n_b n_b)/8.
+    const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
+    out.back() = mid + OpenMesh::dot(pn - mid, n) * n;
+  }
+  return out;
+}
+
 }  // namespace
 
 SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<RefinementBand>& bands,
@@ -215,66 +279,28 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
       break;
     }
     r.rounds = round + 1;
-    // New world positions from the round's starting state: the midpoint of the cubic edge
-    // curve that the end points' normals define (PN triangles' edge curve), normal part
-    // only. Normals are the merged surface's (summed over every piece sharing a world id),
-    // so a seam edge bends the same way from both sides.
-    std::unordered_map<int, Vec3d> worldNormal;
-    std::vector<std::vector<Vec3d>> localNormal(np);
-    if (o.smooth) {
-      for (int p = 0; p < np; ++p) {
-        const TriMesh& m = g.pieces[p].mesh;
-        auto& ln = localNormal[p];
-        ln.assign(m.n_vertices(), Vec3d(0, 0, 0));
-        for (auto f : m.faces()) {
-          Vec3d c[3];
-          int vi[3], k = 0;
-          for (auto v : m.fv_range(f)) { c[k] = m.point(v); vi[k++] = v.idx(); }
-          const Vec3d n = OpenMesh::cross(c[1] - c[0], c[2] - c[0]);
-          for (int i = 0; i < 3; ++i) ln[vi[i]] += n;
-        }
-        for (auto v : m.vertices()) {
-          const int id = g.pieces[p].worldId(v);
-          if (id < 0) continue;
-          auto it = worldNormal.find(id);
-          if (it == worldNormal.end()) worldNormal.emplace(id, ln[v.idx()]);
-          else it->second += ln[v.idx()];
-        }
+    {
+      std::vector<EdgeEnds> ends;
+      for (const auto& grp : groups) {
+        const TriMesh& m = g.pieces[grp.inst[0].piece].mesh;
+        const auto h0 = m.halfedge_handle(grp.inst[0].edge, 0);
+        ends.push_back({grp.inst[0].piece, m.from_vertex_handle(h0), m.to_vertex_handle(h0)});
       }
-    }
-    auto vertexNormal = [&](int p, VertexHandle v) {
-      const int id = g.pieces[p].worldId(v);
-      Vec3d n = id >= 0 ? worldNormal[id] : localNormal[p][v.idx()];
-      const double l = n.norm();
-      return l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
-    };
-    for (auto& grp : groups) {
-      const int p0 = grp.inst[0].piece;
-      const TriMesh& m = g.pieces[p0].mesh;
-      const auto h0 = m.halfedge_handle(grp.inst[0].edge, 0);
-      const VertexHandle va = m.from_vertex_handle(h0), vb = m.to_vertex_handle(h0);
-      const Vec3d a = m.point(va), b = m.point(vb);
-      const Vec3d mid = 0.5 * (a + b);
-      grp.world = mid;
-      if (!o.smooth) continue;
-      const Vec3d na = vertexNormal(p0, va), nb = vertexNormal(p0, vb);
-      Vec3d n = na + nb;
-      const double nl = n.norm();
-      if (!(nl > 1e-6)) continue;  // opposite normals: a fold back onto itself, keep linear
-      n /= nl;
-      // Cubic Bézier with control points (2a + b − ((b−a)·n_a) n_a)/3 and its mirror: its
-      // midpoint is mid − ((b−a)·n_a n_a + (a−b)·n_b n_b)/8.
-      const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
-      grp.world = mid + OpenMesh::dot(pn - mid, n) * n;
+      const std::vector<Vec3d> world = splitPositions(g, ends, o.smooth);
+      for (size_t k = 0; k < groups.size(); ++k) groups[k].world = world[k];
     }
     std::stable_sort(groups.begin(), groups.end(),
                      [](const Group& x, const Group& y) { return x.length > y.length; });
     for (int p = 0; p < np; ++p) freshFrom[p] = int(g.pieces[p].mesh.n_vertices());
+    auto& recorded = r.record.rounds.emplace_back();
+    recorded.reserve(groups.size());
     for (const auto& grp : groups) {
       const int id = nextId++;
+      auto& rg = recorded.emplace_back();
       for (const auto& in : grp.inst) {
         Piece& piece = g.pieces[in.piece];
         const auto h = piece.mesh.halfedge_handle(in.edge, 0);
+        rg.push_back({in.piece, piece.mesh.from_vertex_handle(h).idx(), piece.mesh.to_vertex_handle(h).idx()});
         const Vec2d uv = 0.5 * (piece.pattern(piece.mesh.from_vertex_handle(h)) +
                                 piece.pattern(piece.mesh.to_vertex_handle(h)));
         const VertexHandle v = piece.addVertex(grp.world, uv);
@@ -356,6 +382,63 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
   }
   garmentInOut = std::move(g);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+ReplayedRefinement replayRefinement(const Garment& unrefined, const RefinementRecord& record,
+                                     const SupportRefinementOptions& options) {
+  ReplayedRefinement r;
+  Garment g = unrefined;
+  const int np = static_cast<int>(g.pieces.size());
+  // New world ids as refineSupports numbers them: the normals of later rounds merge by id.
+  int nextId = 0;
+  for (const auto& piece : g.pieces)
+    for (auto v : piece.mesh.vertices()) nextId = std::max(nextId, piece.worldId(v) + 1);
+  for (size_t round = 0; round < record.rounds.size(); ++round) {
+    const auto& groups = record.rounds[round];
+    std::vector<EdgeEnds> ends;
+    ends.reserve(groups.size());
+    std::vector<std::vector<HalfedgeHandle>> halfedges(groups.size());
+    for (size_t k = 0; k < groups.size(); ++k) {
+      for (const auto& sp : groups[k]) {
+        const TriMesh* m = sp.piece >= 0 && sp.piece < np ? &g.pieces[sp.piece].mesh : nullptr;
+        const int nv = m ? int(m->n_vertices()) : 0;
+        const HalfedgeHandle h = m && sp.from >= 0 && sp.from < nv && sp.to >= 0 && sp.to < nv
+                                     ? m->find_halfedge(VertexHandle(sp.from), VertexHandle(sp.to))
+                                     : HalfedgeHandle();
+        if (!h.is_valid()) {
+          r.status = Status::failure(ExitCode::BadInput, "support refinement replay: round " + std::to_string(round + 1) +
+                                                             ": no edge " + std::to_string(sp.from) + "-" +
+                                                             std::to_string(sp.to) + " on piece " + std::to_string(sp.piece) +
+                                                             " (not the garment that was refined)");
+          return r;
+        }
+        halfedges[k].push_back(h);
+      }
+      if (groups[k].empty()) continue;
+      ends.push_back({groups[k][0].piece, VertexHandle(groups[k][0].from), VertexHandle(groups[k][0].to)});
+    }
+    const std::vector<Vec3d> world = splitPositions(g, ends, options.smooth);
+    size_t w = 0;
+    for (size_t k = 0; k < groups.size(); ++k) {
+      if (groups[k].empty()) continue;
+      const int id = nextId++;
+      for (size_t i = 0; i < groups[k].size(); ++i) {
+        Piece& piece = g.pieces[groups[k][i].piece];
+        const Vec2d uv = 0.5 * (piece.pattern(VertexHandle(groups[k][i].from)) + piece.pattern(VertexHandle(groups[k][i].to)));
+        const VertexHandle v = piece.addVertex(world[w], uv);
+        piece.setWorldId(v, id);
+        piece.mesh.split_edge(piece.mesh.edge_handle(halfedges[k][i]), v);
+      }
+      ++w;
+    }
+  }
+  r.positions.resize(np);
+  for (int p = 0; p < np; ++p) {
+    const TriMesh& m = g.pieces[p].mesh;
+    r.positions[p].reserve(m.n_vertices());
+    for (auto v : m.vertices()) r.positions[p].push_back(m.point(v));
+  }
   return r;
 }
 

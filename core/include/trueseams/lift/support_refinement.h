@@ -50,7 +50,21 @@ struct SupportRefinementOptions {
   int maxRounds = 60;   ///< each round splits every edge too long at its start
 };
 
+/// The splits a refinement made, in the order it made them, so that another drape of the
+/// same garment (an animation frame) can be refined alike without deciding again.
+struct RefinementRecord {
+  /// One edge split: vertex indices of the edge's halfedge 0 at the time of the split.
+  struct Split {
+    int piece = -1;
+    int from = -1, to = -1;
+  };
+  /// rounds[r][k]: the k-th new vertex of round r, as the splits of every piece's copy of
+  /// its edge (one for an inner edge, two or more for a seam edge), in the order applied.
+  std::vector<std::vector<std::vector<Split>>> rounds;
+};
+
 struct SupportRefinementResult {
+  RefinementRecord record;  ///< what was split, for replayRefinement
   Status status;  ///< NotConverged if edges are still too long after maxRounds
   /// The input bands' ranges in the refined pieces (boundary loops are recomputed and
   /// ranges now have more segments), same order as the input bands.
@@ -74,6 +88,23 @@ struct SupportRefinementResult {
 /// Precondition: world ids are set on every vertex; meshes are garbage collected.
 SupportRefinementResult refineSupports(Garment& garment, const std::vector<RefinementBand>& bands,
                                        const SupportRefinementOptions& options = {});
+
+/// World positions of every vertex of the refined garment, after the recorded splits are
+/// made again on `unrefined` (the garment refineSupports was given, with its vertices at
+/// another drape's positions): old vertices keep their positions and every new one is
+/// placed on the edge curve of that drape, by the same arithmetic as refineSupports, so
+/// the garment refineSupports was given yields its own refined positions bit for bit.
+/// positions[p][v] is vertex v of piece p of the refined garment.
+struct ReplayedRefinement {
+  std::vector<std::vector<Vec3d>> positions;
+  Status status;  ///< BadInput when a recorded edge is missing: not the garment refined
+};
+
+/// Replays `record` on a copy of `unrefined` (which is not modified). Only
+/// options.smooth is read. Precondition: `unrefined` has the connectivity, pattern and
+/// world ids of the garment the record was made on.
+ReplayedRefinement replayRefinement(const Garment& unrefined, const RefinementRecord& record,
+                                    const SupportRefinementOptions& options = {});
 
 }  // namespace lift
 }  // namespace trueseams

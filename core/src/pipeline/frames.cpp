@@ -1,0 +1,149 @@
+#include "trueseams/pipeline/frames.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+
+#include "trueseams/io/obj_reader.h"
+#include "trueseams/io/ply_reader.h"
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace {
+
+bool endsWithNoCase(const std::string& s, const std::string& suffix) {
+  if (s.size() < suffix.size()) return false;
+  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
+                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b)); });
+}
+
+/// Positions and triangles of an OBJ or PLY file, nothing else.
+Status readMeshArrays(const std::string& path, std::vector<Vec3d>& positions, std::vector<std::array<int, 3>>& triangles) {
+  if (endsWithNoCase(path, ".obj")) {
+    io::ObjData obj;
+    Status st = io::readObj(path, obj);
+    if (!st.ok()) return st;
+    positions = std::move(obj.v);
+    triangles.clear();
+    triangles.reserve(obj.faces.size());
+    for (const auto& f : obj.faces) triangles.push_back(f.v);
+    return {};
+  }
+  if (endsWithNoCase(path, ".ply")) {
+    io::PlyData ply;
+    Status st = io::readPly(path, ply);
+    if (!st.ok()) return st;
+    positions = std::move(ply.positions);
+    triangles = std::move(ply.triangles);
+    return {};
+  }
+  return Status::failure(ExitCode::BadInput, formatLocated(path, "", "unknown mesh file extension, expected .obj or .ply"));
+}
+
+}  // namespace
+
+Status readFrameReference(const std::string& garmentPath, FrameReference& out) {
+  std::vector<Vec3d> positions;
+  FrameReference r;
+  r.garmentPath = garmentPath;
+  Status st = readMeshArrays(garmentPath, positions, r.triangles);
+  if (!st.ok()) return st;
+  r.vertices = positions.size();
+  out = std::move(r);
+  return {};
+}
+
+Status readFrame(const std::string& path, const FrameReference& reference, FrameDrape& out) {
+  FrameDrape f;
+  f.path = path;
+  std::vector<std::array<int, 3>> triangles;
+  Status st = readMeshArrays(path, f.positions, triangles);
+  if (!st.ok()) return st;
+  if (f.positions.size() != reference.vertices)
+    return Status::failure(ExitCode::BadInput,
+                           formatLocated(path, "", "the frame has " + std::to_string(f.positions.size()) + " vertices, the garment " +
+                                                       reference.garmentPath + " has " + std::to_string(reference.vertices) +
+                                                       "; a frame must be the same mesh with its vertices moved"));
+  if (!triangles.empty()) {
+    // Fan triangulation of the same polygons gives the same triangles, so any difference
+    // is a different mesh (or the same one renumbered, which would sew the wrong places).
+    if (triangles.size() != reference.triangles.size())
+      return Status::failure(ExitCode::BadInput,
+                             formatLocated(path, "", "the frame has " + std::to_string(triangles.size()) + " triangles, the garment " +
+                                                         reference.garmentPath + " has " + std::to_string(reference.triangles.size())));
+    for (size_t t = 0; t < triangles.size(); ++t)
+      if (triangles[t] != reference.triangles[t])
+        return Status::failure(ExitCode::BadInput,
+                               formatLocated(path, "triangle " + std::to_string(t + 1),
+                                             "its vertices differ from the garment " + reference.garmentPath +
+                                                 "'s: a frame must keep the garment's vertex order"));
+  }
+  out = std::move(f);
+  return {};
+}
+
+LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameDrape& frame, const ApplyOptions& options) {
+  LiftedFrame out;
+  const auto t0 = std::chrono::steady_clock::now();
+  JobLoadOptions lo;
+  lo.drapedPositions = frame.positions;
+  JobLoadResult fj = loadJob(job.plan.path, lo);
+  if (!fj.status.ok()) {
+    out.status = Status::failure(fj.status.code, formatLocated(frame.path, "", fj.status.message));
+    return out;
+  }
+  // The frame's seams must resample into the plan's vertices: same pieces, pattern and
+  // world ids, or the prepared fabric's supports would point at other triangles.
+  const Garment& a = job.garment;
+  const Garment& b = fj.job.garment;
+  auto differs = [&](const std::string& what) {
+    out.status = Status::failure(ExitCode::BadInput, formatLocated(frame.path, "", what + " (resampling its seams gave another mesh than the plan's drape; run `trueseams apply` on it alone)"));
+    return out;
+  };
+  if (a.pieces.size() != b.pieces.size())
+    return differs(std::to_string(b.pieces.size()) + " pieces, the plan's drape has " + std::to_string(a.pieces.size()));
+  for (size_t p = 0; p < a.pieces.size(); ++p) {
+    const Piece& pa = a.pieces[p];
+    const Piece& pb = b.pieces[p];
+    bool same = pa.mesh.n_vertices() == pb.mesh.n_vertices() && pa.mesh.n_faces() == pb.mesh.n_faces();
+    for (size_t v = 0; same && v < pa.mesh.n_vertices(); ++v) {
+      const VertexHandle h(static_cast<int>(v));
+      same = pa.pattern(h) == pb.pattern(h) && pa.worldId(h) == pb.worldId(h);
+    }
+    for (size_t f = 0; same && f < pa.mesh.n_faces(); ++f) {
+      const FaceHandle h(static_cast<int>(f));
+      auto ia = pa.mesh.cfv_begin(h), ib = pb.mesh.cfv_begin(h);
+      for (int k = 0; k < 3; ++k, ++ia, ++ib) same = same && ia->idx() == ib->idx();
+    }
+    if (!same) return differs("piece \"" + pa.name + "\" differs");
+  }
+  out.loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const auto t1 = std::chrono::steady_clock::now();
+  out.drape = prepared.garment;
+  if (options.refineSupports) {
+    lift::SupportRefinementOptions ro;  // only `smooth` matters to a replay
+    const lift::ReplayedRefinement rr = lift::replayRefinement(b, prepared.refinement.record, ro);
+    if (!rr.status.ok()) {
+      out.status = Status::failure(rr.status.code, formatLocated(frame.path, "", rr.status.message));
+      return out;
+    }
+    for (size_t p = 0; p < out.drape.pieces.size(); ++p) {
+      TriMesh& m = out.drape.pieces[p].mesh;
+      TRUESEAMS_ASSERT(rr.positions[p].size() == m.n_vertices(), "replayed refinement has another vertex count");
+      for (auto v : m.vertices()) m.set_point(v, rr.positions[p][v.idx()]);
+    }
+  } else {
+    for (size_t p = 0; p < out.drape.pieces.size(); ++p) {
+      TriMesh& m = out.drape.pieces[p].mesh;
+      TRUESEAMS_ASSERT(b.pieces[p].mesh.n_vertices() == m.n_vertices(), "frame garment has another vertex count");
+      for (auto v : m.vertices()) m.set_point(v, b.pieces[p].mesh.point(v));
+    }
+  }
+  out.refineSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  out.lifted = liftFabric(prepared, out.drape, options);
+  if (!out.lifted.status.ok()) out.status = Status::failure(out.lifted.status.code, formatLocated(frame.path, "", out.lifted.status.message));
+  return out;
+}
+
+}  // namespace trueseams

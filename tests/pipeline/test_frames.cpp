@@ -1,0 +1,136 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+#include "apps/cli_runner.h"
+#include "trueseams/io/ply_reader.h"
+#include "trueseams/pipeline/frames.h"
+
+using namespace trueseams;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The OBJ at `from` with every `v` moved by `f`, written to `to` (17 digits: the doubles
+/// the reader gets are exactly f's).
+void writeMovedObj(const std::string& from, const std::string& to, const std::function<Vec3d(const Vec3d&)>& f) {
+  std::istringstream in(test::slurp(from));
+  std::string out, line;
+  char buf[128];
+  while (std::getline(in, line)) {
+    if (line.rfind("v ", 0) == 0) {
+      Vec3d p;
+      REQUIRE(std::sscanf(line.c_str() + 2, "%lf %lf %lf", &p[0], &p[1], &p[2]) == 3);
+      const Vec3d q = f(p);
+      std::snprintf(buf, sizeof buf, "v %.17g %.17g %.17g", q[0], q[1], q[2]);
+      line = buf;
+    }
+    out += line + "\n";
+  }
+  test::writeText(to, out);
+}
+
+std::vector<Vec3d> plyPositions(const std::string& path) {
+  io::PlyData d;
+  REQUIRE(io::readPly(path, d).ok());
+  return d.positions;
+}
+
+const char* kOutputs[] = {"fabric.ply", "fabric.obj", "rest_angles.txt", "threads.obj"};
+
+}  // namespace
+
+TEST_CASE("apply --frames: the 2D work once, each frame as a full run on it would lift it", "[pipeline][cli][frames]") {
+  const std::string dir = test::tempFolder("frames");
+  REQUIRE(test::runCli("fixture t_shape --shape sphere-cap -o " + dir).exitCode == 0);
+  const std::string garment = dir + "/t_shape.obj";
+  fs::create_directories(dir + "/frames");
+  fs::copy_file(garment, dir + "/frames/f0_same.obj");
+  // A quarter turn about z is exact in floating point: every length, and so every
+  // decision the 2D work took from the drape, is the plan's.
+  writeMovedObj(garment, dir + "/frames/f1_turned.obj", [](const Vec3d& p) { return Vec3d(-p[1], p[0], p[2]); });
+  // A bend changes world lengths: the support refinement would split other edges.
+  writeMovedObj(garment, dir + "/frames/f2_bent.obj",
+                [](const Vec3d& p) { return Vec3d(p[0], p[1], p[2] + 0.002 * p[0] * p[0]); });
+
+  const auto base = test::runCli("apply " + dir + "/t_shape.json -o " + dir + "/base");
+  REQUIRE(base.exitCode == 0);
+  const auto run = test::runCli("apply " + dir + "/t_shape.json --frames '" + dir + "/frames/*.obj' -o " + dir + "/out");
+  INFO(run.err);
+  REQUIRE(run.exitCode == 0);
+  CHECK(run.out.find("wrote 3 frames") != std::string::npos);
+  CHECK(test::slurp(dir + "/out/f1_turned/report.json").find("\"frame\"") != std::string::npos);
+
+  // Full runs on each moved garment, as a user without --frames would do them.
+  for (const std::string f : {"f1_turned", "f2_bent"}) {
+    fs::create_directories(dir + "/" + f);
+    fs::copy_file(dir + "/frames/" + f + ".obj", dir + "/" + f + "/t_shape.obj");
+    fs::copy_file(dir + "/t_shape.json", dir + "/" + f + "/t_shape.json");
+    REQUIRE(test::runCli("apply " + dir + "/" + f + "/t_shape.json -o " + dir + "/" + f + "/full").exitCode == 0);
+  }
+  for (const char* file : kOutputs) {
+    CAPTURE(file);
+    CHECK(test::slurp(dir + "/out/f0_same/" + file) == test::slurp(dir + "/base/" + file));
+    CHECK(test::slurp(dir + "/out/f1_turned/" + file) == test::slurp(dir + "/f1_turned/full/" + file));
+  }
+  // The bent frame keeps the plan's refinement, so it is lifted onto slightly other
+  // supports: measured 0.015 mm at most, 0.00002 mm on average.
+  const auto a = plyPositions(dir + "/out/f2_bent/fabric.ply");
+  const auto b = plyPositions(dir + "/f2_bent/full/fabric.ply");
+  REQUIRE(a.size() == b.size());
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  CHECK(worst > 0);
+  CHECK(worst < 0.1);
+  const auto turned = plyPositions(dir + "/out/f1_turned/fabric.ply");
+  const auto same = plyPositions(dir + "/out/f0_same/fabric.ply");
+  REQUIRE(turned.size() == same.size());
+  for (size_t i = 0; i < same.size(); i += 97) CHECK((turned[i] - Vec3d(-same[i][1], same[i][0], same[i][2])).norm() < 1e-4);
+}
+
+TEST_CASE("apply --frames refuses a frame that is not the garment moved, naming it, before writing anything",
+          "[pipeline][cli][frames]") {
+  const std::string dir = test::tempFolder("frames_bad");
+  REQUIRE(test::runCli("fixture two_panels --shape cylinder -o " + dir).exitCode == 0);
+  const std::string garment = dir + "/two_panels.obj";
+  const std::string text = test::slurp(garment);
+  fs::create_directories(dir + "/short");
+  fs::create_directories(dir + "/renumbered");
+  fs::copy_file(garment, dir + "/short/a.obj");
+  fs::copy_file(garment, dir + "/renumbered/a.obj");
+  // One vertex more.
+  test::writeText(dir + "/short/b.obj", text + "v 0 0 0\n");
+  // The same vertices, two faces swapped.
+  {
+    const size_t f1 = text.find("\nf ");
+    const size_t e1 = text.find('\n', f1 + 1);
+    const size_t e2 = text.find('\n', e1 + 1);
+    REQUIRE(text.compare(e1, 3, "\nf ") == 0);
+    const std::string a = text.substr(f1, e1 - f1), b = text.substr(e1, e2 - e1);
+    REQUIRE(a != b);
+    test::writeText(dir + "/renumbered/b.obj", text.substr(0, f1) + b + a + text.substr(e2));
+  }
+  const std::string plan = dir + "/two_panels.json";
+  const auto shortRun = test::runCli("apply " + plan + " --frames '" + dir + "/short/*.obj' -o " + dir + "/out1");
+  CHECK(shortRun.exitCode == 2);
+  CHECK(shortRun.err.find(dir + "/short/b.obj") != std::string::npos);
+  CHECK(shortRun.err.find("vertices") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out1"));
+  const auto renumbered = test::runCli("apply " + plan + " --frames '" + dir + "/renumbered/*.obj' -o " + dir + "/out2");
+  CHECK(renumbered.exitCode == 2);
+  CHECK(renumbered.err.find(dir + "/renumbered/b.obj: triangle") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out2"));
+  const auto none = test::runCli("apply " + plan + " --frames '" + dir + "/nothing/*.obj' -o " + dir + "/out3");
+  CHECK(none.exitCode == 2);
+  CHECK(none.err.find("no file matches") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out3"));
+  test::writeText(dir + "/short/c.ply", "not a ply\n");
+  const auto broken = test::runCli("apply " + plan + " --frames '" + dir + "/short/c.*' -o " + dir + "/out4");
+  CHECK(broken.exitCode == 2);
+  CHECK(broken.err.find("c.ply") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out4"));
+}
