@@ -136,3 +136,24 @@ TEST_CASE("a resolution beyond the node budget is refused before any work", "[pi
   CHECK(cli.err.find("fabric nodes") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir + "/out"));
 }
+
+TEST_CASE("trueseams apply gives the same bytes on 1 thread and on 2", "[pipeline][cli]") {
+  for (const std::string fixture : {"t_shape --shape sphere-cap", "cad_skirt"}) {
+    CAPTURE(fixture);
+    const std::string dir = test::tempFolder("apply_threads");
+    const auto made = test::runCli("fixture " + fixture + " -o " + dir);
+    REQUIRE(made.exitCode == 0);
+    const std::string name = fixture.substr(0, fixture.find(' '));
+    for (const char* n : {"1", "2"}) {
+      const auto run = test::runCli("apply " + dir + "/" + name + ".json --threads " + n + " -o " + dir + "/out" + n);
+      INFO(run.err);
+      REQUIRE(run.exitCode == 0);
+    }
+    for (const char* file : {"fabric.ply", "fabric.obj", "rest_angles.txt", "threads.obj"}) {
+      CAPTURE(file);
+      const std::string one = test::slurp(dir + "/out1/" + file);
+      CHECK_FALSE(one.empty());
+      CHECK(one == test::slurp(dir + "/out2/" + file));
+    }
+  }
+}

@@ -23,6 +23,7 @@ struct ApplyArgs {
   double freeEdge = 0;
   double maxNodes = ApplyOptions{}.maxFabricNodes;
   std::string frames;  ///< glob of animation frames, empty = the plan's own drape
+  int threads = 0;
 };
 
 double since(std::chrono::steady_clock::time_point t) {
@@ -66,14 +67,15 @@ int run(const ApplyArgs& a) {
   opt.supportEdgeLength = a.supportEdge;
   opt.allowance.freeEdgeWidth = a.freeEdge;
   opt.maxFabricNodes = a.maxNodes;
+  opt.threads = a.threads;
   // A progress line per stage on long runs: once the job has run a second, each stage that
   // ends says so.
   opt.onStage = [t0](const StageTiming& st) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed > 1.0) std::cerr << "apply: " << st.stage << " done (" << st.seconds << " s, " << elapsed << " s so far)\n";
   };
-  if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0))
-    return fail(2, "--support-edge, --free-edge and --max-nodes must be >= 0");
+  if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0) || a.threads < 0)
+    return fail(2, "--support-edge, --free-edge, --max-nodes and --threads must be >= 0");
   FrameReference reference;
   std::vector<std::pair<std::string, std::string>> frames;
   if (!a.frames.empty())
@@ -96,7 +98,7 @@ int run(const ApplyArgs& a) {
       const std::string dir = (std::filesystem::path(a.outDir) / stem).string();
       st = writeApplyOutputs(dir, jr.job, pf, lfr.lifted,
                              {{"read frame", readSeconds}, {"frame drape", lfr.loadSeconds}, {"frame support refinement", lfr.refineSeconds}},
-                             a.threadTubes, path);
+                             a.threadTubes, path, a.threads);
       if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
       double liftSeconds = 0;
       for (const auto& t : lfr.lifted.timings) liftSeconds += t.seconds;
@@ -109,7 +111,7 @@ int run(const ApplyArgs& a) {
   }
   LiftedFabric lf = liftFabric(pf, opt);
   if (!lf.status.ok()) return fail(static_cast<int>(lf.status.code), lf.status.message);
-  Status st = writeApplyOutputs(a.outDir, jr.job, pf, lf, {{"load job", loadSeconds}}, a.threadTubes);
+  Status st = writeApplyOutputs(a.outDir, jr.job, pf, lf, {{"load job", loadSeconds}}, a.threadTubes, "", a.threads);
   if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
   size_t nodes = 0;
   for (const auto& m : pf.fabric) nodes += m.positions.size();
@@ -139,6 +141,8 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_option("--frames", args->frames,
                   "Animation frames (a glob, quoted: 'frames/*.obj'): the garment's vertices moved; the 2D work is done "
                   "once and each frame is lifted into OUTDIR/<frame name>/");
+  sub->add_option("--threads", args->threads, "Threads for the work done per piece and for writing (0 = every core); the output is the same")
+      ->capture_default_str();
   sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")
       ->capture_default_str();
   sub->callback([args, &exitCode] { exitCode = run(*args); });

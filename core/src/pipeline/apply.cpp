@@ -1,5 +1,7 @@
 #include "trueseams/pipeline/apply.h"
 
+#include "trueseams/util/parallel.h"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -17,6 +19,7 @@
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
+#include "trueseams/util/parallel.h"
 
 namespace trueseams {
 namespace {
@@ -118,34 +121,38 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
 
   {
     Stopwatch sw;
-    for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi) {
-      AllowanceOutline o =
+    std::vector<AllowanceOutline> outlines(out.garment.pieces.size());
+    parallelFor(outlines.size(), options.threads, [&](size_t pi) {
+      outlines[pi] =
           computeAllowanceOutline(out.garment.pieces[pi], static_cast<int>(pi), cutPlan.pieces[pi].allowance, options.outline);
-      if (!o.status.ok()) {
-        out.status = fail(job, "", "piece \"" + out.garment.pieces[pi].name + "\": " + o.status.message);
+    });
+    for (size_t pi = 0; pi < outlines.size(); ++pi)  // the first piece that fails, whatever the threads
+      if (!outlines[pi].status.ok()) {
+        out.status = fail(job, "", "piece \"" + out.garment.pieces[pi].name + "\": " + outlines[pi].status.message);
         return out;
       }
-      out.outlines.push_back(std::move(o));
-    }
+    out.outlines = std::move(outlines);
     record(out.timings, options, {"allowance outlines", sw.seconds()});
   }
 
   {
     Stopwatch sw;
-    FabricMeshOptions mo = options.mesh;
-    mo.resolution = resolution;
-    mo.computeSupport = true;  // lifting needs every node's support
-    for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi) {
+    std::vector<FabricMesh> fabric(out.garment.pieces.size());
+    parallelFor(fabric.size(), options.threads, [&](size_t pi) {
+      FabricMeshOptions mo = options.mesh;
+      mo.resolution = resolution;
+      mo.computeSupport = true;  // lifting needs every node's support
       // Far from seams the fabric keeps the input's own resolution: the mean pattern edge
       // of the piece as read, not of its refined copy (whose seam bands are fine).
       if (options.mesh.coarseSize <= 0) mo.coarseSize = meanPatternEdgeLength(job.garment.pieces[pi]);
-      FabricMesh fm = meshFabric(out.garment.pieces[pi], out.outlines[pi], cutPlan.pieces[pi].bands, mo);
-      if (!fm.status.ok()) {
-        out.status = Status::failure(fm.status.code, formatLocated(job.plan.path, "", "piece \"" + out.garment.pieces[pi].name + "\": " + fm.status.message));
+      fabric[pi] = meshFabric(out.garment.pieces[pi], out.outlines[pi], cutPlan.pieces[pi].bands, mo);
+    });
+    for (size_t pi = 0; pi < fabric.size(); ++pi)
+      if (!fabric[pi].status.ok()) {
+        out.status = Status::failure(fabric[pi].status.code, formatLocated(job.plan.path, "", "piece \"" + out.garment.pieces[pi].name + "\": " + fabric[pi].status.message));
         return out;
       }
-      out.fabric.push_back(std::move(fm));
-    }
+    out.fabric = std::move(fabric);
     record(out.timings, options, {"fabric meshing", sw.seconds()});
   }
 
@@ -175,13 +182,20 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     }
   }
 
-  for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
+  size_t total = 0;
+  for (const FabricMesh& fm : out.fabric) {
+    out.nodeOffset.push_back(static_cast<int>(total));
+    total += fm.positions.size();
+  }
+  out.nodes.resize(total);
+  out.restNodes.resize(total);
+  parallelFor(out.fabric.size(), options.threads, [&](size_t pi) {
     const FabricMesh& fm = out.fabric[pi];
-    out.nodeOffset.push_back(static_cast<int>(out.nodes.size()));
+    const size_t o = static_cast<size_t>(out.nodeOffset[pi]);
     std::unique_ptr<SupportLocator> locator;  // for nodes the sewing added
     for (size_t n = 0; n < fm.positions.size(); ++n) {
       const NodeSupport& s = fm.support[n];
-      out.nodes.push_back(lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]});
+      out.nodes[o + n] = lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]};
       NodeSupport cut;
       if (n < meshed[pi]) {
         cut = cutSupports[pi][n];
@@ -189,9 +203,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
         if (!locator) locator = std::make_unique<SupportLocator>(out.garment.pieces[pi], static_cast<int>(pi), out.outlines[pi].foldLine);
         cut = locator->locate(fm.positions[n]);
       }
-      out.restNodes.push_back(lift::FabricNodeSupport{cut.piece, cut.triangle, cut.bary, 0.0});
+      out.restNodes[o + n] = lift::FabricNodeSupport{cut.piece, cut.triangle, cut.bary, 0.0};
     }
-  }
+  });
   return out;
 }
 
@@ -350,19 +364,45 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
   return s;
 }
 
+/// rest_angles.txt (see writeApplyOutputs).
+std::string restAnglesText(const LiftedFabric& lf) {
+  std::string angles =
+      "# TrueSeams ironing rest angles (paper 7.2): per fabric edge folded by the seams, the dihedral angle the\n"
+      "# folds put into it (folded minus unfolded on the same drape), radians, > 0 when its two faces turn towards\n"
+      "# their right side. v0 v1 are vertex indices of fabric.ply from 0; edges not listed rest at their drape angle.\n"
+      "# v0 v1 angle\n";
+  angles.reserve(angles.size() + lf.restAngles.size() * 28);
+  for (const auto& ra : lf.restAngles) {
+    appendIndex(angles, static_cast<size_t>(ra.a));
+    angles += ' ';
+    appendIndex(angles, static_cast<size_t>(ra.b));
+    angles += ' ';
+    appendNumber(angles, ra.angle);
+    angles += '\n';
+  }
+  return angles;
+}
+
 }  // namespace
 
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& pf,
                          const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings, bool threadTubes,
-                         const std::string& framePath) {
+                         const std::string& framePath, int threads) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(outDir, ec);
   if (ec) return Status::failure(ExitCode::WriteFailed, formatLocated(outDir, "", "cannot create folder: " + ec.message()));
 
   Stopwatch sw;
-  const std::string ply = fabricPly(job, pf, lf);
-  const std::string obj = fabricObj(job, pf, lf);
+  std::string ply, obj, angles, threadsText;
+  std::vector<std::string> opNames;
+  for (const auto& op : pf.sewing.operations) opNames.push_back(op.name);
+  parallelInvoke(threads, {[&] { ply = fabricPly(job, pf, lf); }, [&] { obj = fabricObj(job, pf, lf); },
+                           [&] { angles = restAnglesText(lf); },
+                           [&] {
+                             if (!pf.stitching.threads.empty())
+                               threadsText = stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl");
+                           }});
 
   nlohmann::ordered_json r;
   r["format"] = "trueseams/apply-report/1";
@@ -512,26 +552,10 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   }
 
   const std::string dir = fs::path(outDir).string();
-  std::string angles =
-      "# TrueSeams ironing rest angles (paper 7.2): per fabric edge folded by the seams, the dihedral angle the\n"
-      "# folds put into it (folded minus unfolded on the same drape), radians, > 0 when its two faces turn towards\n"
-      "# their right side. v0 v1 are vertex indices of fabric.ply from 0; edges not listed rest at their drape angle.\n"
-      "# v0 v1 angle\n";
-  angles.reserve(angles.size() + lf.restAngles.size() * 28);
-  for (const auto& ra : lf.restAngles) {
-    appendIndex(angles, static_cast<size_t>(ra.a));
-    angles += ' ';
-    appendIndex(angles, static_cast<size_t>(ra.b));
-    angles += ' ';
-    appendNumber(angles, ra.angle);
-    angles += '\n';
-  }
   std::vector<std::pair<std::string, std::string>> files{
       {"fabric.ply", ply}, {"fabric.obj", obj}, {"rest_angles.txt", angles}, {"report.json", r.dump(2) + "\n"}};
   if (!pf.stitching.threads.empty()) {
-    std::vector<std::string> names;
-    for (const auto& op : pf.sewing.operations) names.push_back(op.name);
-    files.push_back({"threads.obj", stitch::threadsObj(pf.stitching, lf.threads, names, "threads.mtl")});
+    files.push_back({"threads.obj", threadsText});
     files.push_back({"threads.mtl", stitch::threadsMtl(pf.stitching)});
     if (threadTubes) files.push_back({"threads_tubes.ply", stitch::threadTubesPly(pf.stitching, lf.threads)});
   }

@@ -61,6 +61,10 @@ struct ApplyOptions {
   /// capture widths, fold/capture_widths.h).
   double bandLayers = 3;
   lift::NormalFieldOptions normals;
+  /// Threads for the work that is independent per piece (allowance outlines, fabric
+  /// meshing, node supports) and for formatting the output files: 0 = every core, 1 = one.
+  /// The output does not depend on it.
+  int threads = 0;
 };
 
 
@@ -125,9 +129,10 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, co
 /// diagnostics, threads per operation). With threads: OUTDIR/threads.obj + threads.mtl
 /// (stitch/thread_output.h) and, when `threadTubes`, OUTDIR/threads_tubes.ply. Each file
 /// is written atomically; creates OUTDIR. `framePath`, when given, is the animation frame
-/// `lf` was lifted on (pipeline/frames.h), recorded in report.json as "frame".
+/// `lf` was lifted on (pipeline/frames.h), recorded in report.json as "frame". `threads` as
+/// ApplyOptions::threads, for formatting the files (same bytes on any count).
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& prepared,
                          const LiftedFabric& lifted, const std::vector<StageTiming>& extraTimings = {},
-                         bool threadTubes = false, const std::string& framePath = "");
+                         bool threadTubes = false, const std::string& framePath = "", int threads = 0);
 
 }  // namespace trueseams

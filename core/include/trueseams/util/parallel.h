@@ -1,0 +1,19 @@
+#pragma once
+// Independent work (pieces, output files) on the cores a caller allows. Each item writes its
+// own result slot, so results do not depend on the number of threads: `trueseams apply`
+// gives the same bytes on 1 thread and on 2 (tests/pipeline/test_apply.cpp).
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace trueseams {
+
+/// Calls f(i) for every i in [0, n), on up to `threads` threads: 0 = every core, 1 = on
+/// this thread in order of i. Without TBB it always runs in order. An exception thrown by
+/// f is rethrown here (the first one, when several are thrown).
+void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& f);
+
+/// Runs every task, on up to `threads` threads as parallelFor does.
+void parallelInvoke(int threads, const std::vector<std::function<void()>>& tasks);
+
+}  // namespace trueseams
