@@ -32,7 +32,9 @@ echo "== trueseams-validate: self-intersections, near-contacts, threads through 
 set +e
 threads=()
 [ -f "$out/apply/threads.obj" ] && threads=(--threads "$out/apply/threads.obj")
-xvfb-run -a "$build/bin/trueseams-validate" "$out/apply/fabric.ply" "${threads[@]}" --report "$out/validate"
+# shellcheck source=meshlab/under_xvfb.sh
+. "$root/scripts/meshlab/under_xvfb.sh"  # the validator's own exit code, not xvfb-run's
+under_xvfb "$build/bin/trueseams-validate" "$out/apply/fabric.ply" "${threads[@]}" --report "$out/validate"
 rc=$?
 set -e
 case $rc in
