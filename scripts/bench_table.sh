@@ -4,11 +4,14 @@
 # output vertices per second per core; then the animation-frame path (apply --frames) on
 # the skirt. With BENCH_OLD=/path/to/old/trueseams every garment runs with both binaries,
 # alternated, rows side by side. Figures are recorded in docs/benchmarks/table1.md.
-# Usage: scripts/bench_table.sh [BUILD_DIR]    Environment: BENCH_OLD, BENCH_RUNS (default 1)
+# BENCH_THREADS="1 2" runs each garment with `--threads 1` and `--threads 2` (default "0":
+# every core); per core = output vertices per second / threads.
+# Usage: scripts/bench_table.sh [BUILD_DIR]    Environment: BENCH_OLD, BENCH_THREADS, BENCH_RUNS (default 1)
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$here/build}"
 runs="${BENCH_RUNS:-1}"
+read -r -a threadCounts <<< "${BENCH_THREADS:-0}"
 new="$build/bin/trueseams"
 [ -x "$new" ] || { echo "bench_table: $new not found; build the trueseams_cli target first" >&2; exit 2; }
 old="${BENCH_OLD:-}"
@@ -26,38 +29,41 @@ garments=("skirt|$here/tests/data/plans/garmentcode-skirt.json"
           "shirt, 15 mm input|$work/shirt15/shirt.json"
           "shirt, 5 mm input|$work/shirt5/shirt.json")
 
-row() {  # label binary plan -> one table row
-  local label="$1" bin="$2" plan="$3" out="$work/out"
+row() {  # label binary plan threads -> one table row
+  local label="$1" bin="$2" plan="$3" threads="$4" out="$work/out" flag=()
   rm -rf "$out"
-  /usr/bin/time -f "%e %M" -o "$work/time.txt" "$bin" apply "$plan" -o "$out" >/dev/null 2>"$work/err.txt" ||
+  # An old binary may not know --threads: it ran on one.
+  if [ "$bin" = "$new" ]; then flag=(--threads "$threads"); else threads=1; fi
+  [ "$threads" != 0 ] || threads=$(nproc)
+  /usr/bin/time -f "%e %M" -o "$work/time.txt" "$bin" apply "$plan" "${flag[@]}" -o "$out" >/dev/null 2>"$work/err.txt" ||
     { echo "| $label | failed: $(tail -n1 "$work/err.txt") |"; return; }
   read -r wall maxkb < "$work/time.txt"
-  python3 - "$out/report.json" "$plan" "$label" "$wall" "$maxkb" <<'PY'
+  python3 - "$out/report.json" "$plan" "$label" "$wall" "$maxkb" "$threads" <<'PY'
 import json, os, sys
-r = json.load(open(sys.argv[1])); label = sys.argv[3]; wall = float(sys.argv[4]); kb = int(sys.argv[5])
+r = json.load(open(sys.argv[1])); label = sys.argv[3]; wall = float(sys.argv[4]); kb = int(sys.argv[5]); threads = int(sys.argv[6])
 t = r["timings_s"]; c = r["counts"]
 mesh = r["garment"]
 inputs = sum(1 for line in open(mesh, "rb") if line.startswith(b"v ")) if mesh.lower().endswith(".obj") else "?"
 lift = sum(t.get(k, 0) for k in ("seamed surface", "normal field", "lift", "threads", "rest angles"))
 fmt = lambda k: f"{t[k]:.2f}" if k in t else "—"
 n = c["fabric_nodes"]
-print(f"| {label} | {inputs:,} | {n:,} | — | {fmt('folding')} | {fmt('stitching')} | {lift:.2f} | {wall:.2f} | "
-      f"{kb / 1024:,.0f} MiB ({kb * 1024 / n:,.0f} B/vertex) | {n / wall:,.0f} |")
+print(f"| {label} | {threads} | {inputs:,} | {n:,} | — | {fmt('folding')} | {fmt('stitching')} | {lift:.2f} | {wall:.2f} | "
+      f"{kb / 1024:,.0f} MiB ({kb * 1024 / n:,.0f} B/vertex) | {n / wall:,.0f} | {n / wall / threads:,.0f} |")
 PY
 }
 
 echo
-echo "| garment | input vertices | output vertices | pattern optimisation s | folding s | stitching s | lift s | total s | peak memory | output vertices/s/core |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| garment | threads | input vertices | output vertices | pattern optimisation s | folding s | stitching s | lift s | total s | peak memory | output vertices/s | per core |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
 for g in "${garments[@]}"; do
   name="${g%%|*}" plan="${g#*|}"
   for i in $(seq "$runs"); do
-    [ -z "$old" ] || row "$name (old)" "$old" "$plan"
-    row "$name" "$new" "$plan"
+    [ -z "$old" ] || row "$name (old)" "$old" "$plan" 1
+    for t in "${threadCounts[@]}"; do row "$name" "$new" "$plan" "$t"; done
   done
 done
 echo
-echo "pattern optimisation (§6.2) is not built: its column is empty. The tool runs on one thread, so per core = end to end."
+echo "pattern optimisation (§6.2) is not built: its column is empty. Threads run the per-piece stages and the writing; the rest is sequential."
 
 # Animation frames: the skirt's own drape and two turned copies, 2D work once.
 mesh="$here/../shared/data/garmentcode-skirt/skirt_maya_coords_sim.obj"
