@@ -273,6 +273,17 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     for (const auto& m : pf.fabric) made.nodes += m.positions.size();
     made.pieces = pf.garment.pieces.size();
     made.layerName = fileStem(planPath) + " fabric";
+    made.threadsLayerName = fileStem(planPath) + " threads";
+    made.threads.name = made.threadsLayerName;
+    for (size_t t = 0; t < lf.threads.size() && t < pf.stitching.threads.size(); ++t) {
+      const std::array<unsigned char, 3> colour = rgb(pf.stitching.threads[t].colour);
+      const int first = static_cast<int>(made.threads.positions.size());
+      for (const Vec3d& p : lf.threads[t]) {
+        made.threads.positions.push_back({p[0], p[1], p[2]});
+        made.threads.vertexColor.push_back(colour);
+      }
+      for (int k = first + 1; k < static_cast<int>(made.threads.positions.size()); ++k) made.threads.edges.push_back({k - 1, k});
+    }
     result.lines.push_back("wrote " + request.outDir + "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " +
                            std::to_string(made.pieces) + " pieces, " + std::to_string(made.nodes) + " fabric nodes");
     if (resolution > 0) result.lines.push_back("resolution " + shortNumber(resolution) + " mm (parameter, not the plan's)");

@@ -62,6 +62,10 @@ struct ApplyOutcome {
   /// turned the face over, §5.1).
   MeshArrays fabric;
   std::string layerName;   ///< "<plan file stem> fabric"
+  /// The threads (§8) as a polyline layer, as threads.obj has them: world positions in mm,
+  /// one edge per thread segment, per-vertex colour = the thread's; empty without threads.
+  MeshArrays threads;
+  std::string threadsLayerName;  ///< "<plan file stem> threads"
   std::size_t pieces = 0, nodes = 0;
 };
 

@@ -59,7 +59,9 @@ inline constexpr ParamText kUseCurrentLayer{
     "the same vertices in the same order (e.g. the same file moved or re-simulated)."};
 inline constexpr ParamText kLoadFabric{"load_fabric", "Add the fabric as a layer",
                                        "Show the seamed fabric as a new layer named after the plan: vertex quality = "
-                                       "piece, face quality = layer index, colours = the side seen from outside."};
+                                       "piece, face quality = layer index, colours = the side seen from outside. The "
+                                       "threads, if the plan stitches, come as a layer of edges before it (coloured by "
+                                       "thread), so the fabric is the current layer."};
 inline constexpr ParamText kClearance{"clearance", "Clearance",
                                       "Also select faces of pairs closer than this that face each other "
                                       "(near-contacts), in the layer's units; 0 selects exact intersections only."};

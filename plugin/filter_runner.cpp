@@ -103,6 +103,14 @@ bool apply(FilterRun& run, MeshDocument& md, const RichParameterList& params, vc
   if (!take(run, applyPlan(request, &outcome, progressFrom(cb)))) return false;
   run.numbers["pieces"] = double(outcome.pieces);
   run.numbers["fabric_nodes"] = double(outcome.nodes);
+  // Threads first, so that the fabric (what the other filters work on) is the current layer.
+  if (load && !outcome.threads.edges.empty()) {
+    MeshModel* layer = addLayerFromArrays(md, outcome.threads, outcome.threadsLayerName);
+    run.log.push_back("added layer '" + outcome.threadsLayerName + "': " + std::to_string(layer->cm.vn) + " vertices, " +
+                      std::to_string(layer->cm.en) + " edges (vertex colour = thread colour)");
+    run.numbers["threads_layer_vertices"] = double(layer->cm.vn);
+    run.numbers["threads_layer_edges"] = double(layer->cm.en);
+  }
   if (load && !outcome.fabric.triangles.empty()) {
     MeshModel* layer = addLayerFromArrays(md, outcome.fabric, outcome.layerName);
     run.log.push_back("added layer '" + outcome.layerName + "': " + std::to_string(layer->cm.vn) + " vertices, " +

@@ -23,6 +23,9 @@ struct MeshArrays {
   /// Per-vertex texture coordinates, one per position; empty when the layer has none.
   /// Used only when there are no wedge texcoords.
   std::vector<std::array<double, 2>> vertexTexcoords;
+  /// 0-based into `positions`: the edges of a polyline layer (the threads); empty for a
+  /// surface. A layer has triangles or edges.
+  std::vector<std::array<int, 2>> edges;
   /// Per triangle, its index among the layer's faces counting deleted ones (what
   /// MeshLab's own "face N" selection tools show), for messages.
   std::vector<int> faceIndex;

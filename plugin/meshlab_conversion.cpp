@@ -106,6 +106,11 @@ MeshModel* addLayerFromArrays(MeshDocument& md, const MeshArrays& arrays, const 
       }
     }
   }
+  if (!arrays.edges.empty()) {
+    auto ei = vcg::tri::Allocator<CMeshO>::AddEdges(cm, arrays.edges.size());
+    for (size_t e = 0; e < arrays.edges.size(); ++e, ++ei)
+      for (int k = 0; k < 2; ++k) ei->V(k) = &cm.vert[static_cast<size_t>(arrays.edges[e][k])];
+  }
 #ifdef TRUESEAMS_MESHLAB_2025
   mm->updateBoxAndNormals();
 #else

@@ -388,6 +388,67 @@ TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds
   CHECK(colours.size() == 2);    // right side, and the wrong side where the fold turned it over
 }
 
+TEST_CASE("filter: Apply adds the threads as a layer of edges before the fabric, which stays current", "[plugin]") {
+  const std::string dir = "/tmp/trueseams_plugin_apply_threads";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  trueseams::FixtureOptions fo;
+  fo.shape = trueseams::FixtureShape::Cylinder;
+  auto fx = trueseams::buildFixture("two_panels", fo);
+  REQUIRE(fx);
+  REQUIRE(trueseams::io::writeGarmentObj(fx->garment, dir + "/two_panels.obj").ok());
+  trueseams::FixturePlanOptions po;
+  po.resolution = 2.0;
+  const trueseams::Plan plan = trueseams::fixturePlan(*fx, dir + "/two_panels.obj", po);
+  REQUIRE(trueseams::writeFileAtomic(dir + "/two_panels.json", trueseams::planToJson(plan, dir)).ok());
+  // What the core lays on this job: the layer must hold every thread point, in order.
+  const trueseams::JobLoadResult jr = trueseams::loadJob(dir + "/two_panels.json");
+  REQUIRE(jr.status.ok());
+  const trueseams::PreparedFabric pf = trueseams::prepareFabric(jr.job);
+  REQUIRE(pf.status.ok());
+  const trueseams::LiftedFabric lf = trueseams::liftFabric(pf);
+  REQUIRE(lf.status.ok());
+  REQUIRE_FALSE(lf.threads.empty());
+  size_t points = 0, segments = 0;
+  for (const auto& t : lf.threads) {
+    points += t.size();
+    segments += t.size() - 1;
+  }
+
+  FilterTrueSeamsPlugin plugin;
+  QAction* apply = plugin.actions().at(1);
+  for (const bool load : {false, true}) {
+    CAPTURE(load);
+    MeshDocument md;
+    RichParameterList params;
+    plugin.initParameterSet(apply, md, params);
+    params.setValue("plan", FileValue(QString::fromStdString(dir + "/two_panels.json")));
+    params.setValue("outdir", StringValue(QString::fromStdString(dir + "/out")));
+    params.setValue("load_fabric", BoolValue(load));
+    GLLogStream log;
+    plugin.setLog(&log);
+    REQUIRE(plugin.applyFilter(apply, md, params, nullptr));
+    REQUIRE(md.size() == (load ? 2 : 0));
+    if (!load) continue;
+    REQUIRE(md.mm());
+    CHECK(md.mm()->label() == "two_panels fabric");
+    MeshModel* layer = nullptr;
+    for (MeshModel* m : md.meshList)
+      if (m->label() == "two_panels threads") layer = m;
+    REQUIRE(layer);
+    CHECK(size_t(layer->cm.vn) == points);
+    CHECK(size_t(layer->cm.en) == segments);
+    CHECK(layer->cm.fn == 0);
+    CHECK(layer->hasDataMask(MeshModel::MM_VERTCOLOR));
+    // The first thread's points, where the CLI's threads.obj has them (float layer).
+    for (size_t k = 0; k < lf.threads[0].size(); ++k) {
+      const auto& p = layer->cm.vert[k].cP();
+      CHECK(std::abs(double(p[0]) - lf.threads[0][k][0]) < 1e-3);
+      CHECK(std::abs(double(p[2]) - lf.threads[0][k][2]) < 1e-3);
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   // QAction and the plugin's QObjects want an application object; no display is needed.
   if (!std::getenv("QT_QPA_PLATFORM")) setenv("QT_QPA_PLATFORM", "offscreen", 1);

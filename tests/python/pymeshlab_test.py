@@ -87,7 +87,11 @@ def case_apply_skirt():
     nodes = ply_vertex_count(os.path.join(cli_out, "fabric.ply"))
     ms = pymeshlab.MeshSet()
     r = ms.trueseams_apply_plan(plan=plan, outdir=py_out)
-    check(ms.mesh_number() == 1, "expected one new layer, have %d" % ms.mesh_number())
+    # The threads layer (edges), then the fabric layer, current.
+    check(ms.mesh_number() == 2, "expected two new layers (threads, fabric), have %d" % ms.mesh_number())
+    ms.set_current_mesh(0)
+    check(ms.current_mesh().edge_number() > 0 and ms.current_mesh().face_number() == 0, "layer 0 should be the threads' edges")
+    ms.set_current_mesh(1)
     m = ms.current_mesh()
     check(m.vertex_number() == nodes, "layer has %d vertices, trueseams apply wrote %d" % (m.vertex_number(), nodes))
     check(int(r["fabric_nodes"]) == nodes, "returned fabric_nodes %s != %d" % (r["fabric_nodes"], nodes))
