@@ -87,6 +87,19 @@ bool inspect(FilterRun& run, MeshDocument& md, const RichParameterList& params, 
   return take(run, r);
 }
 
+/// Adds `arrays` as a layer named `name`, logs its size and returns it as <key>_vertices
+/// and <key>_faces or <key>_edges.
+void addLayer(FilterRun& run, MeshDocument& md, const MeshArrays& arrays, const std::string& name, const std::string& key,
+              const std::string& meaning) {
+  MeshModel* layer = addLayerFromArrays(md, arrays, name);
+  const bool edges = !arrays.edges.empty();
+  const int elements = edges ? layer->cm.en : layer->cm.fn;
+  run.log.push_back("added layer '" + name + "': " + std::to_string(layer->cm.vn) + " vertices, " + std::to_string(elements) +
+                    (edges ? " edges (" : " faces (") + meaning + ")");
+  run.numbers[key + "_vertices"] = double(layer->cm.vn);
+  run.numbers[key + (edges ? "_edges" : "_faces")] = double(elements);
+}
+
 bool apply(FilterRun& run, MeshDocument& md, const RichParameterList& params, vcg::CallBackPos* cb) {
   ApplyRequest request;
   request.planPath = params.getOpenFileName(q(param::kPlan.name)).toStdString();
@@ -104,20 +117,10 @@ bool apply(FilterRun& run, MeshDocument& md, const RichParameterList& params, vc
   run.numbers["pieces"] = double(outcome.pieces);
   run.numbers["fabric_nodes"] = double(outcome.nodes);
   // Threads first, so that the fabric (what the other filters work on) is the current layer.
-  if (load && !outcome.threads.edges.empty()) {
-    MeshModel* layer = addLayerFromArrays(md, outcome.threads, outcome.threadsLayerName);
-    run.log.push_back("added layer '" + outcome.threadsLayerName + "': " + std::to_string(layer->cm.vn) + " vertices, " +
-                      std::to_string(layer->cm.en) + " edges (vertex colour = thread colour)");
-    run.numbers["threads_layer_vertices"] = double(layer->cm.vn);
-    run.numbers["threads_layer_edges"] = double(layer->cm.en);
-  }
-  if (load && !outcome.fabric.triangles.empty()) {
-    MeshModel* layer = addLayerFromArrays(md, outcome.fabric, outcome.layerName);
-    run.log.push_back("added layer '" + outcome.layerName + "': " + std::to_string(layer->cm.vn) + " vertices, " +
-                      std::to_string(layer->cm.fn) + " faces (vertex quality = piece, face quality = layer index)");
-    run.numbers["layer_vertices"] = double(layer->cm.vn);
-    run.numbers["layer_faces"] = double(layer->cm.fn);
-  }
+  if (load && !outcome.threads.edges.empty())
+    addLayer(run, md, outcome.threads, outcome.threadsLayerName, "threads_layer", "vertex colour = thread colour");
+  if (load && !outcome.fabric.triangles.empty())
+    addLayer(run, md, outcome.fabric, outcome.layerName, "layer", "vertex quality = piece, face quality = layer index");
   return true;
 }
 

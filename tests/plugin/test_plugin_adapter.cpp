@@ -318,9 +318,11 @@ TEST_CASE("bridge: length overrides are empty (the plan's) or a number > 0", "[p
   }
 }
 
-TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds the fabric layer", "[plugin]") {
-  // The two-panel fixture on a cylinder, written as a user would have it.
-  const std::string dir = "/tmp/trueseams_plugin_apply_progress";
+namespace {
+
+/// The two-panel fixture on a cylinder at 2 mm, written into a fresh `dir` (two_panels.obj
+/// and two_panels.json) as a user would have it.
+void writeTwoPanelsPlan(const std::string& dir) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   trueseams::FixtureOptions fo;
@@ -332,6 +334,30 @@ TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds
   po.resolution = 2.0;
   const trueseams::Plan plan = trueseams::fixturePlan(*fx, dir + "/two_panels.obj", po);
   REQUIRE(trueseams::writeFileAtomic(dir + "/two_panels.json", trueseams::planToJson(plan, dir)).ok());
+}
+
+/// What the core itself makes of a plan, to compare the filter's work with.
+struct CoreRun {
+  trueseams::PreparedFabric pf;
+  trueseams::LiftedFabric lf;
+};
+
+CoreRun runCore(const std::string& plan) {
+  CoreRun r;
+  const trueseams::JobLoadResult jr = trueseams::loadJob(plan);
+  REQUIRE(jr.status.ok());
+  r.pf = trueseams::prepareFabric(jr.job);
+  REQUIRE(r.pf.status.ok());
+  r.lf = trueseams::liftFabric(r.pf);
+  REQUIRE(r.lf.status.ok());
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds the fabric layer", "[plugin]") {
+  const std::string dir = "/tmp/trueseams_plugin_apply_progress";
+  writeTwoPanelsPlan(dir);
 
   FilterTrueSeamsPlugin plugin;
   QAction* apply = plugin.actions().at(1);
@@ -358,12 +384,9 @@ TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds
       ++stagesDone;
   }
   // One progress step per stage the core itself reports on this job (pipeline/apply.h).
-  const trueseams::JobLoadResult jr = trueseams::loadJob(dir + "/two_panels.json");
-  REQUIRE(jr.status.ok());
-  const trueseams::PreparedFabric pf = trueseams::prepareFabric(jr.job);
-  REQUIRE(pf.status.ok());
-  const trueseams::LiftedFabric lf = trueseams::liftFabric(pf);
-  REQUIRE(lf.status.ok());
+  const CoreRun core = runCore(dir + "/two_panels.json");
+  const trueseams::PreparedFabric& pf = core.pf;
+  const trueseams::LiftedFabric& lf = core.lf;
   CHECK(pf.timings.size() >= 5);
   CHECK(stagesDone == static_cast<int>(pf.timings.size() + lf.timings.size()));
   REQUIRE_FALSE(seen.empty());
@@ -390,24 +413,11 @@ TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds
 
 TEST_CASE("filter: Apply adds the threads as a layer of edges before the fabric, which stays current", "[plugin]") {
   const std::string dir = "/tmp/trueseams_plugin_apply_threads";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  trueseams::FixtureOptions fo;
-  fo.shape = trueseams::FixtureShape::Cylinder;
-  auto fx = trueseams::buildFixture("two_panels", fo);
-  REQUIRE(fx);
-  REQUIRE(trueseams::io::writeGarmentObj(fx->garment, dir + "/two_panels.obj").ok());
-  trueseams::FixturePlanOptions po;
-  po.resolution = 2.0;
-  const trueseams::Plan plan = trueseams::fixturePlan(*fx, dir + "/two_panels.obj", po);
-  REQUIRE(trueseams::writeFileAtomic(dir + "/two_panels.json", trueseams::planToJson(plan, dir)).ok());
+  writeTwoPanelsPlan(dir);
   // What the core lays on this job: the layer must hold every thread point, in order.
-  const trueseams::JobLoadResult jr = trueseams::loadJob(dir + "/two_panels.json");
-  REQUIRE(jr.status.ok());
-  const trueseams::PreparedFabric pf = trueseams::prepareFabric(jr.job);
-  REQUIRE(pf.status.ok());
-  const trueseams::LiftedFabric lf = trueseams::liftFabric(pf);
-  REQUIRE(lf.status.ok());
+  const CoreRun core = runCore(dir + "/two_panels.json");
+  const trueseams::PreparedFabric& pf = core.pf;
+  const trueseams::LiftedFabric& lf = core.lf;
   REQUIRE_FALSE(lf.threads.empty());
   size_t points = 0, segments = 0;
   for (const auto& t : lf.threads) {
