@@ -15,6 +15,7 @@ target_link_libraries(trueseams
 target_compile_definitions(trueseams PUBLIC _USE_MATH_DEFINES
   TRUESEAMS_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   TRUESEAMS_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/trueseams")
+target_compile_definitions(trueseams PRIVATE TRUESEAMS_VERSION="${PROJECT_VERSION}")
 if(TBB_FOUND)
   target_link_libraries(trueseams PRIVATE TBB::tbb)
   target_compile_definitions(trueseams PRIVATE CGAL_LINKED_WITH_TBB TRUESEAMS_HAVE_TBB)

@@ -301,3 +301,35 @@ TEST_CASE("batch: the apply's flags mean what they mean for apply, and changing 
   CHECK(r.out.find("failed 0 " + plans[2] + ": ") != std::string::npos);
   CHECK(runCli("batch " + dir + "/two.txt --free-edge=-1").exitCode == 2);
 }
+
+TEST_CASE("batch: the user's seam or stitch tables changing redoes the jobs; the same tables skip them", "[batch]") {
+  const std::string dir = tempFolder("batch_tables");
+  makeDataset(dir);
+  const std::string out = dir + "/out";
+  REQUIRE(runCli("batch " + dir + "/m.txt -o " + out).exitCode == 0);
+  // A user's table with one stitch type of their own (the shipped 301, renumbered): no
+  // plan uses it, yet the outputs were made by a tool that did not have it.
+  auto shipped = nlohmann::json::parse(slurp(std::string(TRUESEAMS_DATA_DIR) + "/stitch_types/iso4915.json"));
+  REQUIRE(shipped["types"].is_array());
+  nlohmann::json mine = shipped;
+  mine["types"] = nlohmann::json::array();
+  for (const auto& t : shipped["types"])
+    if (t["code"] == 301) mine["types"].push_back(t);
+  REQUIRE(mine["types"].size() == 1);
+  mine["types"][0]["code"] = 398;
+  writeText(dir + "/mine.json", mine.dump(2));
+  const std::string withTable = "env TRUESEAMS_STITCH_TYPES=" + dir + "/mine.json " TRUESEAMS_CLI;
+  auto r = runTool(withTable, "batch " + dir + "/m.txt -o " + out);
+  INFO(r.out << r.err);
+  REQUIRE(r.exitCode == 0);
+  CHECK(summary(out, 0, 1)["counts"]["done"] == 6);
+  r = runTool(withTable, "batch " + dir + "/m.txt -o " + out);
+  REQUIRE(r.exitCode == 0);
+  CHECK(summary(out, 0, 1)["counts"]["skipped"] == 6);
+  // The table edited: redone again.
+  mine["types"][0]["name"] = "lockstitch, mine";
+  writeText(dir + "/mine.json", mine.dump(2));
+  r = runTool(withTable, "batch " + dir + "/m.txt -o " + out);
+  REQUIRE(r.exitCode == 0);
+  CHECK(summary(out, 0, 1)["counts"]["done"] == 6);
+}

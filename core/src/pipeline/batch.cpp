@@ -10,6 +10,7 @@
 #include "trueseams/pipeline/apply_job.h"
 #include "trueseams/plan/plan_reader.h"
 #include "trueseams/util/atomic_file.h"
+#include "trueseams/plan/catalog.h"
 #include "trueseams/util/content_hash.h"
 
 namespace trueseams {
@@ -23,7 +24,8 @@ nlohmann::ordered_json markerJson(const std::string& planPath, const JobFingerpr
           {"plan_hash", fp.plan},
           {"mesh_hash", fp.mesh},
           {"pattern_hash", fp.pattern},
-          {"options", fp.options}};
+          {"options", fp.options},
+          {"tool", fp.tool}};
 }
 
 // Host and process make the temporary folder's name unique when two machines share the
@@ -130,6 +132,7 @@ BatchJobOutcome runJob(const BatchJob& job, const BatchOptions& options) {
 JobFingerprintResult fingerprintJob(const std::string& planPath, const std::string& options) {
   JobFingerprintResult r;
   r.fingerprint.options = options;
+  r.fingerprint.tool = std::string("trueseams " TRUESEAMS_VERSION ", tables fnv1a64:") + defaultCatalog().fingerprint;
   r.status = hashFile(planPath, r.fingerprint.plan);
   if (!r.status.ok()) return r;
   const PlanReadResult pr = readPlan(planPath);
@@ -148,7 +151,7 @@ bool isJobComplete(const std::string& outDir, const JobFingerprint& fingerprint)
   const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || j.value("format", "") != "trueseams-batch-done/1") return false;
   const JobFingerprint recorded{j.value("plan_hash", ""), j.value("mesh_hash", ""), j.value("pattern_hash", ""),
-                                j.value("options", "")};
+                                j.value("options", ""), j.value("tool", "")};
   return recorded == fingerprint;
 }
 

@@ -1,5 +1,7 @@
 #include "trueseams/plan/catalog.h"
 
+#include "trueseams/util/content_hash.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
@@ -36,6 +38,7 @@ void readTable(const std::string& file, Catalog& out) {
   std::string text;
   Status st = readFileToString(file, text);
   if (!st.ok()) throw InputError(file, "", st.message);
+  out.fingerprint = hex64(fnv1a64(out.fingerprint + "\n" + text));
   Json j;
   try {
     j = Json::parse(text);

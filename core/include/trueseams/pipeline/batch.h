@@ -19,12 +19,13 @@ inline constexpr const char* kBatchDoneMarker = ".trueseams-done";
 
 /// What one job's output was made from: the content hashes of its plan, the garment mesh
 /// and the GarmentCode pattern the plan names (empty when it names none), and the batch's
-/// BatchOptions::optionsTag. A job is complete when its folder's marker holds the same
-/// fingerprint.
+/// BatchOptions::optionsTag, and the tool: its version and the seam and stitch tables it
+/// reads (the shipped ones and the user's, $TRUESEAMS_SEAM_TYPES / $TRUESEAMS_STITCH_TYPES).
+/// A job is complete when its folder's marker holds the same fingerprint.
 struct JobFingerprint {
-  std::string plan, mesh, pattern, options;
+  std::string plan, mesh, pattern, options, tool;
   bool operator==(const JobFingerprint& o) const {
-    return plan == o.plan && mesh == o.mesh && pattern == o.pattern && options == o.options;
+    return plan == o.plan && mesh == o.mesh && pattern == o.pattern && options == o.options && tool == o.tool;
   }
 };
 

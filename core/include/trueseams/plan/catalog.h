@@ -44,6 +44,9 @@ struct StitchTypeInfo {
 struct Catalog {
   std::vector<SeamTypeInfo> seamTypes;
   std::vector<StitchTypeInfo> stitchTypes;
+  /// Hash (16 hex digits) of every table read into this catalog, in the order read: what
+  /// a result made with it depends on, for a batch's completion markers.
+  std::string fingerprint;
 
   /// The seam type a plan string names (any of its spellings, case-insensitive), or null.
   const SeamTypeInfo* findSeamType(const std::string& text) const;
