@@ -90,6 +90,66 @@ TEST_CASE("apply --frames: the 2D work once, each frame as a full run on it woul
   const auto same = plyPositions(dir + "/out/f0_same/fabric.ply");
   REQUIRE(turned.size() == same.size());
   for (size_t i = 0; i < same.size(); i += 97) CHECK((turned[i] - Vec3d(-same[i][1], same[i][0], same[i][2])).norm() < 1e-4);
+
+  // The same frames again into the same folders, one at a time (the run above lifted as
+  // many at once as there are cores), writing the PLY and the threads only: the same
+  // bytes, and the files this run did not write are gone rather than left from the other.
+  const std::string ply0 = test::slurp(dir + "/out/f1_turned/fabric.ply"), threads0 = test::slurp(dir + "/out/f1_turned/threads.obj");
+  const auto lean = test::runCli("apply " + dir + "/t_shape.json --frames '" + dir + "/frames/*.obj' --threads 1 --frame-files ply,threads -o " +
+                                 dir + "/out");
+  INFO(lean.err);
+  REQUIRE(lean.exitCode == 0);
+  CHECK(test::slurp(dir + "/out/f1_turned/fabric.ply") == ply0);
+  CHECK(test::slurp(dir + "/out/f1_turned/threads.obj") == threads0);
+  CHECK_FALSE(fs::exists(dir + "/out/f1_turned/fabric.obj"));
+  CHECK_FALSE(fs::exists(dir + "/out/f1_turned/rest_angles.txt"));
+  const std::string report = test::slurp(dir + "/out/f1_turned/report.json");
+  CHECK(report.find("\"rest_angle_edges\": null") != std::string::npos);
+  CHECK(report.find("\"threads.mtl\",\n    \"report.json\"") != std::string::npos);
+  CHECK(report.find("\"fabric.obj\"") == std::string::npos);
+
+  const auto unknown = test::runCli("apply " + dir + "/t_shape.json --frames '" + dir + "/frames/*.obj' --frame-files ply,stl -o " + dir + "/out5");
+  CHECK(unknown.exitCode == 2);
+  CHECK(unknown.err.find("unknown kind \"stl\"") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out5"));
+  const auto alone = test::runCli("apply " + dir + "/t_shape.json --frame-files ply -o " + dir + "/out6");
+  CHECK(alone.exitCode == 2);
+  CHECK(alone.err.find("--frame-files needs --frames") != std::string::npos);
+}
+
+TEST_CASE("liftFrame with the lift set up once gives the lift set up per frame", "[pipeline][frames]") {
+  const std::string dir = test::tempFolder("frames_setup");
+  REQUIRE(test::runCli("fixture tube --shape cylinder -o " + dir).exitCode == 0);
+  JobLoadResult jr = loadJob(dir + "/tube.json");
+  REQUIRE(jr.status.ok());
+  const PreparedFabric pf = prepareFabric(jr.job);
+  REQUIRE(pf.status.ok());
+  FrameReference ref;
+  REQUIRE(readFrameReference(jr.job.plan.meshPath, ref).ok());
+  writeMovedObj(jr.job.plan.meshPath, dir + "/bent.obj", [](const Vec3d& p) { return Vec3d(p[0], p[1] + 0.001 * p[2] * p[2], p[2]); });
+  FrameDrape frame;
+  REQUIRE(readFrame(dir + "/bent.obj", ref, frame).ok());
+  const LiftSetup setup = prepareLift(pf);
+  const LiftedFrame once = liftFrame(jr.job, pf, setup, frame);
+  const LiftedFrame each = liftFrame(jr.job, pf, frame);
+  REQUIRE(once.status.ok());
+  REQUIRE(each.status.ok());
+  REQUIRE(once.lifted.positions.size() == each.lifted.positions.size());
+  CHECK(once.lifted.positions == each.lifted.positions);
+  CHECK(once.lifted.threads == each.lifted.threads);
+  REQUIRE(once.lifted.restAngles.size() == each.lifted.restAngles.size());
+  // The setup is the plan's drape; the frame moved it: positions are the frame's, not the plan's.
+  const LiftedFabric plan = liftFabric(pf);
+  REQUIRE(plan.positions.size() == once.lifted.positions.size());
+  CHECK(plan.positions != once.lifted.positions);
+  ApplyOptions noAngles;
+  noAngles.restAngles = false;
+  const LiftedFrame lean = liftFrame(jr.job, pf, setup, frame, noAngles);
+  REQUIRE(lean.status.ok());
+  CHECK_FALSE(lean.lifted.restAnglesComputed);
+  CHECK(lean.lifted.restAngles.empty());
+  CHECK(lean.lifted.positions == once.lifted.positions);
+  CHECK(once.lifted.restAnglesComputed);
 }
 
 TEST_CASE("apply --frames refuses a frame that is not the garment moved, naming it, before writing anything",

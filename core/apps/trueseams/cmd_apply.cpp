@@ -6,10 +6,13 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
+#include <thread>
 
 #include "command.h"
 #include "trueseams/pipeline/apply.h"
 #include "trueseams/pipeline/frames.h"
+#include "trueseams/util/parallel.h"
 
 namespace trueseams::cli {
 namespace {
@@ -23,6 +26,7 @@ struct ApplyArgs {
   double freeEdge = 0;
   double maxNodes = ApplyOptions{}.maxFabricNodes;
   std::string frames;  ///< glob of animation frames, empty = the plan's own drape
+  std::string frameFiles = "all";  ///< files written per frame (OutputFiles, apply.h)
   int threads = 0;
 };
 
@@ -72,10 +76,16 @@ int run(const ApplyArgs& a) {
   // ends says so.
   opt.onStage = [t0](const StageTiming& st) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (elapsed > 1.0) std::cerr << "apply: " << st.stage << " done (" << st.seconds << " s, " << elapsed << " s so far)\n";
+    if (elapsed <= 1.0) return;
+    std::ostringstream line;  // one write: frames run concurrently
+    line << "apply: " << st.stage << " done (" << st.seconds << " s, " << elapsed << " s so far)\n";
+    std::cerr << line.str();
   };
   if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0) || a.threads < 0)
     return fail(2, "--support-edge, --free-edge, --max-nodes and --threads must be >= 0");
+  OutputFiles files;
+  if (Status st = parseOutputFiles(a.frameFiles, files); !st.ok()) return fail(2, "--frame-files: " + st.message);
+  if (a.frames.empty() && a.frameFiles != "all") return fail(2, "--frame-files needs --frames");
   FrameReference reference;
   std::vector<std::pair<std::string, std::string>> frames;
   if (!a.frames.empty())
@@ -84,27 +94,50 @@ int run(const ApplyArgs& a) {
   if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
   if (!frames.empty()) {
     // The 2D work once, then per frame: its drape, the lift, the files (pipeline/frames.h).
-    const double prepared = since(t0);
-    std::cout << "prepared " << pf.garment.pieces.size() << " pieces in " << prepared << " s\n";
-    for (const auto& [path, stem] : frames) {
-      const auto tf = std::chrono::steady_clock::now();
-      FrameDrape fd;
-      Status st = readFrame(path, reference, fd);
-      if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
-      const double readSeconds = since(tf);
-      const LiftedFrame lfr = liftFrame(jr.job, pf, fd, opt);
-      if (!lfr.status.ok()) return fail(static_cast<int>(lfr.status.code), lfr.status.message);
-      const auto tw = std::chrono::steady_clock::now();
-      const std::string dir = (std::filesystem::path(a.outDir) / stem).string();
-      st = writeApplyOutputs(dir, jr.job, pf, lfr.lifted,
-                             {{"read frame", readSeconds}, {"frame drape", lfr.loadSeconds}, {"frame support refinement", lfr.refineSeconds}},
-                             a.threadTubes, path, a.threads);
-      if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
-      double liftSeconds = 0;
-      for (const auto& t : lfr.lifted.timings) liftSeconds += t.seconds;
-      std::cout << "frame " << path << " -> " << dir << ": read " << readSeconds << " s, drape " << lfr.loadSeconds
-                << " s, refinement " << lfr.refineSeconds << " s, lift " << liftSeconds << " s, write " << since(tw) << " s, " << since(tf) << " s in all\n";
-      if (!lfr.lifted.normals.status.ok()) std::cout << "warning: " << path << ": normal field: " << lfr.lifted.normals.status.message << "\n";
+    std::cout << "prepared " << pf.garment.pieces.size() << " pieces in " << since(t0) << " s\n";
+    const LiftSetup setup = prepareLift(pf);
+    opt.restAngles = files.restAngles;
+    // Frames are independent once the 2D work is done: up to --threads of them are lifted
+    // and written at once, each on one thread (the same bytes as one after the other), and
+    // reported in order.
+    const int workers = std::max(1, a.threads > 0 ? a.threads : static_cast<int>(std::thread::hardware_concurrency()));
+    ApplyOptions frameOpt = opt;
+    frameOpt.threads = 1;
+    struct FrameRun {
+      Status status;
+      std::string line, warning;
+    };
+    for (size_t first = 0; first < frames.size(); first += static_cast<size_t>(workers)) {
+      const size_t count = std::min(frames.size() - first, static_cast<size_t>(workers));
+      std::vector<FrameRun> runs(count);
+      parallelFor(count, workers, [&](size_t i) {
+        const auto& [path, stem] = frames[first + i];
+        FrameRun& fr = runs[i];
+        const auto tf = std::chrono::steady_clock::now();
+        FrameDrape fd;
+        fr.status = readFrame(path, reference, fd);
+        if (!fr.status.ok()) return;
+        const double readSeconds = since(tf);
+        const LiftedFrame lfr = liftFrame(jr.job, pf, setup, fd, frameOpt);
+        if (!(fr.status = lfr.status).ok()) return;
+        const auto tw = std::chrono::steady_clock::now();
+        const std::string dir = (std::filesystem::path(a.outDir) / stem).string();
+        fr.status = writeApplyOutputs(dir, jr.job, pf, lfr.lifted,
+                                      {{"read frame", readSeconds}, {"frame drape", lfr.loadSeconds}, {"frame support refinement", lfr.refineSeconds}},
+                                      a.threadTubes, path, 1, files);
+        if (!fr.status.ok()) return;
+        double liftSeconds = 0;
+        for (const auto& t : lfr.lifted.timings) liftSeconds += t.seconds;
+        std::ostringstream line;
+        line << "frame " << path << " -> " << dir << ": read " << readSeconds << " s, drape " << lfr.loadSeconds << " s, refinement "
+             << lfr.refineSeconds << " s, lift " << liftSeconds << " s, write " << since(tw) << " s, " << since(tf) << " s in all\n";
+        fr.line = line.str();
+        if (!lfr.lifted.normals.status.ok()) fr.warning = "warning: " + path + ": normal field: " + lfr.lifted.normals.status.message + "\n";
+      });
+      for (const FrameRun& fr : runs) {
+        if (!fr.status.ok()) return fail(static_cast<int>(fr.status.code), fr.status.message);
+        std::cout << fr.line << fr.warning;
+      }
     }
     std::cout << "wrote " << frames.size() << " frames in " << since(t0) << " s\n";
     return 0;
@@ -141,7 +174,10 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_option("--frames", args->frames,
                   "Animation frames (a glob, quoted: 'frames/*.obj'): the garment's vertices moved; the 2D work is done "
                   "once and each frame is lifted into OUTDIR/<frame name>/");
-  sub->add_option("--threads", args->threads, "Threads for the work done per piece and for writing (0 = every core); the output is the same")
+  sub->add_option("--frame-files", args->frameFiles,
+                  "Files written per frame, comma-separated: ply, obj, rest_angles, threads, or all (report.json always)")
+      ->capture_default_str();
+  sub->add_option("--threads", args->threads, "Threads for the work done per piece, for writing, and frames lifted at once (0 = every core); the output is the same")
       ->capture_default_str();
   sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")
       ->capture_default_str();

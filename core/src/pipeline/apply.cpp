@@ -213,13 +213,43 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
   return liftFabric(prepared, prepared.garment, options);
 }
 
+LiftSetup prepareLift(const PreparedFabric& prepared) {
+  Stopwatch sw;
+  LiftSetup setup;
+  setup.surface = lift::buildSeamedSurface(prepared.garment);
+  setup.problem = lift::prepareNormalField(setup.surface, lift::triangleMaxHeights(setup.surface, prepared.nodes));
+  setup.seconds = sw.seconds();
+  return setup;
+}
+
+namespace {
+
+LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& surface,
+                    const lift::NormalFieldProblem& problem, double setupSeconds, const ApplyOptions& options);
+
+}  // namespace
+
 LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const ApplyOptions& options) {
-  LiftedFabric out;
   Stopwatch sw;
   const lift::SeamedSurface surface = lift::buildSeamedSurface(drape);
-  const std::vector<double> hmax = lift::triangleMaxHeights(surface, prepared.nodes);
-  const lift::NormalFieldProblem problem = lift::prepareNormalField(surface, hmax);
-  record(out.timings, options, {"seamed surface", sw.seconds()});
+  const lift::NormalFieldProblem problem = lift::prepareNormalField(surface, lift::triangleMaxHeights(surface, prepared.nodes));
+  return liftOn(prepared, surface, problem, sw.seconds(), options);
+}
+
+LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const LiftSetup& setup,
+                        const ApplyOptions& options) {
+  Stopwatch sw;
+  lift::SeamedSurface surface = setup.surface;
+  lift::updateSurfacePositions(surface, drape);
+  return liftOn(prepared, surface, setup.problem, sw.seconds(), options);
+}
+
+namespace {
+
+LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& surface,
+                    const lift::NormalFieldProblem& problem, double setupSeconds, const ApplyOptions& options) {
+  LiftedFabric out;
+  record(out.timings, options, {"seamed surface", setupSeconds});
   Stopwatch sn;
   out.normals = lift::solveNormalField(problem, surface, options.normals);
   record(out.timings, options, {"normal field", sn.seconds()});
@@ -241,7 +271,8 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, co
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
     record(out.timings, options, {"threads", st.seconds()});
   }
-  if (!prepared.restNodes.empty()) {
+  if (options.restAngles && !prepared.restNodes.empty()) {
+    out.restAnglesComputed = true;
     Stopwatch sr;
     // §7.2: the fold's own bending, apart from the drape's.
     lift::LiftResult flat = lift::liftNodes(surface, out.normals.normals, prepared.restNodes);
@@ -260,11 +291,11 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, co
       out.restAngles = lift::ironingRestAngles(tris, out.positions, flat.positions);
     }
     record(out.timings, options, {"rest angles", sr.seconds()});
+  } else if (options.restAngles) {
+    out.restAnglesComputed = true;  // no nodes, no angles
   }
   return out;
 }
-
-namespace {
 
 void put(std::string& s, const void* p, size_t n) { s.append(static_cast<const char*>(p), n); }
 template <class T>
@@ -385,9 +416,29 @@ std::string restAnglesText(const LiftedFabric& lf) {
 
 }  // namespace
 
+Status parseOutputFiles(const std::string& list, OutputFiles& out) {
+  OutputFiles f{false, false, false, false};
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    const std::string word = list.substr(start, comma - start);
+    if (word == "all") f = OutputFiles{};
+    else if (word == "ply") f.fabricPly = true;
+    else if (word == "obj") f.fabricObj = true;
+    else if (word == "rest_angles") f.restAngles = true;
+    else if (word == "threads") f.threads = true;
+    else
+      return Status::failure(ExitCode::BadInput, "output files \"" + list + "\": unknown kind \"" + word +
+                                                     "\" (known: ply, obj, rest_angles, threads, all)");
+    start = comma + 1;
+  }
+  out = f;
+  return Status::success();
+}
+
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& pf,
                          const LiftedFabric& lf, const std::vector<StageTiming>& extraTimings, bool threadTubes,
-                         const std::string& framePath, int threads) {
+                         const std::string& framePath, int threads, const OutputFiles& files) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(outDir, ec);
@@ -397,11 +448,13 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   std::string ply, obj, angles, threadsText;
   std::vector<std::string> opNames;
   for (const auto& op : pf.sewing.operations) opNames.push_back(op.name);
-  parallelInvoke(threads, {[&] { ply = fabricPly(job, pf, lf); }, [&] { obj = fabricObj(job, pf, lf); },
-                           [&] { angles = restAnglesText(lf); },
+  const bool withThreads = files.threads && !pf.stitching.threads.empty();
+  const bool withAngles = files.restAngles && lf.restAnglesComputed;
+  parallelInvoke(threads, {[&] { if (files.fabricPly) ply = fabricPly(job, pf, lf); },
+                           [&] { if (files.fabricObj) obj = fabricObj(job, pf, lf); },
+                           [&] { if (withAngles) angles = restAnglesText(lf); },
                            [&] {
-                             if (!pf.stitching.threads.empty())
-                               threadsText = stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl");
+                             if (withThreads) threadsText = stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl");
                            }});
 
   nlohmann::ordered_json r;
@@ -441,7 +494,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                  {"max_band_edge", maxBandEdge},
                  {"support_vertices_before", pf.refinement.verticesBefore},
                  {"support_vertices_after", pf.refinement.verticesAfter},
-                 {"rest_angle_edges", lf.restAngles.size()},
+                 {"rest_angle_edges", lf.restAnglesComputed ? nlohmann::ordered_json(lf.restAngles.size()) : nlohmann::ordered_json()},
                  {"threads", pf.stitching.threads.size()},
                  {"thread_pairs_slid_apart", lf.threadsSeparated},
                  {"stitch_nodes", [&] {
@@ -552,16 +605,32 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   }
 
   const std::string dir = fs::path(outDir).string();
-  std::vector<std::pair<std::string, std::string>> files{
-      {"fabric.ply", ply}, {"fabric.obj", obj}, {"rest_angles.txt", angles}, {"report.json", r.dump(2) + "\n"}};
-  if (!pf.stitching.threads.empty()) {
-    files.push_back({"threads.obj", threadsText});
-    files.push_back({"threads.mtl", stitch::threadsMtl(pf.stitching)});
-    if (threadTubes) files.push_back({"threads_tubes.ply", stitch::threadTubesPly(pf.stitching, lf.threads)});
+  std::vector<std::pair<std::string, std::string>> written;
+  if (files.fabricPly) written.push_back({"fabric.ply", std::move(ply)});
+  if (files.fabricObj) written.push_back({"fabric.obj", std::move(obj)});
+  if (withAngles) written.push_back({"rest_angles.txt", std::move(angles)});
+  if (withThreads) {
+    written.push_back({"threads.obj", std::move(threadsText)});
+    written.push_back({"threads.mtl", stitch::threadsMtl(pf.stitching)});
+    if (threadTubes) written.push_back({"threads_tubes.ply", stitch::threadTubesPly(pf.stitching, lf.threads)});
   }
-  for (const auto& [name, content] : files) {
+  {
+    nlohmann::ordered_json names = nlohmann::ordered_json::array();
+    for (const auto& w : written) names.push_back(w.first);
+    names.push_back("report.json");
+    r["files"] = names;
+  }
+  written.push_back({"report.json", r.dump(2) + "\n"});
+  for (const auto& [name, content] : written) {
     Status st = writeFileAtomic((fs::path(dir) / name).string(), content);
     if (!st.ok()) return st;
+  }
+  // This run's files only: a file of ours it did not write is an earlier run's and would
+  // not match this report (a frame written again with fewer files).
+  for (const char* name : {"fabric.ply", "fabric.obj", "rest_angles.txt", "threads.obj", "threads.mtl", "threads_tubes.ply"}) {
+    bool ours = false;
+    for (const auto& w : written) ours = ours || w.first == name;
+    if (!ours) fs::remove(fs::path(dir) / name, ec);
   }
   return Status::success();
 }

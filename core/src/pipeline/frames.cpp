@@ -83,6 +83,11 @@ Status readFrame(const std::string& path, const FrameReference& reference, Frame
 }
 
 LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameDrape& frame, const ApplyOptions& options) {
+  return liftFrame(job, prepared, prepareLift(prepared), frame, options);
+}
+
+LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const LiftSetup& setup, const FrameDrape& frame,
+                      const ApplyOptions& options) {
   LiftedFrame out;
   const auto t0 = std::chrono::steady_clock::now();
   JobLoadOptions lo;
@@ -141,7 +146,7 @@ LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const Fram
     }
   }
   out.refineSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  out.lifted = liftFabric(prepared, out.drape, options);
+  out.lifted = liftFabric(prepared, out.drape, setup, options);
   if (!out.lifted.status.ok()) out.status = Status::failure(out.lifted.status.code, formatLocated(frame.path, "", out.lifted.status.message));
   return out;
 }

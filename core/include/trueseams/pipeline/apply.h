@@ -61,6 +61,9 @@ struct ApplyOptions {
   /// capture widths, fold/capture_widths.h).
   double bandLayers = 3;
   lift::NormalFieldOptions normals;
+  /// Compute the ironing rest angles (§7.2) when lifting. Off: LiftedFabric::restAngles
+  /// stays empty (frames that do not write rest_angles.txt save ~0.5 s each on the skirt).
+  bool restAngles = true;
   /// Threads for the work that is independent per piece (allowance outlines, fabric
   /// meshing, node supports) and for formatting the output files: 0 = every core, 1 = one.
   /// The output does not depend on it.
@@ -101,6 +104,7 @@ struct LiftedFabric {
   /// Ironing rest angles (§7.2) of the fabric edges the seams fold, node indices as in
   /// `positions`.
   std::vector<lift::RestAngle> restAngles;
+  bool restAnglesComputed = false;       ///< false when ApplyOptions::restAngles was off
   lift::NormalFieldResult normals;       ///< the optimised field and its diagnostics
   /// World polyline of every thread of PreparedFabric::stitching, mm.
   std::vector<std::vector<Vec3d>> threads;
@@ -111,6 +115,19 @@ struct LiftedFabric {
   Status status;
 };
 
+/// What the 3D work needs of the prepared fabric whatever the drape: the seamed surface's
+/// connectivity and Eq. 9's unknowns and constrained edges (lift/normal_field.h
+/// prepareNormalField: they depend on which triangles carry lifted nodes, not on where the
+/// triangles are). Built once for all the frames of an animation (pipeline/frames.h).
+struct LiftSetup {
+  lift::SeamedSurface surface;       ///< world positions of prepared.garment
+  lift::NormalFieldProblem problem;
+  double seconds = 0;
+};
+
+/// The drape-independent part of liftFabric, for `prepared` (from prepareFabric).
+LiftSetup prepareLift(const PreparedFabric& prepared);
+
 /// The 3D work: normal field on the seamed surface (restricted to triangles that carry
 /// nodes with h != 0) and the lift of every node.
 LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options = {});
@@ -118,6 +135,26 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
 /// The same on another drape of prepared.garment (an animation frame, pipeline/frames.h):
 /// `drape` has its pieces, connectivity, pattern and world ids, other world positions.
 LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const ApplyOptions& options = {});
+
+/// The same with the setup done once (prepareLift(prepared)): gives what the overload above
+/// gives, without rebuilding the surface and the problem. `setup` is not modified.
+LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const LiftSetup& setup,
+                        const ApplyOptions& options = {});
+
+/// Which files writeApplyOutputs writes besides report.json (always written). An
+/// animation's frames often need only the moved fabric and its threads: the text OBJ is
+/// nearly three times the binary PLY (skirt: 134 MB against 48 MB) and most of a frame's
+/// writing time.
+struct OutputFiles {
+  bool fabricPly = true;   ///< fabric.ply
+  bool fabricObj = true;   ///< fabric.obj
+  bool restAngles = true;  ///< rest_angles.txt (needs LiftedFabric::restAnglesComputed)
+  bool threads = true;     ///< threads.obj, threads.mtl (and threads_tubes.ply) when there are threads
+};
+
+/// Reads a comma-separated list of file kinds ("ply", "obj", "rest_angles", "threads"; "all"
+/// for every one) into `out`; BadInput naming the unknown word otherwise (`out` untouched).
+Status parseOutputFiles(const std::string& list, OutputFiles& out);
 
 /// Writes OUTDIR/rest_angles.txt too: the ironing rest angle (§7.2) of every fabric edge
 /// the seams fold ("v0 v1 angle", vertex indices of fabric.ply from 0, radians, > 0 when the
@@ -130,9 +167,11 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, co
 /// (stitch/thread_output.h) and, when `threadTubes`, OUTDIR/threads_tubes.ply. Each file
 /// is written atomically; creates OUTDIR. `framePath`, when given, is the animation frame
 /// `lf` was lifted on (pipeline/frames.h), recorded in report.json as "frame". `threads` as
-/// ApplyOptions::threads, for formatting the files (same bytes on any count).
+/// ApplyOptions::threads, for formatting the files (same bytes on any count). `files` picks
+/// the files; report.json lists those written under "files".
 Status writeApplyOutputs(const std::string& outDir, const Job& job, const PreparedFabric& prepared,
                          const LiftedFabric& lifted, const std::vector<StageTiming>& extraTimings = {},
-                         bool threadTubes = false, const std::string& framePath = "", int threads = 0);
+                         bool threadTubes = false, const std::string& framePath = "", int threads = 0,
+                         const OutputFiles& files = {});
 
 }  // namespace trueseams

@@ -59,4 +59,10 @@ struct LiftedFrame {
 LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameDrape& frame,
                       const ApplyOptions& options = {});
 
+/// The same with the drape-independent setup done once for every frame
+/// (prepareLift(prepared), pipeline/apply.h): the same result, ~0.4 s less per frame on
+/// the skirt. Frames may be lifted concurrently: nothing shared is modified.
+LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const LiftSetup& setup, const FrameDrape& frame,
+                      const ApplyOptions& options = {});
+
 }  // namespace trueseams
