@@ -19,6 +19,7 @@
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
+#include "trueseams/util/error.h"
 #include "trueseams/util/parallel.h"
 
 namespace trueseams {
@@ -297,9 +298,6 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
   return out;
 }
 
-void put(std::string& s, const void* p, size_t n) { s.append(static_cast<const char*>(p), n); }
-template <class T>
-void put(std::string& s, T v) { put(s, &v, sizeof v); }
 
 std::uint8_t byte(double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }
 
@@ -314,26 +312,37 @@ std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabr
        "property int piece\nproperty float height\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
        "property uchar wrong_red\nproperty uchar wrong_green\nproperty uchar wrong_blue\n"
        "element face " + std::to_string(nf) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  // Records written in place (a frame writes ~50 MB of them: appending field by field was
+  // most of its formatting time). Little-endian hosts only, as the header says.
+  constexpr size_t kVertex = 5 * 4 + 4 + 4 + 6, kFace = 1 + 3 * 4;
   std::string s = h;
-  s.reserve(h.size() + nv * 35 + nf * 13);
+  s.resize(h.size() + nv * kVertex + nf * kFace);
+  char* w = s.data() + h.size();
+  auto write = [&w](const auto v) {
+    std::memcpy(w, &v, sizeof v);
+    w += sizeof v;
+  };
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& m = pf.fabric[pi];
     const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
+    const std::uint8_t colour[6] = {byte(fab.right[0]), byte(fab.right[1]), byte(fab.right[2]),
+                                    byte(fab.wrong[0]), byte(fab.wrong[1]), byte(fab.wrong[2])};
     for (size_t n = 0; n < m.positions.size(); ++n) {
       const Vec3d& p = lf.positions[pf.nodeOffset[pi] + n];
-      put(s, float(p[0])); put(s, float(p[1])); put(s, float(p[2]));
-      put(s, float(m.positions[n][0])); put(s, float(m.positions[n][1]));
-      put(s, std::int32_t(pi));
-      put(s, float(m.height[n]));
-      for (double c : fab.right) put(s, byte(c));
-      for (double c : fab.wrong) put(s, byte(c));
+      write(float(p[0])); write(float(p[1])); write(float(p[2]));
+      write(float(m.positions[n][0])); write(float(m.positions[n][1]));
+      write(std::int32_t(pi));
+      write(float(m.height[n]));
+      std::memcpy(w, colour, sizeof colour);
+      w += sizeof colour;
     }
   }
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi)
     for (const auto& t : pf.fabric[pi].triangles) {
-      put(s, std::uint8_t(3));
-      for (int k = 0; k < 3; ++k) put(s, std::int32_t(t[k] + pf.nodeOffset[pi]));
+      write(std::uint8_t(3));
+      for (int k = 0; k < 3; ++k) write(std::int32_t(t[k] + pf.nodeOffset[pi]));
     }
+  TRUESEAMS_ASSERT(w == s.data() + s.size(), "fabric.ply records do not fill the size computed for them");
   return s;
 }
 
