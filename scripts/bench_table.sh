@@ -83,10 +83,18 @@ for k, a in ((1, 0.05), (2, 0.10)):  # sway: turned about the vertical axis, mor
             out.append(l)
     open(f"{sys.argv[2]}/f{k}.obj", "w").write("\n".join(out))
 PY
-  echo
-  echo "frames (skirt, apply --frames, 3 frames):"
-  /usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$here/tests/data/plans/garmentcode-skirt.json" \
-    --frames "$work/frames/*.obj" -o "$work/frames_out" 2>/dev/null | grep -E "^(prepared|frame|wrote)" | sed "s|$work/||g"
-  read -r wall maxkb < "$work/time.txt"
-  echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
+  # Every file a full run writes, then the fabric PLY and the threads only (--frame-files);
+  # one frame at a time, then as many at once as there are cores.
+  for files in all ply,threads; do
+    for t in 1 0; do
+      echo
+      echo "frames (skirt, apply --frames, 3 frames, --frame-files $files, --threads $t):"
+      rm -rf "$work/frames_out"
+      /usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$here/tests/data/plans/garmentcode-skirt.json" \
+        --frames "$work/frames/*.obj" --frame-files "$files" --threads "$t" -o "$work/frames_out" 2>/dev/null |
+        grep -E "^(prepared|frame|wrote)" | sed "s|$work/||g"
+      read -r wall maxkb < "$work/time.txt"
+      echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
+    done
+  done
 fi

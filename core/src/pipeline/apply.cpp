@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -454,17 +455,26 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   if (ec) return Status::failure(ExitCode::WriteFailed, formatLocated(outDir, "", "cannot create folder: " + ec.message()));
 
   Stopwatch sw;
-  std::string ply, obj, angles, threadsText;
   std::vector<std::string> opNames;
   for (const auto& op : pf.sewing.operations) opNames.push_back(op.name);
   const bool withThreads = files.threads && !pf.stitching.threads.empty();
   const bool withAngles = files.restAngles && lf.restAnglesComputed;
-  parallelInvoke(threads, {[&] { if (files.fabricPly) ply = fabricPly(job, pf, lf); },
-                           [&] { if (files.fabricObj) obj = fabricObj(job, pf, lf); },
-                           [&] { if (withAngles) angles = restAnglesText(lf); },
-                           [&] {
-                             if (withThreads) threadsText = stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl");
-                           }});
+  // Each file formatted, written and let go by one task: at most `threads` of them are in
+  // memory at once (the skirt's fabric.obj alone is 134 MB), not all of them.
+  std::vector<std::pair<std::string, std::function<std::string()>>> jobs;
+  if (files.fabricPly) jobs.push_back({"fabric.ply", [&] { return fabricPly(job, pf, lf); }});
+  if (files.fabricObj) jobs.push_back({"fabric.obj", [&] { return fabricObj(job, pf, lf); }});
+  if (withAngles) jobs.push_back({"rest_angles.txt", [&] { return restAnglesText(lf); }});
+  if (withThreads) {
+    jobs.push_back({"threads.obj", [&] { return stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl"); }});
+    jobs.push_back({"threads.mtl", [&] { return stitch::threadsMtl(pf.stitching); }});
+    if (threadTubes) jobs.push_back({"threads_tubes.ply", [&] { return stitch::threadTubesPly(pf.stitching, lf.threads); }});
+  }
+  const std::string dir = fs::path(outDir).string();
+  std::vector<Status> wrote(jobs.size());
+  parallelFor(jobs.size(), threads, [&](size_t k) { wrote[k] = writeFileAtomic((fs::path(dir) / jobs[k].first).string(), jobs[k].second()); });
+  for (const Status& st : wrote)  // the first file that failed, whatever the threads
+    if (!st.ok()) return st;
 
   nlohmann::ordered_json r;
   r["format"] = "trueseams/apply-report/1";
@@ -597,7 +607,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   // A frame's 2D work was done once for every frame: it is not this frame's time.
   if (framePath.empty()) addTimings(pf.timings);
   addTimings(lf.timings);
-  timings["format outputs"] = sw.seconds();
+  timings["write outputs"] = sw.seconds();
   total += sw.seconds();
   timings["total"] = total;
   r["timings_s"] = timings;
@@ -613,32 +623,18 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
     r["warnings"] = warnings;
   }
 
-  const std::string dir = fs::path(outDir).string();
-  std::vector<std::pair<std::string, std::string>> written;
-  if (files.fabricPly) written.push_back({"fabric.ply", std::move(ply)});
-  if (files.fabricObj) written.push_back({"fabric.obj", std::move(obj)});
-  if (withAngles) written.push_back({"rest_angles.txt", std::move(angles)});
-  if (withThreads) {
-    written.push_back({"threads.obj", std::move(threadsText)});
-    written.push_back({"threads.mtl", stitch::threadsMtl(pf.stitching)});
-    if (threadTubes) written.push_back({"threads_tubes.ply", stitch::threadTubesPly(pf.stitching, lf.threads)});
-  }
   {
     nlohmann::ordered_json names = nlohmann::ordered_json::array();
-    for (const auto& w : written) names.push_back(w.first);
+    for (const auto& jb : jobs) names.push_back(jb.first);
     names.push_back("report.json");
     r["files"] = names;
   }
-  written.push_back({"report.json", r.dump(2) + "\n"});
-  for (const auto& [name, content] : written) {
-    Status st = writeFileAtomic((fs::path(dir) / name).string(), content);
-    if (!st.ok()) return st;
-  }
+  if (Status st = writeFileAtomic((fs::path(dir) / "report.json").string(), r.dump(2) + "\n"); !st.ok()) return st;
   // This run's files only: a file of ours it did not write is an earlier run's and would
   // not match this report (a frame written again with fewer files).
   for (const char* name : {"fabric.ply", "fabric.obj", "rest_angles.txt", "threads.obj", "threads.mtl", "threads_tubes.ply"}) {
     bool ours = false;
-    for (const auto& w : written) ours = ours || w.first == name;
+    for (const auto& jb : jobs) ours = ours || jb.first == name;
     if (!ours) fs::remove(fs::path(dir) / name, ec);
   }
   return Status::success();
