@@ -69,7 +69,7 @@ double signedAngle(const Vec2d& a, const Vec2d& b) {
 
 }  // namespace
 
-TEST_CASE("cyclic armholes share one normal across each underarm and slide along the shoulder seams",
+TEST_CASE("cyclic armholes share one normal across each underarm, slide along the shoulder seams, and tear nothing",
           "[fold][slow]") {
   const std::string dir = test::tempFolder("multi_chunk_shirt");
   REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
@@ -132,5 +132,34 @@ TEST_CASE("cyclic armholes share one normal across each underarm and slide along
   CHECK(armholes == 4);  // two armholes, two sides each
   CHECK(shared == 4);     // both underarms, body and sleeve
   WARN("shoulder transitions sharing a normal along the earlier seam: " << along << " of 4");
+
+  // No tears at the junctions: the folds map neighbouring fabric nodes to neighbouring
+  // places. A fabric edge whose two nodes end on one piece lies there at most a few times
+  // its cut length (a fold turns it, never stretches it). Where a capture stopped inside
+  // an allowance (an end extension cut short at the sleeve's underarm, the armhole's
+  // capture short of the corner the sleeve-top seam turned under at the shoulder point),
+  // neighbours 0.1 mm apart were sent 6-40 mm and a layer apart: 174 such triangles.
+  int torn = 0;
+  double worst = 0;
+  for (const FabricMesh& fm : pf.fabric) {
+    auto where = [&](int n) {
+      const NodeSupport& s = fm.support[n];
+      const Piece& p = g.pieces[s.piece];
+      Vec2d q(0, 0);
+      int k = 0;
+      for (auto v : p.mesh.fv_range(FaceHandle(s.triangle))) q += s.bary[k++] * p.pattern(v);
+      return q;
+    };
+    for (const auto& t : fm.triangles)
+      for (int e = 0; e < 3; ++e) {
+        const int a = t[e], b = t[(e + 1) % 3];
+        if (fm.support[a].piece != fm.support[b].piece) continue;
+        const double cut = (fm.positions[a] - fm.positions[b]).norm(), folded = (where(a) - where(b)).norm();
+        worst = std::max(worst, folded - 5 * cut);
+        if (folded > 5 * cut + 3.0) ++torn;
+      }
+  }
+  INFO("fabric edges stretched by the folds: " << torn << ", worst " << worst << " mm beyond 5 x their cut length");
+  CHECK(torn == 0);
   std::filesystem::remove_all(dir);
 }

@@ -322,6 +322,7 @@ class Sewing {
         if (!allOut[s]) outside[s] = region.outside[s] + widest_;
       }
     }
+    extendToCutEdges(op.seamline, inside, outside);
     pinEndsOnEarlierSeams(op.seamline);
     shareTransitionNormals(ro, op.seamline);
     for (int s = 0; s < sides; ++s) {
@@ -340,6 +341,17 @@ class Sewing {
       }
     }
 
+    // Beyond the seamline the capture reaches the allowance's own cut edge, wherever earlier
+    // folds put it (then the normals again, for the wider μ_max).
+    for (int s = 0; s < sides; ++s) {
+      if (allOut[s]) continue;
+      const double reach = allowanceReach(op.seamline.sides[s], inside[s], outside[s]);
+      if (!(reach > outside[s])) continue;
+      outside[s] = reach;
+      auto& side = op.seamline.sides[s];
+      op.figures.normals[s] = seamline::optimizeSeamlineNormals(side, std::max(inside[s], outside[s]), opt_.normals);
+      if (!op.figures.normals[s].status.ok()) return fail("side " + std::string(1, "AB"[s]) + ": " + op.figures.normals[s].status.message);
+    }
     op.capturesAllOutside = allOut;
     for (int attempt = 0;; ++attempt) {
       for (int s = 0; s < sides; ++s)
@@ -420,6 +432,89 @@ class Sewing {
     }
     ops_.back().figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return Status::success();
+  }
+
+  /// How far beyond `side`'s seamline its allowance reaches: per stretch of 2 resolutions
+  /// along the seamline, the largest u up to which allowance nodes of the side's pieces
+  /// follow each other from the seamline without a gap; at least `outside`, at most two
+  /// allowance widths more. Past the nominal width lie the corners of neighbouring
+  /// allowances that earlier seams turned under at this one's ends (the shirt's shoulder
+  /// point: the sleeve top seam folds the armhole allowance's corner under, up to 21 mm
+  /// from the armhole seamline): cut short, the capture would fold part of that layer and
+  /// leave the rest where it lay, 30 mm and a layer apart.
+  double allowanceReach(const seamline::SeamlineSide& side, double inside, double outside) {
+    const double cap = outside + 2 * widest_, gap = 3 * res_, bin = 2 * res_;
+    const seamline::SeamlineLocator wide(side, inside, cap);
+    rebuildNodesOnPieces();
+    std::vector<int> pieces(side.vertexPiece);
+    std::sort(pieces.begin(), pieces.end());
+    pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
+    std::vector<std::pair<long long, double>> hits;  // (stretch, u)
+    for (int piece : pieces) {
+      if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
+      for (int gid : nodesOnPiece_[piece]) {
+        const auto c = wide.locate(piece, state_[gid].position);
+        if (!c || !(c->u > 0) || insidePiece(piece, state_[gid].position)) continue;
+        hits.push_back({static_cast<long long>(std::floor(side.arcLength(c->segment, c->alpha) / bin)), c->u});
+      }
+    }
+    std::sort(hits.begin(), hits.end());
+    double reach = outside;
+    for (size_t i = 0; i < hits.size();) {
+      double r = 0;
+      size_t j = i;
+      for (; j < hits.size() && hits[j].first == hits[i].first; ++j)
+        if (hits[j].second - r <= gap) r = std::max(r, hits[j].second);
+      reach = std::max(reach, std::min(cap, r + res_));
+      i = j;
+    }
+    return reach;
+  }
+
+  /// Past an open end the crease runs on through the neighbouring allowance to the cut edge
+  /// (a seam is pressed along its whole cut length). Where the next edge leaves the seam at
+  /// a shallow angle θ that allowance runs on for about w / sin θ, beyond the default
+  /// extension: cut short there, the capture would fold a node and leave its neighbour flat
+  /// (the shirt's sleeve underarm: one node folded under by the underarm seam, the next one
+  /// only by the armhole, 6 mm and two layers apart). So each open end's extension reaches
+  /// the last allowance node of its piece in the capture strip past it that fabric joins
+  /// to the end without a gap, up to ten allowance widths.
+  void extendToCutEdges(seamline::Seamline& sl, const std::array<double, 2>& inside, const std::array<double, 2>& outside) {
+    rebuildNodesOnPieces();
+    const double gap = 3 * res_, cap = 10 * widest_ + 2 * res_;
+    for (int s = 0; s < sl.sideCount; ++s) {
+      auto& side = sl.sides[s];
+      if (side.closed || side.points.size() < 2) continue;
+      const double half = std::max(inside[s], outside[s]);
+      for (int end = 0; end < 2; ++end) {
+        double& extend = end == 0 ? side.extendBefore : side.extendAfter;
+        if (!(extend > 0)) continue;
+        const size_t last = side.points.size() - 1;
+        const Vec2d p0 = end == 0 ? side.points[0] : side.points[last];
+        Vec2d d = end == 0 ? side.points[0] - side.points[1] : side.points[last] - side.points[last - 1];
+        const double len = d.norm();
+        if (!(len > 0)) continue;
+        d /= len;
+        const int piece = end == 0 ? side.vertexPiece[0] : side.vertexPiece[last];
+        if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
+        std::vector<double> along;
+        for (int gid : nodesOnPiece_[piece]) {
+          const Vec2d q = state_[gid].position - p0;
+          const double t = q | d;
+          if (!(t > 0) || t > cap) continue;
+          if (std::abs(d[0] * q[1] - d[1] * q[0]) > half) continue;
+          if (insidePiece(piece, state_[gid].position)) continue;  // never captured past an end
+          along.push_back(t);
+        }
+        std::sort(along.begin(), along.end());
+        double reach = 0;
+        for (double t : along) {
+          if (t - reach > gap) break;
+          reach = t;
+        }
+        extend = std::max(extend, std::min(cap, reach + res_));
+      }
+    }
   }
 
   /// Where a side ends on a seam sewn before, its normal there runs along that seam
