@@ -132,7 +132,7 @@ BatchJobOutcome runJob(const BatchJob& job, const BatchOptions& options) {
 JobFingerprintResult fingerprintJob(const std::string& planPath, const std::string& options) {
   JobFingerprintResult r;
   r.fingerprint.options = options;
-  r.fingerprint.tool = std::string("trueseams " TRUESEAMS_VERSION ", tables fnv1a64:") + defaultCatalog().fingerprint;
+  r.fingerprint.tool = toolFingerprint();
   r.status = hashFile(planPath, r.fingerprint.plan);
   if (!r.status.ok()) return r;
   const PlanReadResult pr = readPlan(planPath);

@@ -246,4 +246,8 @@ const Catalog& defaultCatalog() {
   return catalog;
 }
 
+std::string toolFingerprint(const Catalog& catalog) {
+  return std::string("trueseams " TRUESEAMS_VERSION ", tables fnv1a64:") + catalog.fingerprint;
+}
+
 }  // namespace trueseams

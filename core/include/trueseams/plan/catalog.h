@@ -75,6 +75,11 @@ Status addStitchTypeTables(const std::vector<std::string>& paths, Catalog& out);
 /// reported by defaultCatalogStatus() instead (the shipped types are then used alone).
 const Catalog& defaultCatalog();
 
+/// "trueseams <version>, tables fnv1a64:<catalog.fingerprint>": what a result made with
+/// `catalog` depends on besides its input files and options, so a stored result (a batch's
+/// completion marker, a cached prepared fabric) is redone after an upgrade or a table edit.
+std::string toolFingerprint(const Catalog& catalog = defaultCatalog());
+
 /// Ok, or why the user's tables of $TRUESEAMS_SEAM_TYPES or $TRUESEAMS_STITCH_TYPES could
 /// not be added.
 const Status& defaultCatalogStatus();
