@@ -1,0 +1,106 @@
+#pragma once
+// The 2D work of a job (prepareFabric, pipeline/apply.h) kept on disk, so that a later
+// `apply --frames` run of the same plan lifts its frames without redoing it (issue 12).
+// A cache is only ever a shortcut: it is checked against what the 2D work depends on
+// (the key) and against its own checksum on every load, and a stale, foreign or damaged
+// one is reported and rebuilt, never used.
+//
+// File layout (all integers little-endian as written by this machine, doubles bitwise):
+//   "TSPREP\r\n" (8 bytes) | u32 format version | u32 byte-order mark 0x01020304 |
+//   u64 key length | key | u64 fnv1a64(key) | u64 payload length | u64 fnv1a64(payload) |
+//   payload
+// The key is the five strings of PreparedCacheKey; the payload the fields listed under
+// readPreparedCache. The checksum catches any flipped byte (FNV-1a changes its state on
+// every byte that differs) and the length any truncation; behind them, every length read
+// is checked against the bytes left, so not even a forged checksum can make a read run
+// past the end or allocate more than a small multiple of the file.
+#include <string>
+
+#include "trueseams/pipeline/apply.h"
+#include "trueseams/plan/catalog.h"
+#include "trueseams/util/status.h"
+
+namespace trueseams {
+
+/// Bumped whenever a serialised struct gains, loses or reorders a field: a cache of
+/// another format version is rebuilt.
+constexpr unsigned kPreparedCacheFormat = 1;
+
+/// What prepareFabric's result depends on. Two keys are equal exactly when the cached 2D
+/// work may be reused.
+struct PreparedCacheKey {
+  std::string plan;     ///< "fnv1a64:<hex>" of the plan file's bytes
+  std::string garment;  ///< the same of the garment mesh file the plan names
+  std::string pattern;  ///< the same of its GarmentCode pattern JSON; empty without one
+  std::string options;  ///< preparedOptionsTag of the ApplyOptions
+  std::string tool;     ///< toolFingerprint (plan/catalog.h) of the seam and stitch tables used
+
+  bool operator==(const PreparedCacheKey& o) const {
+    return plan == o.plan && garment == o.garment && pattern == o.pattern && options == o.options && tool == o.tool;
+  }
+  bool operator!=(const PreparedCacheKey& o) const { return !(*this == o); }
+};
+
+/// Every ApplyOptions field that can change prepareFabric's result, written out
+/// ("name=value;...", doubles to 17 digits). Left out: `threads` and `onStage` (the output
+/// does not depend on them), `maxFabricNodes` and `normals` (a refusal and the per-frame
+/// lift, not the 2D result), mesh.resolution and mesh.computeSupport (prepareFabric sets
+/// them). A new option that changes the 2D work must be added here.
+std::string preparedOptionsTag(const ApplyOptions& options);
+
+struct PreparedCacheKeyResult {
+  PreparedCacheKey key;
+  Status status;  ///< BadInput naming the file when the plan, garment or pattern cannot be read
+};
+
+/// Hashes the files `job` was read from (job.plan.path, job.plan.meshPath and, if any,
+/// job.plan.patternPath) as they are now, and adds the options and the tool (the catalogue
+/// of options.sew.catalog, else defaultCatalog(); and of options.stitching.catalog when that
+/// is another one).
+PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& options);
+
+enum class CacheState {
+  Ok,            ///< loaded: the key matches and the payload is whole
+  Missing,       ///< no file at the path
+  WrongVersion,  ///< not this format version or byte order: written by another build
+  Stale,         ///< a whole, current file made from other inputs, options or tables
+  Corrupt        ///< not a cache, truncated, or a checksum or a payload field is wrong
+};
+
+/// "ok", "missing", "wrong version", "stale", "corrupt".
+const char* cacheStateName(CacheState state);
+
+struct CacheLoad {
+  CacheState state = CacheState::Missing;
+  /// One line for the user, without the path: which key part changed ("plan changed"),
+  /// which check failed ("payload checksum mismatch"), ...; empty when Ok.
+  std::string reason;
+  size_t bytes = 0;  ///< size of the file read (0 when missing)
+  bool ok() const { return state == CacheState::Ok; }
+};
+
+/// Writes `prepared` with `key` to `path` atomically (util/atomic_file.h), creating its
+/// folder. Precondition-like refusals come back as Status, nothing written: a prepared
+/// fabric that failed (prepared.status not ok), or a garment mesh with deleted elements
+/// (never the case after prepareFabric). WriteFailed naming the file when it cannot be
+/// written.
+Status writePreparedCache(const std::string& path, const PreparedCacheKey& key, const PreparedFabric& prepared);
+
+/// Loads the cache at `path` into `out` when its key equals `expected` and it is whole;
+/// otherwise says why and leaves `out` untouched. Never throws on a bad file.
+///
+/// A loaded PreparedFabric is for liftFrame / liftFabric / writeApplyOutputs only. It
+/// holds, bit for bit as prepareFabric made them: garment (pieces with their exact mesh
+/// connectivity, world and pattern positions, world ids, source indices, boundary loops;
+/// detected seams, source, unit, warnings), resolved (operations, uncovered seams,
+/// warnings), outlines, fabric, nodes, restNodes, nodeOffset, refinement, stitching (every
+/// thread, pierce and per-operation figure) and timings (those of the run that made it).
+/// Of `sewing`: nodeMesh, nodeLocal, the counts, and per operation its index, name,
+/// seamline, capturesAllOutside, figures and warnings, with `profile` and `variation`
+/// looked up again in `catalog` by seam type and variation name; its locators, heightmaps,
+/// base inputs and captured nodes are left empty (only stitching and replaying nodes
+/// through the folds read them, and both are done by then).
+CacheLoad readPreparedCache(const std::string& path, const PreparedCacheKey& expected, PreparedFabric& out,
+                            const Catalog& catalog = defaultCatalog());
+
+}  // namespace trueseams
