@@ -249,3 +249,52 @@ TEST_CASE("prepared cache: a truncated, flipped or foreign file is reported, nev
   // A whole file again loads.
   CHECK(load(good).ok());
 }
+
+TEST_CASE("apply --frames keeps the 2D work in OUTDIR/prepared.tscache and reuses it", "[pipeline][cli][frames][cache]") {
+  const std::string dir = test::tempFolder("cache_cli");
+  REQUIRE(test::runCli("fixture two_panels --shape cylinder --scale 0.3 -o " + dir).exitCode == 0);
+  fs::create_directories(dir + "/frames");
+  fs::copy_file(dir + "/two_panels.obj", dir + "/frames/f0.obj");
+  const std::string apply = "apply " + dir + "/two_panels.json --frames '" + dir + "/frames/*.obj' ";
+  const std::string cache = dir + "/out/prepared.tscache";
+
+  const auto first = test::runCli(apply + "-o " + dir + "/out");
+  INFO(first.out << first.err);
+  REQUIRE(first.exitCode == 0);
+  CHECK(first.out.find("cache missing: " + cache) != std::string::npos);
+  REQUIRE(fs::exists(cache));
+  const std::string firstPly = test::slurp(dir + "/out/f0/fabric.ply");
+
+  const auto second = test::runCli(apply + "-o " + dir + "/out");
+  INFO(second.out << second.err);
+  REQUIRE(second.exitCode == 0);
+  CHECK(second.out.find("cache used: " + cache) != std::string::npos);
+  CHECK(test::slurp(dir + "/out/f0/fabric.ply") == firstPly);
+  for (const char* file : kFrameOutputs) CHECK_FALSE(test::slurp(dir + "/out/f0/" + file).empty());
+
+  const auto other = test::runCli(apply + "--free-edge 2 -o " + dir + "/out");
+  REQUIRE(other.exitCode == 0);
+  CHECK(other.out.find("cache stale: " + cache + ": options changed; preparing and rebuilding it") != std::string::npos);
+
+  test::writeText(cache, test::slurp(cache).substr(0, 100));
+  const auto truncated = test::runCli(apply + "--free-edge 2 -o " + dir + "/out");
+  REQUIRE(truncated.exitCode == 0);
+  CHECK(truncated.out.find("cache corrupt: " + cache) != std::string::npos);
+  const auto rebuilt = test::runCli(apply + "--free-edge 2 -o " + dir + "/out");
+  REQUIRE(rebuilt.exitCode == 0);
+  CHECK(rebuilt.out.find("cache used: " + cache) != std::string::npos);
+
+  const auto moved = test::runCli(apply + "--cache " + dir + "/elsewhere.tscache -o " + dir + "/out2");
+  REQUIRE(moved.exitCode == 0);
+  CHECK(fs::exists(dir + "/elsewhere.tscache"));
+  CHECK_FALSE(fs::exists(dir + "/out2/prepared.tscache"));
+  const auto off = test::runCli(apply + "--no-cache -o " + dir + "/out3");
+  REQUIRE(off.exitCode == 0);
+  CHECK(off.out.find("cache not used (--no-cache)") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out3/prepared.tscache"));
+  CHECK(test::slurp(dir + "/out3/f0/fabric.ply") == firstPly);
+
+  const auto plain = test::runCli("apply " + dir + "/two_panels.json --no-cache -o " + dir + "/out4");
+  CHECK(plain.exitCode == 2);
+  CHECK(plain.err.find("--frames") != std::string::npos);
+}

@@ -10,6 +10,7 @@
 #include "command.h"
 #include "trueseams/pipeline/apply.h"
 #include "trueseams/pipeline/frames.h"
+#include "trueseams/pipeline/prepared_cache.h"
 
 namespace trueseams::cli {
 namespace {
@@ -23,6 +24,8 @@ struct ApplyArgs {
   double freeEdge = 0;
   double maxNodes = ApplyOptions{}.maxFabricNodes;
   std::string frames;  ///< glob of animation frames, empty = the plan's own drape
+  std::string cache;   ///< --frames: the prepared-fabric cache, empty = OUTDIR/prepared.tscache
+  bool noCache = false;
   int threads = 0;
 };
 
@@ -57,6 +60,37 @@ int collectFrames(const std::string& pattern, const Job& job, FrameReference& re
   return 0;
 }
 
+/// The 2D work of a --frames run: from the cache when it holds this job's, else done and
+/// cached (pipeline/prepared_cache.h). One line says which, and why a cache was not used.
+/// A cache that cannot be written costs the next run the time, not this one its output.
+int prepareWithCache(const ApplyArgs& a, const Job& job, const ApplyOptions& opt, PreparedFabric& pf) {
+  const std::string path =
+      a.noCache ? "" : a.cache.empty() ? (std::filesystem::path(a.outDir) / "prepared.tscache").string() : a.cache;
+  PreparedCacheKey key;
+  if (!path.empty()) {
+    const auto t = std::chrono::steady_clock::now();
+    const PreparedCacheKeyResult kr = preparedCacheKey(job, opt);
+    if (!kr.status.ok()) return fail(static_cast<int>(kr.status.code), kr.status.message);
+    key = kr.key;
+    const CacheLoad load = readPreparedCache(path, key, pf);
+    if (load.ok()) {
+      std::cout << "cache used: " << path << " (" << load.bytes << " bytes, read in " << since(t) << " s; the 2D work is not redone)\n";
+      return 0;
+    }
+    std::cout << "cache " << cacheStateName(load.state) << ": " << path << ": " << load.reason
+              << (load.state == CacheState::Missing ? "; preparing and writing it\n" : "; preparing and rebuilding it\n");
+  } else {
+    std::cout << "cache not used (--no-cache)\n";
+  }
+  pf = prepareFabric(job, opt);
+  if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
+  if (!path.empty()) {
+    const Status st = writePreparedCache(path, key, pf);
+    if (!st.ok()) std::cout << "warning: cache not written: " << st.message << "\n";
+  }
+  return 0;
+}
+
 int run(const ApplyArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   JobLoadResult jr = loadJob(a.plan);
@@ -76,14 +110,17 @@ int run(const ApplyArgs& a) {
   };
   if (!(a.supportEdge >= 0) || !(a.freeEdge >= 0) || !(a.maxNodes >= 0) || a.threads < 0)
     return fail(2, "--support-edge, --free-edge, --max-nodes and --threads must be >= 0");
+  if (a.frames.empty() && (a.noCache || !a.cache.empty()))
+    return fail(2, "--cache and --no-cache only apply to --frames runs (the cache keeps the 2D work between them)");
   FrameReference reference;
   std::vector<std::pair<std::string, std::string>> frames;
   if (!a.frames.empty())
     if (int rc = collectFrames(a.frames, jr.job, reference, frames)) return rc;
-  PreparedFabric pf = prepareFabric(jr.job, opt);
-  if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
+  PreparedFabric pf;
   if (!frames.empty()) {
-    // The 2D work once, then per frame: its drape, the lift, the files (pipeline/frames.h).
+    // The 2D work once (or not at all, from the cache), then per frame: its drape, the
+    // lift, the files (pipeline/frames.h).
+    if (int rc = prepareWithCache(a, jr.job, opt, pf)) return rc;
     const double prepared = since(t0);
     std::cout << "prepared " << pf.garment.pieces.size() << " pieces in " << prepared << " s\n";
     for (const auto& [path, stem] : frames) {
@@ -109,6 +146,8 @@ int run(const ApplyArgs& a) {
     std::cout << "wrote " << frames.size() << " frames in " << since(t0) << " s\n";
     return 0;
   }
+  pf = prepareFabric(jr.job, opt);
+  if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
   LiftedFabric lf = liftFabric(pf, opt);
   if (!lf.status.ok()) return fail(static_cast<int>(lf.status.code), lf.status.message);
   Status st = writeApplyOutputs(a.outDir, jr.job, pf, lf, {{"load job", loadSeconds}}, a.threadTubes, "", a.threads);
@@ -141,6 +180,10 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_option("--frames", args->frames,
                   "Animation frames (a glob, quoted: 'frames/*.obj'): the garment's vertices moved; the 2D work is done "
                   "once and each frame is lifted into OUTDIR/<frame name>/");
+  CLI::Option* cache = sub->add_option("--cache", args->cache,
+                  "With --frames: the file that keeps the 2D work for later runs of the same plan, garment and options "
+                  "(default OUTDIR/prepared.tscache); a stale or damaged one is rebuilt");
+  sub->add_flag("--no-cache", args->noCache, "With --frames: neither read nor write the 2D work's cache")->excludes(cache);
   sub->add_option("--threads", args->threads, "Threads for the work done per piece and for writing (0 = every core); the output is the same")
       ->capture_default_str();
   sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")
