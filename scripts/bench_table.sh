@@ -83,10 +83,16 @@ for k, a in ((1, 0.05), (2, 0.10)):  # sway: turned about the vertical axis, mor
             out.append(l)
     open(f"{sys.argv[2]}/f{k}.obj", "w").write("\n".join(out))
 PY
-  echo
-  echo "frames (skirt, apply --frames, 3 frames):"
-  /usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$here/tests/data/plans/garmentcode-skirt.json" \
-    --frames "$work/frames/*.obj" -o "$work/frames_out" 2>/dev/null | grep -E "^(prepared|frame|wrote)" | sed "s|$work/||g"
-  read -r wall maxkb < "$work/time.txt"
-  echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
+  # The first run does the 2D work and caches it (OUTDIR/prepared.tscache), the second
+  # reads it back, the third does it again without the cache: what the cache saves.
+  for pass in "first run" "second run, cache" "second run, --no-cache"; do
+    echo
+    echo "frames (skirt, apply --frames, 3 frames, $pass):"
+    flags=""
+    [ "$pass" = "second run, --no-cache" ] && flags="--no-cache"
+    /usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$here/tests/data/plans/garmentcode-skirt.json" \
+      --frames "$work/frames/*.obj" -o "$work/frames_out" $flags 2>/dev/null | grep -E "^(cache|prepared|frame|wrote)" | sed "s|$work/||g"
+    read -r wall maxkb < "$work/time.txt"
+    echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
+  done
 fi

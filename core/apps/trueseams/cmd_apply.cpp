@@ -85,8 +85,13 @@ int prepareWithCache(const ApplyArgs& a, const Job& job, const ApplyOptions& opt
   pf = prepareFabric(job, opt);
   if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
   if (!path.empty()) {
+    const auto t = std::chrono::steady_clock::now();
     const Status st = writePreparedCache(path, key, pf);
-    if (!st.ok()) std::cout << "warning: cache not written: " << st.message << "\n";
+    std::error_code ec;
+    if (st.ok())
+      std::cout << "cache written: " << path << " (" << std::filesystem::file_size(path, ec) << " bytes in " << since(t) << " s)\n";
+    else
+      std::cout << "warning: cache not written: " << st.message << "\n";
   }
   return 0;
 }
