@@ -54,9 +54,10 @@ struct PreparedCacheKeyResult {
 };
 
 /// Hashes the files `job` was read from (job.plan.path, job.plan.meshPath and, if any,
-/// job.plan.patternPath) as they are now, and adds the options and the tool (the catalogue
-/// of options.sew.catalog, else defaultCatalog(); and of options.stitching.catalog when that
-/// is another one).
+/// job.plan.patternPath) as they are now, and adds the options and the tool: the
+/// toolFingerprint of defaultCatalog() (the allowance plan always reads it), followed by
+/// the fingerprints of options.sew.catalog and options.stitching.catalog when they are
+/// other catalogues.
 PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& options);
 
 enum class CacheState {
@@ -80,10 +81,10 @@ struct CacheLoad {
 };
 
 /// Writes `prepared` with `key` to `path` atomically (util/atomic_file.h), creating its
-/// folder. Precondition-like refusals come back as Status, nothing written: a prepared
-/// fabric that failed (prepared.status not ok), or a garment mesh with deleted elements
-/// (never the case after prepareFabric). WriteFailed naming the file when it cannot be
-/// written.
+/// folder. Refused (BadInput naming the file, nothing written): a prepared fabric that
+/// failed (prepared.status not ok), or a garment mesh with deleted elements (never the
+/// case after prepareFabric; the halfedge structure is stored as it is). WriteFailed naming
+/// the file when it cannot be written.
 Status writePreparedCache(const std::string& path, const PreparedCacheKey& key, const PreparedFabric& prepared);
 
 /// Loads the cache at `path` into `out` when its key equals `expected` and it is whole;
