@@ -83,18 +83,19 @@ for k, a in ((1, 0.05), (2, 0.10)):  # sway: turned about the vertical axis, mor
             out.append(l)
     open(f"{sys.argv[2]}/f{k}.obj", "w").write("\n".join(out))
 PY
-  # Every file a full run writes, then the fabric PLY and the threads only (--frame-files);
-  # one frame at a time, then as many at once as there are cores.
-  for files in all ply,threads; do
-    for t in 1 0; do
-      echo
-      echo "frames (skirt, apply --frames, 3 frames, --frame-files $files, --threads $t):"
-      rm -rf "$work/frames_out"
-      /usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$here/tests/data/plans/garmentcode-skirt.json" \
-        --frames "$work/frames/*.obj" --frame-files "$files" --threads "$t" -o "$work/frames_out" 2>/dev/null |
-        grep -E "^(prepared|frame|wrote)" | sed "s|$work/||g"
-      read -r wall maxkb < "$work/time.txt"
-      echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
-    done
+  # The first run does the 2D work and caches it (OUTDIR/prepared.tscache), the second
+  # reads it back, the third does it again without the cache: what the cache saves. Then,
+  # from the cache, the fabric PLY and the threads only (--frame-files), one frame at a
+  # time and as many at once as there are cores.
+  for pass in "first run|all|1|" "second run, cache|all|1|" "second run, --no-cache|all|1|--no-cache" \
+              "cache, --frame-files ply,threads|ply,threads|1|" "cache, --frame-files ply,threads, every core|ply,threads|0|"; do
+    IFS='|' read -r label files t flags <<< "$pass"
+    echo
+    echo "frames (skirt, apply --frames, 3 frames, $label, --threads $t):"
+    /usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$here/tests/data/plans/garmentcode-skirt.json" \
+      --frames "$work/frames/*.obj" --frame-files "$files" --threads "$t" -o "$work/frames_out" $flags 2>/dev/null |
+      grep -E "^(cache|prepared|frame|wrote)" | sed "s|$work/||g"
+    read -r wall maxkb < "$work/time.txt"
+    echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
   done
 fi
