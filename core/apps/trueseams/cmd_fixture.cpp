@@ -29,6 +29,7 @@ struct FixtureArgs {
   double thickness = 0.5;
   bool namedGroups = false;
   bool noMirror = false;
+  bool hems = false;
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -45,6 +46,7 @@ int runExported(const FixtureArgs& a, const std::string& dir) {
   eo.edgeLength = a.edgeLength;
   eo.namedGroups = a.namedGroups;
   eo.mirror = !a.noMirror;
+  eo.hems = a.hems;
   const ExportedGarment g = *makeExportedGarment(a.name, eo);
   Status st = writeExportedGarment(g, dir);
   if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
@@ -71,6 +73,7 @@ int run(const FixtureArgs& a) {
   if (!fx && !isExported)
     return fail(2, "unknown fixture \"" + a.name + "\" (expected one of: " + joined(fixtureNames()) + ", " +
                        joined(exported) + ")");
+  if (a.hems && a.name != "shirt") return fail(2, "--hems is for the shirt");
   if (!isExported && (a.namedGroups || a.noMirror))
     return fail(2, "--named-groups and --no-mirror are for the exported garments (" + joined(exported) + ")");
   io::GarmentLayout layout;
@@ -125,6 +128,7 @@ CommandRegistration reg("fixture", [](CLI::App& app, int& exitCode) {
   sub->add_option("--thickness", args->thickness, "Fabric thickness, mm")->capture_default_str();
   sub->add_flag("--named-groups", args->namedGroups, "cad_skirt: name its groups (default: empty names, as CLO3D writes them)");
   sub->add_flag("--no-mirror", args->noMirror, "cad_skirt, shirt: write no mirrored pieces / vt islands");
+  sub->add_flag("--hems", args->hems, "shirt: the plan also hems the body, the cuffs and the neckline (by GarmentCode panel edge)");
   sub->callback([args, &exitCode] { exitCode = run(*args); });
 });
 

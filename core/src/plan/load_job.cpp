@@ -62,6 +62,7 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
       if (!s.mapped) sides = {BoundaryRange{}, BoundaryRange{}};
       job.patternStitches.push_back(sides);
     }
+    for (const auto& pm : match.panels) job.patternEdges[pattern.panels[pm.panel].name] = pm.edges;
     job.pattern = std::move(pattern);
     job.patternMatch = std::move(match);
     stitches = &job.patternStitches;
@@ -80,7 +81,7 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
     job.garment.pieces[pi].fabric = fabric;
   }
 
-  job.resolved = resolvePlan(job.plan, job.garment, stitches);
+  job.resolved = resolvePlan(job.plan, job.garment, stitches, {}, stitches ? &job.patternEdges : nullptr);
   if (!job.resolved.status.ok()) {
     out.status = job.resolved.status;
     return out;

@@ -133,6 +133,13 @@ class Parser {
       if (c.stitch < 0) fail(path + "/pattern_stitch", "expected a stitch index >= 0");
       if (j.contains("side")) c.side = integer(j["side"], path + "/side");
       if (c.side != 0 && c.side != 1) fail(path + "/side", "expected 0 or 1");
+    } else if (j.contains("panel")) {
+      allowKeys(j, path, {"panel", "edge"});
+      c.kind = ChunkRef::Kind::PanelEdge;
+      c.piece = string(j["panel"], path + "/panel");
+      if (!j.contains("edge")) fail(path, "a panel chunk needs \"edge\": the index of the edge in the panel's \"edges\"");
+      c.edge = integer(j["edge"], path + "/edge");
+      if (c.edge < 0) fail(path + "/edge", "expected an edge index >= 0");
     } else if (j.contains("piece")) {
       allowKeys(j, path, {"piece", "from", "to", "loop"});
       c.piece = string(j["piece"], path + "/piece");
@@ -149,7 +156,7 @@ class Parser {
         c.kind = ChunkRef::Kind::Loop;
       }
     } else {
-      fail(path, "a chunk needs \"piece\" (with \"from\"/\"to\" or \"loop\"), \"between\" or \"pattern_stitch\"");
+      fail(path, "a chunk needs \"piece\" (with \"from\"/\"to\" or \"loop\"), \"between\", \"pattern_stitch\" or \"panel\" (with \"edge\")");
     }
     return c;
   }
@@ -173,6 +180,7 @@ class Parser {
       case ChunkRef::Kind::Between:
         return a.piece != a.other && a.piece == b.piece && a.other == b.other && a.index == b.index;
       case ChunkRef::Kind::Stitch: return a.stitch == b.stitch && a.side == b.side;
+      case ChunkRef::Kind::PanelEdge: return a.piece == b.piece && a.edge == b.edge;
       case ChunkRef::Kind::Loop: return a.piece == b.piece && a.loop == b.loop;
       case ChunkRef::Kind::Points:
         return a.piece == b.piece && a.loop == b.loop && (a.from - b.from).norm() == 0 && (a.to - b.to).norm() == 0;

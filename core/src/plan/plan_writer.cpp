@@ -53,6 +53,10 @@ std::string planToJson(const Plan& plan, const std::string& planFolder) {
         j["pattern_stitch"] = c.stitch;
         j["side"] = c.side;
         break;
+      case ChunkRef::Kind::PanelEdge:
+        j["panel"] = c.piece;
+        j["edge"] = c.edge;
+        break;
     }
     return j;
   };

@@ -30,8 +30,9 @@ double patternDiagonal(const Piece& p) {
 
 class Resolver {
  public:
-  Resolver(const Plan& plan, const Garment& g, const PatternStitchRanges* st, const ResolveOptions& o)
-      : plan_(plan), g_(g), stitches_(st), opt_(o) {}
+  Resolver(const Plan& plan, const Garment& g, const PatternStitchRanges* st, const ResolveOptions& o,
+           const PatternPanelEdges* edges)
+      : plan_(plan), g_(g), stitches_(st), edges_(edges), opt_(o) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     throw InputError(plan_.path, path, what);
@@ -128,6 +129,21 @@ class Resolver {
                                               " lies on a panel that matched no piece");
         return r;
       }
+      case ChunkRef::Kind::PanelEdge: {
+        if (!edges_) fail(c.jsonPath, "refers to a GarmentCode panel, but the plan names no /garment/pattern");
+        auto it = edges_->find(c.piece);
+        if (it == edges_->end()) {
+          std::string names;
+          for (const auto& [name, e] : *edges_) names += (names.empty() ? "" : ", ") + name;
+          fail(c.jsonPath + "/panel", "no matched GarmentCode panel \"" + c.piece + "\" (matched: " + names + ")");
+        }
+        if (c.edge >= static_cast<int>(it->second.size()))
+          fail(c.jsonPath + "/edge", "edge " + std::to_string(c.edge) + " out of range (panel \"" + c.piece + "\" has " +
+                                         std::to_string(it->second.size()) + " edges)");
+        const BoundaryRange& r = it->second[c.edge];
+        if (r.piece < 0) fail(c.jsonPath, "edge " + std::to_string(c.edge) + " of panel \"" + c.piece + "\" was not found on its piece's boundary");
+        return r;
+      }
     }
     return {};
   }
@@ -143,6 +159,23 @@ class Resolver {
             fail(path, "overlaps " + it->second + " on piece \"" + g_.pieces[e.piece].name +
                            "\" (a boundary edge can be sewn once per operation)");
         }
+      }
+    // A side's chunks follow each other along the seam: each begins in 3D where the one
+    // before it ends (across the earlier seam that joined their pieces), or the seamline
+    // would jump. Listing a piece's edges in another order is the usual slip.
+    auto chunkEnd = [&](const BoundaryRange& r, bool first) {
+      const auto vs = rangeVertices(g_.pieces[r.piece], r);
+      return g_.pieces[r.piece].mesh.point(VertexHandle(first ? vs.front() : vs.back()));
+    };
+    for (size_t s = 0; s < ro.sides.size(); ++s)
+      for (size_t k = 1; k < ro.sides[s].size(); ++k) {
+        const BoundaryRange &a = ro.sides[s][k - 1], &b = ro.sides[s][k];
+        const double gap = (chunkEnd(a, false) - chunkEnd(b, true)).norm();
+        const double tol = opt_.endGapFraction * std::min(rangeLength3d(g_.pieces[a.piece], a), rangeLength3d(g_.pieces[b.piece], b));
+        if (gap > tol)
+          fail(ro.op.sides[s][k].jsonPath, "does not begin where " + ro.op.sides[s][k - 1].jsonPath + " ends: " + std::to_string(gap) +
+                                               " mm apart in 3D (a side's chunks follow each other along the seam, each with its piece on "
+                                               "the left: list them in that order)");
       }
     if (ro.op.kind != OperationKind::Seam) return;
     // Side A runs one way along the seam, side B the other (both keep their piece on the
@@ -297,6 +330,7 @@ class Resolver {
   const Plan& plan_;
   const Garment& g_;
   const PatternStitchRanges* stitches_;
+  const PatternPanelEdges* edges_;
   ResolveOptions opt_;
 };
 
@@ -310,9 +344,9 @@ std::vector<BoundaryEdgeKey> rangeEdges(const Garment& garment, const BoundaryRa
 }
 
 ResolvedPlan resolvePlan(const Plan& plan, const Garment& garment, const PatternStitchRanges* patternStitches,
-                         const ResolveOptions& options) {
+                         const ResolveOptions& options, const PatternPanelEdges* panelEdges) {
   try {
-    Resolver r(plan, garment, patternStitches, options);
+    Resolver r(plan, garment, patternStitches, options, panelEdges);
     return r.run();
   } catch (const InputError& e) {
     ResolvedPlan failed;

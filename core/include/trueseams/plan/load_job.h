@@ -19,6 +19,7 @@ struct Job {
   Garment garment;        ///< pieces carry their plan fabric index
   ResolvedPlan resolved;  ///< operations in construction order
   PatternStitchRanges patternStitches;  ///< GarmentCode stitches on the garment, if a pattern was given
+  PatternPanelEdges patternEdges;       ///< GarmentCode panel edges on the garment, if a pattern was given
   std::vector<std::string> unmatchedPanels;  ///< GarmentCode panels that matched no piece
   /// The GarmentCode pattern the plan names (empty without one) and how its panels were
   /// matched to the pieces: per matched panel its piece and its placement (rigid motion

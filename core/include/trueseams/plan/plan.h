@@ -22,10 +22,11 @@ struct ChunkRef {
     Points,   ///< `piece` + boundary run from the vertex nearest `from` to the one nearest `to`
     Loop,     ///< `piece` + a whole boundary loop (`loop`, default the outer one)
     Between,  ///< the `index`-th detected shared boundary of `piece` with `other`, on `piece`
-    Stitch    ///< side `side` (0 or 1) of GarmentCode stitch `stitch`
+    Stitch,   ///< side `side` (0 or 1) of GarmentCode stitch `stitch`
+    PanelEdge ///< edge `edge` of GarmentCode panel `piece` (a panel name), as the pattern JSON lists it
   };
   Kind kind = Kind::Points;
-  std::string piece;     ///< Points, Loop, Between: the piece the chunk lies on
+  std::string piece;     ///< Points, Loop, Between: the piece the chunk lies on; PanelEdge: the panel
   Vec2d from{0, 0};      ///< Points: pattern-space point, mm, snapped to the boundary
   Vec2d to{0, 0};        ///< Points: pattern-space point, mm; same vertex as `from` = whole loop
   int loop = -1;         ///< Points, Loop: boundary loop index, -1 = any (Points) / outer (Loop)
@@ -33,6 +34,7 @@ struct ChunkRef {
   int index = 0;         ///< Between: which shared boundary, in detection order
   int stitch = -1;       ///< Stitch: index into the GarmentCode pattern's stitches
   int side = 0;          ///< Stitch: which of the stitch's two {panel, edge} entries
+  int edge = -1;         ///< PanelEdge: index into the panel's "edges" in the pattern JSON
   std::string jsonPath;  ///< where in the plan file (for messages)
 };
 

@@ -3,6 +3,7 @@
 // list of BoundaryRanges, detected seams the plan does not list get the plan's default
 // seam, and sides that cannot be sewn are rejected with the plan's JSON path.
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,12 @@ struct ResolvedPlan {
 /// GarmentCode stitches mapped onto the garment (io/garmentcode.h): stitch k's two sides.
 using PatternStitchRanges = std::vector<std::array<BoundaryRange, 2>>;
 
+/// GarmentCode panel edges mapped onto the garment: per panel name, per edge of the panel
+/// (as its "edges" list it), the boundary range it covers, running the loop's way (piece on
+/// the left); piece = -1 where the edge was not found on the piece. Panels that matched no
+/// piece are absent.
+using PatternPanelEdges = std::map<std::string, std::vector<BoundaryRange>>;
+
 /// Resolves every chunk of `plan` against `garment`. Fails (BadInput, "plan: /json/path:
 /// ...") on missing pieces, points off the boundary, a Between pair with no shared
 /// boundary, stitch indices out of range, sides whose chunks overlap each other or the
@@ -58,9 +65,11 @@ using PatternStitchRanges = std::vector<std::array<BoundaryRange, 2>>;
 /// by seams that turn their allowance (ISO classes 1, 2, 3, 6) is refused when its widest
 /// such allowance is narrower. Listed seams and hems both keep the default seam off their
 /// edges. Precondition: detectSeams(garment) ran.
+/// `panelEdges` resolves {"panel", "edge"} chunks (null: such a chunk is refused, naming
+/// the missing /garment/pattern).
 ResolvedPlan resolvePlan(const Plan& plan, const Garment& garment,
                          const PatternStitchRanges* patternStitches = nullptr,
-                         const ResolveOptions& options = {});
+                         const ResolveOptions& options = {}, const PatternPanelEdges* panelEdges = nullptr);
 
 /// Every boundary edge (piece, loop, position) a range covers, for overlap tests.
 struct BoundaryEdgeKey {
