@@ -107,6 +107,9 @@ class Sewing {
   std::vector<std::vector<int>> nodesOnPiece_;  // rebuilt per operation
   std::vector<SewnOperation> ops_;
   std::vector<std::vector<int>> record_;  // per op, per global node: index into captured, or -1
+  // Per op, per side, per segment: bit 0 when the side goes on before its start (a chunk
+  // before it, or the side closes there), bit 1 after its end.
+  std::vector<std::array<std::vector<char>, 2>> continues_;
   mutable std::vector<std::unique_ptr<SupportLocator>> pieceLocators_;  // lazily, per piece
 
   int addNode(int mesh, int local) {
@@ -153,7 +156,8 @@ class Sewing {
     return reach;
   }
 
-  std::optional<Hit> locate(const SewnOperation& op, int gid) const {
+  /// `goesOn`: the op's handovers (per side, per segment, as continues_ holds them).
+  std::optional<Hit> locate(const SewnOperation& op, const std::array<std::vector<char>, 2>& goesOn, int gid) const {
     std::optional<Hit> best;
     for (int s = 0; s < op.seamline.sideCount; ++s) {
       auto c = op.locators[s]->locate(state_[gid].piece, state_[gid].position);
@@ -167,7 +171,14 @@ class Sewing {
       const double past = c->alpha < 0 ? -c->alpha * side.segmentLength(c->segment)
                                        : c->alpha > 1 ? (c->alpha - 1) * side.segmentLength(c->segment) : 0.0;
       const bool beyond = c->u > tol && !op.capturesAllOutside[s];
-      if ((beyond || past > tol) && insidePiece(state_[gid].piece, state_[gid].position)) continue;
+      // Where a chunk hands over to the next (or a cyclic side closes), past the segment's
+      // end lies no open end but the wedge between its normal and the earlier seam that
+      // joins the next chunk's piece: fabric of this piece the next chunk's region does not
+      // reach. It is captured by the segment it runs on from, within 45° of its normal.
+      const bool handover = past > tol && !beyond &&
+                            ((c->alpha > 1 && goesOn[s][c->segment] & 2) || (c->alpha < 0 && goesOn[s][c->segment] & 1)) &&
+                            past <= std::abs(c->u) + res_;
+      if ((beyond || past > tol) && !handover && insidePiece(state_[gid].piece, state_[gid].position)) continue;
       if (!best || std::abs(c->u) < std::abs(best->at.u)) best = Hit{s, *c};
     }
     return best;
@@ -353,6 +364,7 @@ class Sewing {
       if (!op.figures.normals[s].status.ok()) return fail("side " + std::string(1, "AB"[s]) + ": " + op.figures.normals[s].status.message);
     }
     op.capturesAllOutside = allOut;
+    const std::array<std::vector<char>, 2> goesOn = handovers(op.seamline);
     for (int attempt = 0;; ++attempt) {
       for (int s = 0; s < sides; ++s)
         op.locators[s] = std::make_shared<seamline::SeamlineLocator>(op.seamline.sides[s], inside[s], outside[s]);
@@ -367,7 +379,7 @@ class Sewing {
       for (int piece : pieces) {
         if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
         for (int gid : nodesOnPiece_[piece])
-          if (auto h = locate(op, gid)) hits.push_back({gid, *h});
+          if (auto h = locate(op, goesOn, gid)) hits.push_back({gid, *h});
       }
       // Reach of everything-capturing sides (piece folds, bindings).
       for (int s = 0; s < sides; ++s) {
@@ -413,6 +425,7 @@ class Sewing {
       if (widened) continue;
       // Eq. 6 and §5.3.
       record_.emplace_back(state_.size(), -1);
+      continues_.push_back(goesOn);
       ops_.push_back(std::move(op));
       SewnOperation& live = ops_.back();
       for (int s = 0; s < sides; ++s) {
@@ -432,6 +445,29 @@ class Sewing {
     }
     ops_.back().figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return Status::success();
+  }
+
+  /// Which segment ends of each side hand over to another chunk (see continues_): the
+  /// chunks' inner ends, and the side's two ends when they meet in 3D (a cyclic side).
+  std::array<std::vector<char>, 2> handovers(const seamline::Seamline& sl) const {
+    std::array<std::vector<char>, 2> out;
+    for (int s = 0; s < sl.sideCount; ++s) {
+      const auto& side = sl.sides[s];
+      out[s].assign(side.segments(), 0);
+      const int chunks = static_cast<int>(side.chunkStart.size()) - 1;
+      if (chunks < 2 || side.closed) continue;
+      for (int c = 0; c < chunks; ++c) {
+        if (c > 0) out[s][side.chunkStart[c]] |= 1;
+        if (c + 1 < chunks) out[s][side.chunkStart[c + 1] - 1] |= 2;
+      }
+      auto world = [&](int i) { return g_.pieces[side.vertexPiece[i]].mesh.point(VertexHandle(side.vertexMesh[i])); };
+      const int last = static_cast<int>(side.points.size()) - 1;
+      if (side.vertexMesh[0] >= 0 && side.vertexMesh[last] >= 0 && (world(0) - world(last)).norm() <= 0.01 * res_) {
+        out[s][0] |= 1;
+        out[s][side.segments() - 1] |= 2;
+      }
+    }
+    return out;
   }
 
   /// How far beyond `side`'s seamline its allowance reaches: per stretch of 2 resolutions
@@ -726,7 +762,7 @@ class Sewing {
   /// Replays a new node through every operation, as the main pass would have.
   void replay(int gid) {
     for (auto& op : ops_) {
-      auto h = locate(op, gid);
+      auto h = locate(op, continues_[&op - ops_.data()], gid);
       if (!h) continue;
       ++op.figures.captured[h->side];
       // The plates were frozen from the original nodes; a replayed node cannot fail where
