@@ -248,9 +248,11 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       }
     if (!all && activeCells.empty()) break;
     std::vector<std::pair<Cell, int>> entries;
+    std::vector<Cell> boxLo(segs.size());
     for (size_t k = 0; k < segs.size(); ++k) {
       Cell lo, hi;
       segBox(k, lo, hi);
+      boxLo[k] = lo;
       for (long long x = lo[0]; x <= hi[0]; ++x)
         for (long long y = lo[1]; y <= hi[1]; ++y)
           for (long long z = lo[2]; z <= hi[2]; ++z)
@@ -264,7 +266,8 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     for (size_t e0 = 0; e0 < entries.size();) {
       size_t e1 = e0;
       list.clear();
-      while (e1 < entries.size() && entries[e1].first == entries[e0].first) list.push_back(entries[e1++].second);
+      const Cell cell = entries[e0].first;
+      while (e1 < entries.size() && entries[e1].first == cell) list.push_back(entries[e1++].second);
       e0 = e1;
       for (size_t i = 0; i < list.size(); ++i)
         for (size_t j = i + 1; j < list.size(); ++j) {
@@ -273,7 +276,17 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           const double d = 0.5 * (result.threads[u.thread].thickness + result.threads[v.thread].thickness);
           if (u.thread == v.thread && std::abs(u.index - v.index) <= 1) continue;
           if (u.thread == v.thread && (u.s0 < v.s1 + 2 * d && v.s0 < u.s1 + 2 * d)) continue;
-          if (!seen.insert(std::min(list[i], list[j]) * nsegs + std::max(list[i], list[j])).second) continue;
+          if (all) {
+            // Every cell is listed: a pair is looked at in the first cell the two boxes share,
+            // the lowest corner of their overlap, which the sorted order meets first (the
+            // pairs and their order are those a set of seen pairs gives, without the set:
+            // most of round 0's time on a garment's ~10^5 thread segments).
+            const Cell& a = boxLo[list[i]];
+            const Cell& b = boxLo[list[j]];
+            if (Cell{std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2])} != cell) continue;
+          } else if (!seen.insert(std::min(list[i], list[j]) * nsegs + std::max(list[i], list[j])).second) {
+            continue;
+          }
           const Vec3d &a0 = world[u.thread][u.index], &a1 = world[u.thread][u.index + 1];
           const Vec3d &b0 = world[v.thread][v.index], &b1 = world[v.thread][v.index + 1];
           // Closest points (clamped), as the validator measures.
