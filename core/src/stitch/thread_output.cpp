@@ -222,7 +222,6 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   // before: every other pair has the same ends as when it was found far enough apart.
   std::vector<char> active(segs.size(), 1);
   int moved = 0;
-  const long long nsegs = static_cast<long long>(segs.size());
   for (int round = 0; round < rounds; ++round) {
     // (cell, segment) entries of the cells an active segment's box, grown by a thread
     // thickness, overlaps (two segments closer than that share one), sorted by cell and
@@ -259,7 +258,6 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
             if (all || activeCells.count({x, y, z})) entries.push_back({{x, y, z}, static_cast<int>(k)});
     }
     std::sort(entries.begin(), entries.end());
-    std::unordered_set<long long> seen;
     std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
     std::vector<char> pushed(segs.size(), 0);
     std::vector<int> list;
@@ -276,17 +274,15 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           const double d = 0.5 * (result.threads[u.thread].thickness + result.threads[v.thread].thickness);
           if (u.thread == v.thread && std::abs(u.index - v.index) <= 1) continue;
           if (u.thread == v.thread && (u.s0 < v.s1 + 2 * d && v.s0 < u.s1 + 2 * d)) continue;
-          if (all) {
-            // Every cell is listed: a pair is looked at in the first cell the two boxes share,
-            // the lowest corner of their overlap, which the sorted order meets first (the
-            // pairs and their order are those a set of seen pairs gives, without the set:
-            // most of round 0's time on a garment's ~10^5 thread segments).
-            const Cell& a = boxLo[list[i]];
-            const Cell& b = boxLo[list[j]];
-            if (Cell{std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2])} != cell) continue;
-          } else if (!seen.insert(std::min(list[i], list[j]) * nsegs + std::max(list[i], list[j])).second) {
-            continue;
-          }
+          // A pair is looked at in the first cell the two boxes share: the lowest corner of
+          // their overlap, which the sorted order meets first. It is listed, in round 0
+          // because every cell is and later because one of the two is active and every cell
+          // of an active segment's box is. So these are the pairs, in the order, that a set
+          // of the pairs seen gives, without the set (most of a round's time on a garment's
+          // ~10^5 thread segments).
+          const Cell& a = boxLo[list[i]];
+          const Cell& b = boxLo[list[j]];
+          if (Cell{std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2])} != cell) continue;
           const Vec3d &a0 = world[u.thread][u.index], &a1 = world[u.thread][u.index + 1];
           const Vec3d &b0 = world[v.thread][v.index], &b1 = world[v.thread][v.index + 1];
           // Closest points (clamped), as the validator measures.
