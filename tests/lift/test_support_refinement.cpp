@@ -252,6 +252,15 @@ TEST_CASE("support refinement replayed on another drape: the refined garment's o
       for (const Vec3d& q : moved.positions[p]) worst = std::max(worst, std::abs(std::hypot(q[0], q[2]) - R2 * s));
     }
     CHECK(worst < 0.02 * s);  // the chord sag of 10 mm facets on R = 60 is ~0.21 mm
+
+    // Prepared once, replayed on each drape: the same bits as a replay from scratch.
+    const RefinementReplay once = prepareReplay(in, r.record);
+    REQUIRE(once.status.ok());
+    for (const Garment* drape : {&in, &other}) {
+      const ReplayedRefinement a = replayOn(once, *drape, o), b = replayRefinement(*drape, r.record, o);
+      REQUIRE(a.status.ok());
+      CHECK(a.positions == b.positions);
+    }
   }
 
   // A record made on another garment is refused.
@@ -264,4 +273,9 @@ TEST_CASE("support refinement replayed on another drape: the refined garment's o
   const ReplayedRefinement wrong = replayRefinement(small, r.record, o);
   CHECK(wrong.status.code == ExitCode::BadInput);
   CHECK(wrong.positions.empty());
+  // And a drape of another garment, for a replay prepared on the right one.
+  const Garment bigIn = twoPanels(10, 10, 4, 10.0, cylinder(40.0));
+  const ReplayedRefinement other = replayOn(prepareReplay(bigIn, r.record), small, o);
+  CHECK(other.status.code == ExitCode::BadInput);
+  CHECK(other.positions.empty());
 }

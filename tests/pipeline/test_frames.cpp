@@ -117,7 +117,7 @@ TEST_CASE("apply --frames: the 2D work once, each frame as a full run on it woul
   CHECK(alone.err.find("--frame-files needs --frames") != std::string::npos);
 }
 
-TEST_CASE("liftFrame with the lift set up once gives the lift set up per frame", "[pipeline][frames]") {
+TEST_CASE("liftFrame with the frames set up once gives the setup per frame", "[pipeline][frames]") {
   const std::string dir = test::tempFolder("frames_setup");
   REQUIRE(test::runCli("fixture tube --shape cylinder -o " + dir).exitCode == 0);
   JobLoadResult jr = loadJob(dir + "/tube.json");
@@ -129,7 +129,8 @@ TEST_CASE("liftFrame with the lift set up once gives the lift set up per frame",
   writeMovedObj(jr.job.plan.meshPath, dir + "/bent.obj", [](const Vec3d& p) { return Vec3d(p[0], p[1] + 0.001 * p[2] * p[2], p[2]); });
   FrameDrape frame;
   REQUIRE(readFrame(dir + "/bent.obj", ref, frame).ok());
-  const LiftSetup setup = prepareLift(pf);
+  const FrameSetup setup = prepareFrames(jr.job, pf);
+  REQUIRE(setup.status.ok());
   const LiftedFrame once = liftFrame(jr.job, pf, setup, frame);
   const LiftedFrame each = liftFrame(jr.job, pf, frame);
   REQUIRE(once.status.ok());

@@ -142,7 +142,8 @@ int run(const ApplyArgs& a) {
     // lift, the files (pipeline/frames.h).
     if (int rc = prepareWithCache(a, jr.job, opt, pf)) return rc;
     std::cout << "prepared " << pf.garment.pieces.size() << " pieces in " << since(t0) << " s\n";
-    const LiftSetup setup = prepareLift(pf);
+    const FrameSetup setup = prepareFrames(jr.job, pf, opt);
+    if (!setup.status.ok()) return fail(static_cast<int>(setup.status.code), jr.job.plan.path + ": " + setup.status.message);
     opt.restAngles = files.restAngles;
     // Frames are independent once the 2D work is done: up to --threads of them are lifted
     // and written at once, each on one thread (the same bytes as one after the other), and

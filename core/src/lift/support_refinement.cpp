@@ -387,19 +387,43 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
 
 ReplayedRefinement replayRefinement(const Garment& unrefined, const RefinementRecord& record,
                                      const SupportRefinementOptions& options) {
-  ReplayedRefinement r;
+  const RefinementReplay replay = prepareReplay(unrefined, record);
+  if (!replay.status.ok()) {
+    ReplayedRefinement r;
+    r.status = replay.status;
+    return r;
+  }
+  return replayOn(replay, unrefined, options);
+}
+
+RefinementReplay prepareReplay(const Garment& unrefined, const RefinementRecord& record) {
+  RefinementReplay r;
   Garment g = unrefined;
   const int np = static_cast<int>(g.pieces.size());
+  for (const auto& piece : g.pieces) r.unrefinedVertices.push_back(static_cast<int>(piece.mesh.n_vertices()));
   // New world ids as refineSupports numbers them: the normals of later rounds merge by id.
   int nextId = 0;
   for (const auto& piece : g.pieces)
     for (auto v : piece.mesh.vertices()) nextId = std::max(nextId, piece.worldId(v) + 1);
   for (size_t round = 0; round < record.rounds.size(); ++round) {
     const auto& groups = record.rounds[round];
-    std::vector<EdgeEnds> ends;
-    ends.reserve(groups.size());
+    RefinementReplay::Round& out = r.rounds.emplace_back();
+    out.faces.resize(np);
+    out.worldIds.resize(np);
+    for (int p = 0; p < np; ++p) {
+      const TriMesh& m = g.pieces[p].mesh;
+      out.faces[p].reserve(m.n_faces());
+      for (auto f : m.faces()) {
+        std::array<int, 3> t{};
+        int k = 0;
+        for (auto v : m.fv_range(f)) t[k++] = v.idx();
+        out.faces[p].push_back(t);
+      }
+      out.worldIds[p].reserve(m.n_vertices());
+      for (auto v : m.vertices()) out.worldIds[p].push_back(g.pieces[p].worldId(v));
+    }
     std::vector<std::vector<HalfedgeHandle>> halfedges(groups.size());
-    for (size_t k = 0; k < groups.size(); ++k) {
+    for (size_t k = 0; k < groups.size(); ++k)
       for (const auto& sp : groups[k]) {
         const TriMesh* m = sp.piece >= 0 && sp.piece < np ? &g.pieces[sp.piece].mesh : nullptr;
         const int nv = m ? int(m->n_vertices()) : 0;
@@ -415,29 +439,96 @@ ReplayedRefinement replayRefinement(const Garment& unrefined, const RefinementRe
         }
         halfedges[k].push_back(h);
       }
-      if (groups[k].empty()) continue;
-      ends.push_back({groups[k][0].piece, VertexHandle(groups[k][0].from), VertexHandle(groups[k][0].to)});
-    }
-    const std::vector<Vec3d> world = splitPositions(g, ends, options.smooth);
-    size_t w = 0;
     for (size_t k = 0; k < groups.size(); ++k) {
       if (groups[k].empty()) continue;
+      RefinementReplay::Round::Group& grp = out.groups.emplace_back();
+      grp.piece = groups[k][0].piece;
+      grp.a = groups[k][0].from;
+      grp.b = groups[k][0].to;
       const int id = nextId++;
       for (size_t i = 0; i < groups[k].size(); ++i) {
         Piece& piece = g.pieces[groups[k][i].piece];
         const Vec2d uv = 0.5 * (piece.pattern(VertexHandle(groups[k][i].from)) + piece.pattern(VertexHandle(groups[k][i].to)));
-        const VertexHandle v = piece.addVertex(world[w], uv);
+        const VertexHandle v = piece.addVertex(Vec3d(0, 0, 0), uv);
         piece.setWorldId(v, id);
         piece.mesh.split_edge(piece.mesh.edge_handle(halfedges[k][i]), v);
+        grp.pieces.push_back(groups[k][i].piece);
       }
-      ++w;
     }
   }
-  r.positions.resize(np);
+  r.worldIds = nextId;
+  return r;
+}
+
+ReplayedRefinement replayOn(const RefinementReplay& replay, const Garment& drape, const SupportRefinementOptions& options) {
+  ReplayedRefinement r;
+  const int np = static_cast<int>(drape.pieces.size());
+  if (np != static_cast<int>(replay.unrefinedVertices.size())) {
+    r.status = Status::failure(ExitCode::BadInput, "support refinement replay: the drape has " + std::to_string(np) +
+                                                       " pieces, the refined garment " +
+                                                       std::to_string(replay.unrefinedVertices.size()));
+    return r;
+  }
+  std::vector<std::vector<Vec3d>>& pos = r.positions;
+  pos.resize(np);
   for (int p = 0; p < np; ++p) {
-    const TriMesh& m = g.pieces[p].mesh;
-    r.positions[p].reserve(m.n_vertices());
-    for (auto v : m.vertices()) r.positions[p].push_back(m.point(v));
+    const TriMesh& m = drape.pieces[p].mesh;
+    if (static_cast<int>(m.n_vertices()) != replay.unrefinedVertices[p]) {
+      r.status = Status::failure(ExitCode::BadInput, "support refinement replay: piece " + std::to_string(p) + " has " +
+                                                         std::to_string(m.n_vertices()) + " vertices, the refined garment's " +
+                                                         std::to_string(replay.unrefinedVertices[p]));
+      pos.clear();
+      return r;
+    }
+    for (auto v : m.vertices()) pos[p].push_back(m.point(v));
+  }
+  // splitPositions over arrays: the same sums in the same order, so the same bits.
+  std::vector<std::vector<Vec3d>> local(np);
+  std::vector<Vec3d> world(static_cast<size_t>(std::max(replay.worldIds, 0)));
+  std::vector<char> seen(world.size());
+  for (const auto& round : replay.rounds) {
+    if (options.smooth) {
+      std::fill(seen.begin(), seen.end(), 0);
+      for (int p = 0; p < np; ++p) {
+        auto& ln = local[p];
+        ln.assign(pos[p].size(), Vec3d(0, 0, 0));
+        for (const auto& t : round.faces[p]) {
+          const Vec3d n = OpenMesh::cross(pos[p][t[1]] - pos[p][t[0]], pos[p][t[2]] - pos[p][t[0]]);
+          for (int i = 0; i < 3; ++i) ln[t[i]] += n;
+        }
+        const auto& ids = round.worldIds[p];
+        for (size_t v = 0; v < ids.size(); ++v) {
+          const int id = ids[v];
+          if (id < 0) continue;
+          if (!seen[id]) world[id] = ln[v], seen[id] = 1;
+          else world[id] += ln[v];
+        }
+      }
+    }
+    auto vertexNormal = [&](int p, int v) {
+      const int id = round.worldIds[p][v];
+      Vec3d n = id >= 0 ? (seen[id] ? world[id] : Vec3d(0, 0, 0)) : local[p][v];
+      const double l = n.norm();
+      return l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
+    };
+    // Every new vertex's position from the round's starting positions, then appended.
+    std::vector<Vec3d> fresh;
+    fresh.reserve(round.groups.size());
+    for (const auto& grp : round.groups) {
+      const Vec3d a = pos[grp.piece][grp.a], b = pos[grp.piece][grp.b];
+      const Vec3d mid = 0.5 * (a + b);
+      fresh.push_back(mid);
+      if (!options.smooth) continue;
+      const Vec3d na = vertexNormal(grp.piece, grp.a), nb = vertexNormal(grp.piece, grp.b);
+      Vec3d n = na + nb;
+      const double nl = n.norm();
+      if (!(nl > 1e-6)) continue;
+      n /= nl;
+      const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
+      fresh.back() = mid + OpenMesh::dot(pn - mid, n) * n;
+    }
+    for (size_t k = 0; k < round.groups.size(); ++k)
+      for (int piece : round.groups[k].pieces) pos[piece].push_back(fresh[k]);
   }
   return r;
 }

@@ -82,11 +82,27 @@ Status readFrame(const std::string& path, const FrameReference& reference, Frame
   return {};
 }
 
-LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameDrape& frame, const ApplyOptions& options) {
-  return liftFrame(job, prepared, prepareLift(prepared), frame, options);
+FrameSetup prepareFrames(const Job& job, const PreparedFabric& prepared, const ApplyOptions& options) {
+  FrameSetup setup;
+  setup.lift = prepareLift(prepared);
+  if (options.refineSupports) {
+    setup.replay = lift::prepareReplay(job.garment, prepared.refinement.record);
+    setup.status = setup.replay.status;
+  }
+  return setup;
 }
 
-LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const LiftSetup& setup, const FrameDrape& frame,
+LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameDrape& frame, const ApplyOptions& options) {
+  const FrameSetup setup = prepareFrames(job, prepared, options);
+  if (!setup.status.ok()) {
+    LiftedFrame out;
+    out.status = Status::failure(setup.status.code, formatLocated(frame.path, "", setup.status.message));
+    return out;
+  }
+  return liftFrame(job, prepared, setup, frame, options);
+}
+
+LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameSetup& setup, const FrameDrape& frame,
                       const ApplyOptions& options) {
   LiftedFrame out;
   const auto t0 = std::chrono::steady_clock::now();
@@ -128,7 +144,7 @@ LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const Lift
   out.drape = prepared.garment;
   if (options.refineSupports) {
     lift::SupportRefinementOptions ro;  // only `smooth` matters to a replay
-    const lift::ReplayedRefinement rr = lift::replayRefinement(b, prepared.refinement.record, ro);
+    const lift::ReplayedRefinement rr = lift::replayOn(setup.replay, b, ro);
     if (!rr.status.ok()) {
       out.status = Status::failure(rr.status.code, formatLocated(frame.path, "", rr.status.message));
       return out;
@@ -146,7 +162,7 @@ LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const Lift
     }
   }
   out.refineSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-  out.lifted = liftFabric(prepared, out.drape, setup, options);
+  out.lifted = liftFabric(prepared, out.drape, setup.lift, options);
   if (!out.lifted.status.ok()) out.status = Status::failure(out.lifted.status.code, formatLocated(frame.path, "", out.lifted.status.message));
   return out;
 }

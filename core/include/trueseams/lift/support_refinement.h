@@ -26,6 +26,7 @@
 //   vertex rule would move the input's own vertices and leave a step at the band's edge.
 //   Only the normal part of the displacement is kept, so each input triangle's 3D/2D
 //   stretch is kept in the tangent directions, which the lift relies on.
+#include <array>
 #include <vector>
 
 #include "trueseams/garment/garment.h"
@@ -105,6 +106,37 @@ struct ReplayedRefinement {
 /// world ids of the garment the record was made on.
 ReplayedRefinement replayRefinement(const Garment& unrefined, const RefinementRecord& record,
                                     const SupportRefinementOptions& options = {});
+
+/// A record's splits as plain data, for replaying it on many drapes (animation frames):
+/// per round, the faces and world ids the split positions' normals are taken from, and
+/// each new vertex's edge. The connectivity a replay builds is the same on every drape;
+/// only its positions differ, so a drape's replay is a few passes over arrays instead of
+/// a garment copied and split again.
+struct RefinementReplay {
+  struct Round {
+    std::vector<std::vector<std::array<int, 3>>> faces;  ///< per piece, in mesh order, face-vertex order
+    std::vector<std::vector<int>> worldIds;              ///< per piece, per vertex at the round's start
+    struct Group {
+      int piece = -1, a = -1, b = -1;  ///< the edge the new vertex's position is taken from
+      std::vector<int> pieces;         ///< each piece's copy of the new vertex, appended in this order
+    };
+    std::vector<Group> groups;
+  };
+  std::vector<Round> rounds;
+  std::vector<int> unrefinedVertices;  ///< per piece: vertex count before the first round
+  int worldIds = 0;                    ///< world ids in use after the last round (ids are < this)
+  Status status;  ///< BadInput when a recorded edge is missing: not the garment refined
+};
+
+/// Replays `record` once on a copy of `unrefined` (not modified) and keeps what replaying
+/// it on another drape needs. Precondition as replayRefinement.
+RefinementReplay prepareReplay(const Garment& unrefined, const RefinementRecord& record);
+
+/// The refined positions on `drape` (the unrefined garment's pieces and connectivity with
+/// other world positions), bit for bit what replayRefinement(drape, record, options)
+/// gives. BadInput when `drape` has other vertex counts than the garment `replay` was
+/// prepared on. Only options.smooth is read.
+ReplayedRefinement replayOn(const RefinementReplay& replay, const Garment& drape, const SupportRefinementOptions& options = {});
 
 }  // namespace lift
 }  // namespace trueseams

@@ -59,10 +59,22 @@ struct LiftedFrame {
 LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameDrape& frame,
                       const ApplyOptions& options = {});
 
-/// The same with the drape-independent setup done once for every frame
-/// (prepareLift(prepared), pipeline/apply.h): the same result, ~0.4 s less per frame on
-/// the skirt. Frames may be lifted concurrently: nothing shared is modified.
-LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const LiftSetup& setup, const FrameDrape& frame,
+/// What every frame of a job shares beyond the 2D work: the lift's drape-independent setup
+/// (prepareLift, pipeline/apply.h) and the support refinement as a replay over arrays
+/// (lift/support_refinement.h prepareReplay).
+struct FrameSetup {
+  LiftSetup lift;
+  lift::RefinementReplay replay;  ///< empty when the job refines no supports
+  Status status;                  ///< BadInput when prepared is not job's 2D work
+};
+
+/// Builds the FrameSetup of `prepared` (from prepareFabric(job, options)).
+FrameSetup prepareFrames(const Job& job, const PreparedFabric& prepared, const ApplyOptions& options = {});
+
+/// The same as liftFrame above with the setup done once for every frame: the same result,
+/// ~0.7 s less per frame on the skirt. Frames may be lifted concurrently: nothing shared
+/// is modified.
+LiftedFrame liftFrame(const Job& job, const PreparedFabric& prepared, const FrameSetup& setup, const FrameDrape& frame,
                       const ApplyOptions& options = {});
 
 }  // namespace trueseams
