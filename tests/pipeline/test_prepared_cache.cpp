@@ -167,7 +167,7 @@ TEST_CASE("prepared cache: another plan, garment file, option or tool makes it s
   SECTION("the tool") {
     PreparedCacheKey other = key;
     other.tool += "x";
-    expectStale(other, "tool changed (trueseams version or seam/stitch tables)");
+    expectStale(other, "tool changed (trueseams version or build, or seam/stitch tables)");
   }
   SECTION("not the thread count, the node budget or the lift's options") {
     ApplyOptions other = p.options;

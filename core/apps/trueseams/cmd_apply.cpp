@@ -12,7 +12,6 @@
 #include "command.h"
 #include "trueseams/pipeline/apply.h"
 #include "trueseams/pipeline/frames.h"
-#include "trueseams/util/content_hash.h"
 #include "trueseams/util/parallel.h"
 #include "trueseams/pipeline/prepared_cache.h"
 
@@ -77,10 +76,6 @@ int prepareWithCache(const ApplyArgs& a, const Job& job, const ApplyOptions& opt
     const PreparedCacheKeyResult kr = preparedCacheKey(job, opt);
     if (!kr.status.ok()) return fail(static_cast<int>(kr.status.code), kr.status.message);
     key = kr.key;
-    // The version names a release, not a build: another build of the same version may cut
-    // or fold differently. The executable's own bytes tell builds apart.
-    std::string build;
-    key.tool += hashFile("/proc/self/exe", build).ok() ? ", build " + build : ", build unknown";
     const CacheLoad load = readPreparedCache(path, key, pf);
     if (load.ok()) {
       std::cout << "cache used: " << path << " (" << load.bytes << " bytes, read in " << since(t) << " s; the 2D work is not redone)\n";

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
@@ -312,10 +313,7 @@ class Sewing {
       if (!allIn[s] && !allOut[s]) continue;
       const auto& side = op.seamline.sides[s];
       double reach = 0;
-      std::vector<int> pieces(side.vertexPiece);
-      std::sort(pieces.begin(), pieces.end());
-      pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
-      for (int piece : pieces) reach = std::max(reach, reachOf(side, piece));
+      for (int piece : piecesOf({&side})) reach = std::max(reach, reachOf(side, piece));
       reach += res_;
       if (allIn[s]) inside[s] = nominal.depth[s] = reach;
       if (allOut[s]) outside[s] = nominal.span[s] = reach;
@@ -333,6 +331,8 @@ class Sewing {
         if (!allOut[s]) outside[s] = region.outside[s] + widest_;
       }
     }
+    // Nodes stay where the earlier operations left them until this one folds (below).
+    rebuildNodesOnPieces();
     extendToCutEdges(op.seamline, inside, outside);
     pinEndsOnEarlierSeams(op.seamline);
     shareTransitionNormals(ro, op.seamline);
@@ -370,13 +370,7 @@ class Sewing {
         op.locators[s] = std::make_shared<seamline::SeamlineLocator>(op.seamline.sides[s], inside[s], outside[s]);
       // §4.3: capture, from the nodes as the earlier operations left them.
       std::vector<std::pair<int, Hit>> hits;
-      rebuildNodesOnPieces();
-      std::vector<int> pieces;
-      for (int s = 0; s < sides; ++s)
-        pieces.insert(pieces.end(), op.seamline.sides[s].vertexPiece.begin(), op.seamline.sides[s].vertexPiece.end());
-      std::sort(pieces.begin(), pieces.end());
-      pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
-      for (int piece : pieces) {
+      for (int piece : piecesOf({&op.seamline.sides[0], sides == 2 ? &op.seamline.sides[1] : nullptr})) {
         if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
         for (int gid : nodesOnPiece_[piece])
           if (auto h = locate(op, goesOn, gid)) hits.push_back({gid, *h});
@@ -481,12 +475,8 @@ class Sewing {
   double allowanceReach(const seamline::SeamlineSide& side, double inside, double outside) {
     const double cap = outside + 2 * widest_, gap = 3 * res_, bin = 2 * res_;
     const seamline::SeamlineLocator wide(side, inside, cap);
-    rebuildNodesOnPieces();
-    std::vector<int> pieces(side.vertexPiece);
-    std::sort(pieces.begin(), pieces.end());
-    pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
     std::vector<std::pair<long long, double>> hits;  // (stretch, u)
-    for (int piece : pieces) {
+    for (int piece : piecesOf({&side})) {
       if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
       for (int gid : nodesOnPiece_[piece]) {
         const auto c = wide.locate(piece, state_[gid].position);
@@ -516,7 +506,6 @@ class Sewing {
   /// the last allowance node of its piece in the capture strip past it that fabric joins
   /// to the end without a gap, up to ten allowance widths.
   void extendToCutEdges(seamline::Seamline& sl, const std::array<double, 2>& inside, const std::array<double, 2>& outside) {
-    rebuildNodesOnPieces();
     const double gap = 3 * res_, cap = 10 * widest_ + 2 * res_;
     for (int s = 0; s < sl.sideCount; ++s) {
       auto& side = sl.sides[s];
@@ -753,6 +742,18 @@ class Sewing {
     return va.back() == vb.front() || va.front() == vb.back();
   }
 
+  /// The pieces the given sides (null ones skipped) lie on, each once, in order.
+  static std::vector<int> piecesOf(std::initializer_list<const seamline::SeamlineSide*> sides) {
+    std::vector<int> pieces;
+    for (const auto* side : sides)
+      if (side) pieces.insert(pieces.end(), side->vertexPiece.begin(), side->vertexPiece.end());
+    std::sort(pieces.begin(), pieces.end());
+    pieces.erase(std::unique(pieces.begin(), pieces.end()), pieces.end());
+    return pieces;
+  }
+
+  /// nodesOnPiece_ from the nodes as they are now. Call when an operation starts: it holds
+  /// until that operation folds.
   void rebuildNodesOnPieces() {
     nodesOnPiece_.assign(g_.pieces.size(), {});
     for (size_t gid = 0; gid < state_.size(); ++gid)

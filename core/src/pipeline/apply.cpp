@@ -215,39 +215,19 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& opti
   return liftFabric(prepared, prepared.garment, options);
 }
 
-LiftSetup prepareLift(const PreparedFabric& prepared) {
+namespace {
+
+/// The seamed surface of `drape` (a drape of prepared.garment) and Eq. 9's problem on it.
+LiftSetup setupOn(const PreparedFabric& prepared, const Garment& drape) {
   Stopwatch sw;
   LiftSetup setup;
-  setup.surface = lift::buildSeamedSurface(prepared.garment);
+  setup.surface = lift::buildSeamedSurface(drape);
   setup.problem = lift::prepareNormalField(setup.surface, lift::triangleMaxHeights(setup.surface, prepared.nodes));
   setup.seconds = sw.seconds();
   return setup;
 }
 
-namespace {
-
-LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& surface,
-                    const lift::NormalFieldProblem& problem, double setupSeconds, const ApplyOptions& options);
-
-}  // namespace
-
-LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const ApplyOptions& options) {
-  Stopwatch sw;
-  const lift::SeamedSurface surface = lift::buildSeamedSurface(drape);
-  const lift::NormalFieldProblem problem = lift::prepareNormalField(surface, lift::triangleMaxHeights(surface, prepared.nodes));
-  return liftOn(prepared, surface, problem, sw.seconds(), options);
-}
-
-LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const LiftSetup& setup,
-                        const ApplyOptions& options) {
-  Stopwatch sw;
-  lift::SeamedSurface surface = setup.surface;
-  lift::updateSurfacePositions(surface, drape);
-  return liftOn(prepared, surface, setup.problem, sw.seconds(), options);
-}
-
-namespace {
-
+/// The lift on `surface` (a drape of prepared.garment) with its problem prepared.
 LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& surface,
                     const lift::NormalFieldProblem& problem, double setupSeconds, const ApplyOptions& options) {
   LiftedFabric out;
@@ -273,8 +253,8 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
     record(out.timings, options, {"threads", st.seconds()});
   }
+  out.restAnglesComputed = options.restAngles;
   if (options.restAngles && !prepared.restNodes.empty()) {
-    out.restAnglesComputed = true;
     Stopwatch sr;
     // §7.2: the fold's own bending, apart from the drape's.
     lift::LiftResult flat = lift::liftNodes(surface, out.normals.normals, prepared.restNodes);
@@ -293,12 +273,28 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
       out.restAngles = lift::ironingRestAngles(tris, out.positions, flat.positions);
     }
     record(out.timings, options, {"rest angles", sr.seconds()});
-  } else if (options.restAngles) {
-    out.restAnglesComputed = true;  // no nodes, no angles
   }
   return out;
 }
 
+}  // namespace
+
+LiftSetup prepareLift(const PreparedFabric& prepared) { return setupOn(prepared, prepared.garment); }
+
+LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const ApplyOptions& options) {
+  const LiftSetup setup = setupOn(prepared, drape);
+  return liftOn(prepared, setup.surface, setup.problem, setup.seconds, options);
+}
+
+LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const LiftSetup& setup,
+                        const ApplyOptions& options) {
+  Stopwatch sw;
+  lift::SeamedSurface surface = setup.surface;
+  lift::updateSurfacePositions(surface, drape);
+  return liftOn(prepared, surface, setup.problem, sw.seconds(), options);
+}
+
+namespace {
 
 std::uint8_t byte(double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }
 

@@ -270,7 +270,7 @@ template <class A>
 void serialize(A& a, Fabric& x) { fields(a, x.name, x.thickness, x.right, x.wrong); }
 template <class A>
 void serialize(A& a, ChunkRef& x) {
-  fields(a, x.kind, x.piece, x.from, x.to, x.loop, x.other, x.index, x.stitch, x.side, x.jsonPath);
+  fields(a, x.kind, x.piece, x.from, x.to, x.loop, x.other, x.index, x.stitch, x.side, x.edge, x.jsonPath);
 }
 template <class A>
 void serialize(A& a, Operation& x) {
@@ -489,6 +489,11 @@ PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& opti
   if (options.sew.catalog && options.sew.catalog != &shipped) r.key.tool += "; sewing tables fnv1a64:" + options.sew.catalog->fingerprint;
   if (options.stitching.catalog && options.stitching.catalog != &shipped)
     r.key.tool += "; stitching tables fnv1a64:" + options.stitching.catalog->fingerprint;
+  // The version names a release, not a build: another build of the same version may cut or
+  // fold differently. The running executable's bytes (the library is linked into it) tell
+  // builds apart.
+  std::string build;
+  r.key.tool += hashFile("/proc/self/exe", build).ok() ? "; build " + build : "; build unknown";
   return r;
 }
 
@@ -588,7 +593,7 @@ CacheLoad readPreparedCache(const std::string& path, const PreparedCacheKey& exp
     serialize(kr, key);
     if (!kr.ok() || kr.remaining() != 0) return result(CacheState::Corrupt, "malformed key");
   }
-  if (key.tool != expected.tool) return result(CacheState::Stale, "tool changed (trueseams version or seam/stitch tables)");
+  if (key.tool != expected.tool) return result(CacheState::Stale, "tool changed (trueseams version or build, or seam/stitch tables)");
   if (key.plan != expected.plan) return result(CacheState::Stale, "plan changed");
   if (key.garment != expected.garment) return result(CacheState::Stale, "garment file changed");
   if (key.pattern != expected.pattern) return result(CacheState::Stale, "pattern changed");

@@ -160,13 +160,14 @@ class Resolver {
                            "\" (a boundary edge can be sewn once per operation)");
         }
       }
-    // A side's chunks follow each other along the seam: each begins in 3D where the one
-    // before it ends (across the earlier seam that joined their pieces), or the seamline
-    // would jump. Listing a piece's edges in another order is the usual slip.
+    // World position of a chunk's first or last vertex.
     auto chunkEnd = [&](const BoundaryRange& r, bool first) {
       const auto vs = rangeVertices(g_.pieces[r.piece], r);
       return g_.pieces[r.piece].mesh.point(VertexHandle(first ? vs.front() : vs.back()));
     };
+    // A side's chunks follow each other along the seam: each begins in 3D where the one
+    // before it ends (across the earlier seam that joined their pieces), or the seamline
+    // would jump. Listing a piece's edges in another order is the usual slip.
     for (size_t s = 0; s < ro.sides.size(); ++s)
       for (size_t k = 1; k < ro.sides[s].size(); ++k) {
         const BoundaryRange &a = ro.sides[s][k - 1], &b = ro.sides[s][k];
@@ -181,9 +182,7 @@ class Resolver {
     // Side A runs one way along the seam, side B the other (both keep their piece on the
     // left), so A's start meets B's end in 3D.
     auto endPoint = [&](const std::vector<BoundaryRange>& side, bool first) {
-      const BoundaryRange& r = first ? side.front() : side.back();
-      const auto vs = rangeVertices(g_.pieces[r.piece], r);
-      return g_.pieces[r.piece].mesh.point(VertexHandle(first ? vs.front() : vs.back()));
+      return chunkEnd(first ? side.front() : side.back(), first);
     };
     double lenA = 0, lenB = 0;
     for (const auto& r : ro.sides[0]) lenA += rangeLength3d(g_.pieces[r.piece], r);

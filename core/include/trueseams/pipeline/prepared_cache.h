@@ -24,7 +24,7 @@ namespace trueseams {
 
 /// Bumped whenever a serialised struct gains, loses or reorders a field: a cache of
 /// another format version is rebuilt.
-constexpr unsigned kPreparedCacheFormat = 1;
+constexpr unsigned kPreparedCacheFormat = 2;  // 2: ChunkRef::edge
 
 /// What prepareFabric's result depends on. Two keys are equal exactly when the cached 2D
 /// work may be reused.
@@ -33,7 +33,7 @@ struct PreparedCacheKey {
   std::string garment;  ///< the same of the garment mesh file the plan names
   std::string pattern;  ///< the same of its GarmentCode pattern JSON; empty without one
   std::string options;  ///< preparedOptionsTag of the ApplyOptions
-  std::string tool;     ///< toolFingerprint (plan/catalog.h) of the seam and stitch tables used
+  std::string tool;     ///< toolFingerprint (plan/catalog.h) of the seam and stitch tables used, and the build
 
   bool operator==(const PreparedCacheKey& o) const {
     return plan == o.plan && garment == o.garment && pattern == o.pattern && options == o.options && tool == o.tool;
@@ -57,7 +57,7 @@ struct PreparedCacheKeyResult {
 /// job.plan.patternPath) as they are now, and adds the options and the tool: the
 /// toolFingerprint of defaultCatalog() (the allowance plan always reads it), followed by
 /// the fingerprints of options.sew.catalog and options.stitching.catalog when they are
-/// other catalogues.
+/// other catalogues, and a hash of the running executable (the build).
 PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& options);
 
 enum class CacheState {
