@@ -132,13 +132,24 @@ TEST_CASE("liftFrame with the frames set up once gives the setup per frame", "[p
   const FrameSetup setup = prepareFrames(jr.job, pf);
   REQUIRE(setup.status.ok());
   const LiftedFrame once = liftFrame(jr.job, pf, setup, frame);
-  const LiftedFrame each = liftFrame(jr.job, pf, frame);
   REQUIRE(once.status.ok());
+  // Against the lift that builds its surface and problem from the frame's drape itself
+  // (not the plan's surface with the frame's positions put in).
+  const LiftedFabric each = liftFabric(pf, once.drape);
   REQUIRE(each.status.ok());
-  REQUIRE(once.lifted.positions.size() == each.lifted.positions.size());
-  CHECK(once.lifted.positions == each.lifted.positions);
-  CHECK(once.lifted.threads == each.lifted.threads);
-  REQUIRE(once.lifted.restAngles.size() == each.lifted.restAngles.size());
+  REQUIRE(once.lifted.positions.size() == each.positions.size());
+  CHECK(once.lifted.positions == each.positions);
+  CHECK(once.lifted.threads == each.threads);
+  REQUIRE(once.lifted.restAngles.size() == each.restAngles.size());
+  // And the frame's refined drape is the support refinement replayed on the frame's garment.
+  JobLoadOptions lo;
+  lo.drapedPositions = frame.positions;
+  const JobLoadResult fj = loadJob(jr.job.plan.path, lo);
+  REQUIRE(fj.status.ok());
+  const lift::ReplayedRefinement again = lift::replayRefinement(fj.job.garment, pf.refinement.record);
+  REQUIRE(again.status.ok());
+  for (size_t p = 0; p < once.drape.pieces.size(); ++p)
+    for (auto v : once.drape.pieces[p].mesh.vertices()) CHECK(once.drape.pieces[p].mesh.point(v) == again.positions[p][v.idx()]);
   // The setup is the plan's drape; the frame moved it: positions are the frame's, not the plan's.
   const LiftedFabric plan = liftFabric(pf);
   REQUIRE(plan.positions.size() == once.lifted.positions.size());
