@@ -116,12 +116,15 @@ install(FILES ${_ts_mlx} ${PROJECT_SOURCE_DIR}/scripts/meshlab/run.sh
 # of it in meshlab-sandbox/bin beside links to the system plugins, libmeshlab-common.so
 # and our plugin runs exactly what a user's MeshLab runs.
 find_program(TRUESEAMS_MESHLABSERVER meshlabserver DOC "meshlabserver of the meshlab package")
+# The GUI too, for the test that drives MeshLab's Filter menu under Xvfb.
+find_program(TRUESEAMS_MESHLAB_GUI meshlab DOC "MeshLab's GUI of the meshlab package")
 set(TRUESEAMS_MESHLAB_SANDBOX ${CMAKE_CURRENT_BINARY_DIR}/meshlab-sandbox)
 if(TRUESEAMS_MESHLABSERVER)
   add_custom_command(TARGET filter_trueseams POST_BUILD
     COMMAND ${CMAKE_COMMAND}
       -DSANDBOX=${TRUESEAMS_MESHLAB_SANDBOX}
       -DMESHLABSERVER=${TRUESEAMS_MESHLABSERVER}
+      -DMESHLAB_GUI=${TRUESEAMS_MESHLAB_GUI}
       -DMESHLAB_LIB_DIR=${TRUESEAMS_MESHLAB_LIB_DIR}
       -DARCH=${CMAKE_LIBRARY_ARCHITECTURE}
       -DPLUGIN=$<TARGET_FILE:filter_trueseams>
@@ -181,6 +184,20 @@ if(TRUESEAMS_BUILD_TESTS)
     set_tests_properties(plugin_meshlabserver_${_ts_case} PROPERTIES
       SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
   endforeach()
+
+  # The GUI: Filters menu, dialogs, Apply, error box, driven with xdotool under Xvfb. The
+  # screenshots are kept in test-artifacts/gui (docs/images/ has the README's copies).
+  # Serial: its menu keystrokes are paced for a machine that is not busy with other tests.
+  if(TRUESEAMS_MESHLAB_GUI)
+    add_test(NAME plugin_meshlab_gui
+      COMMAND bash ${PROJECT_SOURCE_DIR}/tests/plugin/meshlab_gui_test.sh
+        ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlab $<TARGET_FILE:trueseams_cli>
+        ${CMAKE_CURRENT_BINARY_DIR}/test-work/gui ${CMAKE_CURRENT_BINARY_DIR}/test-artifacts/gui)
+    set_tests_properties(plugin_meshlab_gui PROPERTIES
+      SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin RUN_SERIAL TRUE)
+  else()
+    message(WARNING "TrueSeams plugin: MeshLab's GUI (meshlab) not found, plugin_meshlab_gui is not registered")
+  endif()
 endif()
   list(APPEND _ts_plugins_built "MeshLab 2020.09 (filter_trueseams: MeshLab, meshlabserver)")
 else()

@@ -213,7 +213,7 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
   const std::string& planPath = request.planPath;
   return guarded(planPath.empty() ? "apply" : planPath, [&](BridgeResult& result) {
     if (planPath.empty()) {
-      result.status = Status::failure(ExitCode::BadInput, "parameter 'plan': no plan file given (a trueseams/1 plan JSON)");
+      result.status = Status::failure(ExitCode::BadInput, "parameter 'plan': no plan file given (a trueseams/1 plan JSON; in MeshLab's dialog, choose it with '...': a typed path is not kept)");
       return;
     }
     if (request.outDir.empty()) {

@@ -1,7 +1,7 @@
 # cmake -P script, run after each build of the plugin: a private MeshLab whose plugin
 # folder holds the system plugins and ours (see CMakeLists.txt). Inputs: SANDBOX,
 # MESHLABSERVER, MESHLAB_LIB_DIR (holds libmeshlab-common.so and plugins/), ARCH,
-# PLUGIN (our built module).
+# PLUGIN (our built module); MESHLAB_GUI (the meshlab GUI binary, optional).
 foreach(var SANDBOX MESHLABSERVER MESHLAB_LIB_DIR ARCH PLUGIN)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "make_sandbox.cmake: ${var} is not set")
@@ -14,7 +14,11 @@ file(MAKE_DIRECTORY "${SANDBOX}/bin" "${plugin_dir}")
 
 # A copy, not a link: MeshLab derives its plugin folder from the binary's own directory
 # (QCoreApplication::applicationDirPath, which resolves links).
-file(COPY "${MESHLABSERVER}" DESTINATION "${SANDBOX}/bin" FILE_PERMISSIONS
+set(binaries "${MESHLABSERVER}")
+if(MESHLAB_GUI AND EXISTS "${MESHLAB_GUI}")
+  list(APPEND binaries "${MESHLAB_GUI}")
+endif()
+file(COPY ${binaries} DESTINATION "${SANDBOX}/bin" FILE_PERMISSIONS
   OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 
 # Relinked every time, so a stale link from an earlier MeshLab never survives.

@@ -13,7 +13,7 @@ PACKAGES=(
   libcgal-dev libgmp-dev libmpfr-dev libtbb-dev
   libvtk9-dev catch2 nlohmann-json3-dev libcli11-dev
   meshlab qtbase5-dev libqt5opengl5-dev libglew-dev
-  xvfb xauth libx11-dev dpkg-dev
+  xvfb xauth libx11-dev dpkg-dev xdotool x11-apps
   clang libclang-rt-14-dev
 )
 MESHLAB_SRC_ROOT="${TRUESEAMS_MESHLAB_SRC_ROOT:-/usr/local/src/trueseams}"
