@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <thread>
 
 #include "apps/cli_runner.h"
 #include "trueseams/fixtures/fixture_plan.h"
@@ -92,6 +94,69 @@ TEST_CASE("apply cuts, meshes and lifts a curved garment: bands fine, lengths ke
   double backArea = 0;
   for (const auto& p : back.garment.pieces) backArea += p.patternArea();
   CHECK(backArea == Approx(cutArea).epsilon(1e-5));
+}
+
+TEST_CASE("progress within the long stages comes on the calling thread and changes nothing", "[pipeline]") {
+  const std::string dir = test::tempFolder("apply_progress");
+  const Job job = fixtureJob("collar", FixtureShape::Cylinder, dir);
+  for (int threads : {1, 2}) {
+    INFO("threads " << threads);
+    ApplyOptions quiet;
+    quiet.threads = threads;
+    const PreparedFabric pq = prepareFabric(job, quiet);
+    REQUIRE(pq.status.ok());
+    const LiftedFabric lq = liftFabric(pq, quiet);
+    REQUIRE(lq.status.ok());
+
+    const std::thread::id caller = std::this_thread::get_id();
+    std::map<std::string, std::vector<Progress>> seen;
+    std::vector<std::string> order;  // stages in the order their progress came
+    bool offThread = false;
+    ApplyOptions loud = quiet;
+    loud.onProgress = [&](const Progress& p) {
+      if (std::this_thread::get_id() != caller) offThread = true;
+      if (order.empty() || order.back() != p.stage) order.push_back(p.stage);
+      seen[p.stage].push_back(p);
+    };
+    const PreparedFabric pl = prepareFabric(job, loud);
+    REQUIRE(pl.status.ok());
+    const LiftedFabric ll = liftFabric(pl, loud);
+    REQUIRE(ll.status.ok());
+    CHECK_FALSE(offThread);
+
+    // Each stage's units count up to its total: pieces, operations (+ the refinement).
+    const size_t pieces = job.garment.pieces.size(), ops = pl.sewing.operations.size();
+    const std::map<std::string, size_t> totals{{"allowance outlines", pieces}, {"fabric meshing", pieces},
+                                               {"folding", ops + 1}, {"stitching", ops}};
+    for (const auto& [stage, total] : totals) {
+      INFO(stage);
+      REQUIRE(seen.count(stage));
+      const auto& ps = seen[stage];
+      for (size_t k = 0; k < ps.size(); ++k) {
+        CHECK(ps[k].total == total);
+        if (k) CHECK(ps[k].done >= ps[k - 1].done);
+      }
+      CHECK(ps.back().done == total);
+    }
+    if (threads == 1) CHECK(seen["fabric meshing"].size() == pieces);
+    CHECK(seen["folding"].size() == ops + 1);
+    // The normal field counts outer iterations, with no total (the collar's crease needs some).
+    CHECK(ll.normals.iterations > 0);
+    for (size_t k = 0; k < seen["normal field"].size(); ++k) {
+      CHECK(seen["normal field"][k].total == 0);
+      CHECK(seen["normal field"][k].done == k + 1);
+    }
+    CHECK(seen["normal field"].size() == static_cast<size_t>(ll.normals.iterations));
+    // The stages come in pipeline order, each once.
+    const std::vector<std::string> expected{"allowance outlines", "fabric meshing", "folding", "stitching", "normal field"};
+    CHECK(order == expected);
+
+    // Observing changes nothing.
+    REQUIRE(ll.positions.size() == lq.positions.size());
+    bool same = true;
+    for (size_t i = 0; i < ll.positions.size(); ++i) same = same && ll.positions[i] == lq.positions[i];
+    CHECK(same);
+  }
 }
 
 TEST_CASE("trueseams apply on a fixture writes its outputs; a bad plan writes nothing", "[pipeline][cli]") {

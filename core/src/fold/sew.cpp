@@ -58,11 +58,14 @@ class Sewing {
 
   Status run(SewResult& out) {
     out.nodesBefore = static_cast<int>(state_.size());
+    const size_t units = plan_.operations.size() + 1;
     for (size_t k = 0; k < plan_.operations.size(); ++k) {
       Status st = sewOperation(static_cast<int>(k));
       if (!st.ok()) return st;
+      reportProgress(opt_.onProgress, "folding", k + 1, units);
     }
     refine(out);
+    reportProgress(opt_.onProgress, "folding", units, units);
     for (auto& op : ops_) measureLayers(op);
     out.nodesAfter = static_cast<int>(state_.size());
     return Status::success();

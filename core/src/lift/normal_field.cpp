@@ -318,6 +318,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
                                                          al.unit[problem.edges[e][1]]) - theta[e]);
         al.lambda[k] = std::max(0.0, al.lambda[k] + al.rho * al.constraint(e));
       }
+      reportProgress(options.onProgress, "normal field", static_cast<size_t>(r.iterations), 0);
       if (regionWorst <= options.tolerance) break;
       if (regionWorst > 0.25 * previous) al.rho = std::min(al.rho * 10, 1e12);
       previous = regionWorst;

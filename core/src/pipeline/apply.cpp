@@ -124,10 +124,13 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   {
     Stopwatch sw;
     std::vector<AllowanceOutline> outlines(out.garment.pieces.size());
-    parallelFor(outlines.size(), options.threads, [&](size_t pi) {
-      outlines[pi] =
-          computeAllowanceOutline(out.garment.pieces[pi], static_cast<int>(pi), cutPlan.pieces[pi].allowance, options.outline);
-    });
+    parallelFor(
+        outlines.size(), options.threads,
+        [&](size_t pi) {
+          outlines[pi] = computeAllowanceOutline(out.garment.pieces[pi], static_cast<int>(pi),
+                                                 cutPlan.pieces[pi].allowance, options.outline);
+        },
+        [&](size_t done) { reportProgress(options.onProgress, "allowance outlines", done, outlines.size()); });
     for (size_t pi = 0; pi < outlines.size(); ++pi)  // the first piece that fails, whatever the threads
       if (!outlines[pi].status.ok()) {
         out.status = fail(job, "", "piece \"" + out.garment.pieces[pi].name + "\": " + outlines[pi].status.message);
@@ -148,7 +151,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       // of the piece as read, not of its refined copy (whose seam bands are fine).
       if (options.mesh.coarseSize <= 0) mo.coarseSize = meanPatternEdgeLength(job.garment.pieces[pi]);
       fabric[pi] = meshFabric(out.garment.pieces[pi], out.outlines[pi], cutPlan.pieces[pi].bands, mo);
-    });
+    }, [&](size_t done) { reportProgress(options.onProgress, "fabric meshing", done, fabric.size()); });
     for (size_t pi = 0; pi < fabric.size(); ++pi)
       if (!fabric[pi].status.ok()) {
         out.status = Status::failure(fabric[pi].status.code, formatLocated(job.plan.path, "", "piece \"" + out.garment.pieces[pi].name + "\": " + fabric[pi].status.message));
@@ -166,7 +169,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   }
   if (options.fold) {
     Stopwatch sw;
-    out.sewing = fold::sewGarment(out.garment, out.resolved, job.plan.fabrics, resolution, out.fabric, options.sew);
+    fold::SewOptions sew = options.sew;
+    if (options.onProgress) sew.onProgress = options.onProgress;
+    out.sewing = fold::sewGarment(out.garment, out.resolved, job.plan.fabrics, resolution, out.fabric, sew);
     if (!out.sewing.status.ok()) {
       out.status = Status::failure(out.sewing.status.code, formatLocated(job.plan.path, "", out.sewing.status.message));
       return out;
@@ -174,8 +179,10 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     record(out.timings, options, {"folding", sw.seconds()});
     if (options.stitch) {
       Stopwatch ss;
+      stitch::StitchOptions stitching = options.stitching;
+      if (options.onProgress) stitching.onProgress = options.onProgress;
       out.stitching = stitch::stitchGarment(out.garment, out.resolved, job.plan.fabrics, out.sewing, out.fabric, resolution,
-                                            options.stitching);
+                                            stitching);
       if (!out.stitching.status.ok()) {
         out.status = Status::failure(out.stitching.status.code, formatLocated(job.plan.path, "", out.stitching.status.message));
         return out;
@@ -233,7 +240,9 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
   LiftedFabric out;
   record(out.timings, options, {"seamed surface", setupSeconds});
   Stopwatch sn;
-  out.normals = lift::solveNormalField(problem, surface, options.normals);
+  lift::NormalFieldOptions normals = options.normals;
+  if (options.onProgress) normals.onProgress = options.onProgress;
+  out.normals = lift::solveNormalField(problem, surface, normals);
   record(out.timings, options, {"normal field", sn.seconds()});
   if (out.normals.status.code == ExitCode::BadInput) {
     out.status = out.normals.status;

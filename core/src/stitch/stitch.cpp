@@ -524,6 +524,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
   }
   const double spacing = options.sampleSpacing > 0 ? options.sampleSpacing : 0.2 * resolution;
   for (size_t oi = 0; oi < sewing.operations.size(); ++oi) {
+    reportProgress(options.onProgress, "stitching", oi, sewing.operations.size());  // oi done
     const auto ts = std::chrono::steady_clock::now();
     const fold::SewnOperation& op = sewing.operations[oi];
     const Operation& pop = plan.operations[op.operation].op;
@@ -723,6 +724,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
     out.operations.push_back(fig);
   }
+  reportProgress(options.onProgress, "stitching", sewing.operations.size(), sewing.operations.size());
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -25,6 +25,7 @@
 #include "trueseams/seamline/seamline.h"
 #include "trueseams/seamline/seamline_locator.h"
 #include "trueseams/seamline/seamline_normals.h"
+#include "trueseams/util/progress.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams {
@@ -71,6 +72,8 @@ struct SewOptions {
   /// why). false: every chunk end on an earlier seam is only pinned along it.
   bool shareTransitionNormals = true;
   const Catalog* catalog = nullptr;  ///< null: defaultCatalog()
+  /// Stage "folding": one unit per operation sewn, one for the refinement after them.
+  ProgressCallback onProgress;
 };
 
 /// What one operation did, for report.json.

@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "trueseams/lift/surface.h"
+#include "trueseams/util/progress.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams {
@@ -57,6 +58,8 @@ struct NormalFieldOptions {
   /// 8: on a creased shirt (3,059 violated edges) 8 outer iterations instead of 66 at 3, half the
   /// time; regions still stay local where violations are few.
   int regionRings = 8;
+  /// Stage "normal field": one unit per outer iteration, total 0 (not known in advance).
+  ProgressCallback onProgress;
 };
 
 struct NormalFieldResult {

@@ -23,6 +23,7 @@
 #include "trueseams/lift/surface.h"
 #include "trueseams/plan/load_job.h"
 #include "trueseams/stitch/stitch.h"
+#include "trueseams/util/progress.h"
 
 namespace trueseams {
 
@@ -35,6 +36,11 @@ struct StageTiming {
 struct ApplyOptions {
   /// Called as each stage ends (progress lines on long runs); may be empty.
   std::function<void(const StageTiming&)> onStage;
+  /// Called within the long stages, on the calling thread (util/progress.h): pieces of
+  /// "allowance outlines" and "fabric meshing", operations of "folding" and "stitching",
+  /// outer iterations of "normal field". It replaces the callbacks of `sew`, `stitching`
+  /// and `normals` when set. May be empty; the result is the same either way.
+  ProgressCallback onProgress;
   /// Refine the garment's own triangles near seams before lifting (§9.3), so lifted
   /// fabric follows a smooth surface instead of the coarse draped facets.
   bool refineSupports = true;

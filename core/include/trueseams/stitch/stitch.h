@@ -23,6 +23,7 @@
 #include "trueseams/plan/catalog.h"
 #include "trueseams/plan/resolve.h"
 #include "trueseams/stitch/fabric_anchor.h"
+#include "trueseams/util/progress.h"
 #include "trueseams/util/status.h"
 
 namespace trueseams {
@@ -37,6 +38,8 @@ struct StitchOptions {
   /// seam reach into the allowance a later seam folds.
   bool toCutEdges = true;
   const Catalog* catalog = nullptr;  ///< null: defaultCatalog()
+  /// Stage "stitching": one unit per sewn operation (those without a stitch count too).
+  ProgressCallback onProgress;
 };
 
 /// What a thread point is.

@@ -13,6 +13,13 @@ namespace trueseams {
 /// f is rethrown here (the first one, when several are thrown).
 void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& f);
 
+/// parallelFor that also calls onDone(k) on the calling thread as items finish: k items are
+/// done, k never decreases, and the last call has k = n. Items finished on worker threads are
+/// counted when the calling thread next finishes one, or at the end; onDone never runs on a
+/// worker thread (a GUI's progress callback may touch its widgets). onDone may be empty.
+void parallelFor(std::size_t n, int threads, const std::function<void(std::size_t)>& f,
+                 const std::function<void(std::size_t)>& onDone);
+
 /// Runs every task, on up to `threads` threads as parallelFor does.
 void parallelInvoke(int threads, const std::vector<std::function<void()>>& tasks);
 
