@@ -14,6 +14,8 @@
 #include "trueseams/io/garment_assembly.h"
 #include "trueseams/io/ply_reader.h"
 #include "trueseams/pipeline/apply.h"
+#include "trueseams/pipeline/frames.h"
+#include "trueseams/pipeline/prepared_cache.h"
 #include "trueseams/plan/load_job.h"
 #include "trueseams/validate/cross_section.h"
 #include "trueseams/validate/render.h"
@@ -88,18 +90,19 @@ std::array<unsigned char, 3> rgb(const Color& c) {
 
 // The lifted fabric as one layer (see ApplyOutcome::fabric). LiftedFabric::positions is
 // indexed like PreparedFabric::nodes, piece after piece from nodeOffset.
-bool fabricArrays(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf, MeshArrays& out) {
+// `drape`: the garment `lf` was lifted onto (pf.garment, or a frame's drape of it).
+bool fabricArrays(const Job& job, const PreparedFabric& pf, const Garment& drape, const LiftedFabric& lf, MeshArrays& out) {
   MeshArrays m;
   m.name = "fabric";
   if (job.plan.fabrics.empty()) return false;
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& fm = pf.fabric[pi];
-    if (pi >= pf.nodeOffset.size() || pi >= pf.garment.pieces.size()) return false;
+    if (pi >= pf.nodeOffset.size() || pi >= pf.garment.pieces.size() || pi >= drape.pieces.size()) return false;
     const size_t offset = static_cast<size_t>(pf.nodeOffset[pi]);
     if (offset + fm.positions.size() > lf.positions.size() || offset + fm.positions.size() > pf.nodes.size() ||
         fm.height.size() != fm.positions.size())
       return false;
-    const Piece& piece = pf.garment.pieces[pi];
+    const Piece& piece = drape.pieces[pi];
     const Fabric& fab = job.plan.fabrics[std::clamp(piece.fabric, 0, int(job.plan.fabrics.size()) - 1)];
     const int base = static_cast<int>(m.positions.size());
     for (size_t n = 0; n < fm.positions.size(); ++n) {
@@ -127,8 +130,8 @@ bool fabricArrays(const Job& job, const PreparedFabric& pf, const LiftedFabric& 
       const Vec3d faceNormal = (b - a) % (c - a);
       const lift::FabricNodeSupport& s = pf.nodes[offset + t[0]];
       bool turned = false;
-      if (s.piece >= 0 && s.piece < int(pf.garment.pieces.size())) {
-        const TriMesh& gm = pf.garment.pieces[s.piece].mesh;
+      if (s.piece >= 0 && s.piece < int(drape.pieces.size())) {
+        const TriMesh& gm = drape.pieces[s.piece].mesh;
         if (s.face >= 0 && s.face < int(gm.n_faces()))
           turned = (faceNormal | gm.calc_face_normal(gm.face_handle(s.face))) < 0;
       }
@@ -226,19 +229,27 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     if (!result.status.ok()) return;
 
     report(progress, 2, "TrueSeams: loading the plan and its garment");
-    JobLoadOptions lo;
+    std::vector<Vec3d> drapePositions;
     if (request.drape) {
       result.status = checkTriangles(*request.drape);
       if (!result.status.ok()) return;
-      lo.drapedPositions.reserve(request.drape->positions.size());
-      for (const auto& p : request.drape->positions) lo.drapedPositions.push_back(Vec3d(p[0], p[1], p[2]));
+      drapePositions.reserve(request.drape->positions.size());
+      for (const auto& p : request.drape->positions) drapePositions.push_back(Vec3d(p[0], p[1], p[2]));
     }
+    // The core names the mesh file; say which layer was compared with it.
+    auto nameLayer = [&](Status st) {
+      if (request.drape && st.message.find("the draped mesh has") != std::string::npos)
+        st.message += " (current layer '" + request.drape->name + "')";
+      return st;
+    };
+    // A full run loads the drape in place of the file's positions. Reusing the 2D work, the
+    // job is the plan's own garment (whose 2D work the cache keeps) and the drape is lifted
+    // as a frame of it, as `trueseams apply --frames` does (pipeline/frames.h).
+    JobLoadOptions lo;
+    if (request.drape && !request.reuse2D) lo.drapedPositions = drapePositions;
     JobLoadResult jr = loadJob(planPath, lo);
     if (!jr.status.ok()) {
-      // The core names the mesh file; say which layer was compared with it.
-      result.status = jr.status;
-      if (request.drape && jr.status.message.find("the draped mesh has") != std::string::npos)
-        result.status.message += " (current layer '" + request.drape->name + "')";
+      result.status = nameLayer(jr.status);
       return;
     }
     Job& job = jr.job;
@@ -247,29 +258,75 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
       for (Fabric& f : job.plan.fabrics) f.thickness = thickness;
 
     ApplyOptions options;  // the CLI's defaults; the plan carries the rest
-    // The eight stages of pipeline/apply.h end one after the other: each moves the bar.
+    options.stitch = request.stitches;
+    // The stages of pipeline/apply.h end one after the other: each moves the bar by a step
+    // (10 % to 90 %), and the long ones move it within their step as their units finish
+    // (the core calls on this thread, so MeshLab's callback may repaint).
     int stagesDone = 0;
     options.onStage = [&](const StageTiming& st) {
       ++stagesDone;
       report(progress, std::min(90, 10 + 10 * stagesDone), "TrueSeams: " + st.stage + " done");
     };
+    options.onProgress = [&](const Progress& p) {
+      // Iterations have no known total: approach the step's end without reaching it.
+      const double fraction = p.total > 0 ? double(p.done) / double(p.total) : double(p.done) / double(p.done + 8);
+      const std::string units = p.total > 0 ? std::to_string(p.done) + " of " + std::to_string(p.total)
+                                            : "iteration " + std::to_string(p.done);
+      report(progress, std::min(90, 10 + 10 * stagesDone + static_cast<int>(9.0 * fraction)),
+             "TrueSeams: " + p.stage + " (" + units + ")");
+    };
     report(progress, 10, "TrueSeams: cutting, meshing and folding the fabric (2D)");
-    const PreparedFabric pf = prepareFabric(job, options);
+    PreparedFabric pf;
+    std::vector<std::string> cacheLines;
+    if (request.reuse2D) {
+      const std::string cachePath = (std::filesystem::path(request.outDir) / "prepared.tscache").string();
+      CachedPreparation cp = prepareCached(job, options, cachePath);
+      pf = std::move(cp.prepared);
+      if (cp.used)
+        cacheLines.push_back("2D work reused from " + cachePath + " (" + std::to_string(cp.load.bytes) + " bytes, read in " +
+                             shortNumber(cp.readSeconds) + " s)");
+      else if (cp.checked && pf.status.ok())
+        cacheLines.push_back("2D work prepared (cache " + std::string(cacheStateName(cp.load.state)) +
+                             (cp.load.reason.empty() ? "" : ": " + cp.load.reason) + ")" +
+                             (cp.written.ok() ? ", kept in " + cachePath : "; warning: not kept: " + cp.written.message));
+    } else {
+      pf = prepareFabric(job, options);
+    }
     if (!pf.status.ok()) {
       result.status = pf.status;
       return;
     }
     report(progress, std::min(90, 10 + 10 * stagesDone), "TrueSeams: lifting the fabric onto the garment (3D)");
-    const LiftedFabric lf = liftFabric(pf, options);
+    LiftedFabric lf;
+    Garment frameDrape;  // the drape lifted as a frame (reuse2D)
+    const Garment* drape = &pf.garment;
+    std::string framePath;
+    if (request.reuse2D && request.drape) {
+      FrameDrape fd;
+      fd.path = "layer '" + request.drape->name + "'";
+      fd.positions = std::move(drapePositions);
+      LiftedFrame lfr = liftFrame(job, pf, fd, options);
+      if (!lfr.status.ok()) {
+        result.status = nameLayer(lfr.status);
+        return;
+      }
+      lf = std::move(lfr.lifted);
+      frameDrape = std::move(lfr.drape);
+      drape = &frameDrape;
+      framePath = request.drape->name;
+    } else {
+      lf = liftFabric(pf, options);
+    }
     if (!lf.status.ok()) {
       result.status = lf.status;
       return;
     }
     ApplyOutcome made;
-    const bool haveLayer = outcome && fabricArrays(job, pf, lf, made.fabric);
+    const bool haveLayer = outcome && fabricArrays(job, pf, *drape, lf, made.fabric);
     report(progress, 92, "TrueSeams: writing " + request.outDir);
-    result.status = writeApplyOutputs(request.outDir, job, pf, lf);
+    result.status = writeApplyOutputs(request.outDir, job, pf, lf, {}, false, framePath);
     if (!result.status.ok()) return;
+    result.lines.insert(result.lines.end(), cacheLines.begin(), cacheLines.end());
     for (const auto& m : pf.fabric) made.nodes += m.positions.size();
     made.pieces = pf.garment.pieces.size();
     made.layerName = fileStem(planPath) + " fabric";

@@ -50,6 +50,15 @@ struct ApplyRequest {
   /// the plan's mesh file (same vertices in the same order, checked; its units are the
   /// file's). Connectivity and pattern still come from the file.
   const MeshArrays* drape = nullptr;
+  /// Lay the threads of the plan's stitch types (§8); false: no threads (as `trueseams
+  /// apply --no-stitch`).
+  bool stitches = true;
+  /// Keep the 2D work (cut, fabric mesh, folds, stitches) in OUTDIR/prepared.tscache and
+  /// reuse it when the plan, its garment, the overrides and the build are unchanged
+  /// (pipeline/prepared_cache.h). With `drape`, the drape is then lifted as a frame of the
+  /// plan's garment, exactly as `trueseams apply PLAN --frames FRAME` lifts it: a frame bent
+  /// away from the plan's drape keeps the plan's support refinement (pipeline/frames.h).
+  bool reuse2D = false;
 };
 
 /// What "Apply construction plan" made, besides the files.
@@ -72,7 +81,8 @@ struct ApplyOutcome {
 /// `trueseams apply PLAN -o OUTDIR` (pipeline/apply.h) with the request's overrides:
 /// writes OUTDIR/fabric.ply, fabric.obj, rest_angles.txt and report.json exactly as the
 /// CLI does (byte-identical without overrides) and logs the CLI's summary and warnings.
-/// Progress comes as each core stage ends (ApplyOptions::onStage). When `outcome` is
+/// Progress comes as each core stage ends and within the long ones (ApplyOptions::onStage,
+/// onProgress), on the calling thread. When `outcome` is
 /// given it receives the fabric layer. On failure nothing is written and `outcome` is
 /// untouched; the message names the plan, the parameter or the mesh. Never throws.
 BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome = nullptr,

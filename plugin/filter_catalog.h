@@ -57,6 +57,15 @@ inline constexpr ParamText kUseCurrentLayer{
     "use_current_layer", "Current layer is the drape",
     "Use the current layer as the draped garment instead of the positions in the plan's mesh file: it must have "
     "the same vertices in the same order (e.g. the same file moved or re-simulated)."};
+inline constexpr ParamText kStitches{"stitches", "Stitches",
+                                     "Lay the threads of each operation's ISO 4915 stitch type through the folded layers "
+                                     "(§8). Off: the seams are folded but not stitched, as trueseams apply --no-stitch."};
+inline constexpr ParamText kReuse2D{
+    "reuse_2d", "Reuse the 2D work",
+    "Keep the 2D work (cut, fabric mesh, folds, stitches) in OUTDIR/prepared.tscache and reuse it while the plan, its "
+    "garment, the overrides and the plugin are unchanged: with 'Current layer is the drape', each animation frame is "
+    "lifted in seconds, exactly as trueseams apply PLAN --frames FRAME lifts it (a frame bent away from the plan's "
+    "drape keeps the plan's support refinement). Off: the whole job on the drape, as trueseams apply on that mesh."};
 inline constexpr ParamText kLoadFabric{"load_fabric", "Add the fabric as a layer",
                                        "Show the seamed fabric as a new layer named after the plan: vertex quality = "
                                        "piece, face quality = layer index, colours = the side seen from outside. The "

@@ -111,6 +111,8 @@ bool apply(FilterRun& run, MeshDocument& md, const RichParameterList& params, vc
     if (!currentLayer(run, md, LayerNeeds::Geometry, drape)) return false;
     request.drape = &drape;
   }
+  request.stitches = params.getBool(q(param::kStitches.name));
+  request.reuse2D = params.getBool(q(param::kReuse2D.name));
   const bool load = params.getBool(q(param::kLoadFabric.name));
   ApplyOutcome outcome;
   if (!take(run, applyPlan(request, &outcome, progressFrom(cb)))) return false;
@@ -178,6 +180,8 @@ void addFilterParameters(FilterId id, RichParameterList& params) {
       params.addParam(RichString(q(kResolution.name), "", q(kResolution.label), q(kResolution.tooltip)));
       params.addParam(RichString(q(kThickness.name), "", q(kThickness.label), q(kThickness.tooltip)));
       params.addParam(RichBool(q(kUseCurrentLayer.name), false, q(kUseCurrentLayer.label), q(kUseCurrentLayer.tooltip)));
+      params.addParam(RichBool(q(kStitches.name), true, q(kStitches.label), q(kStitches.tooltip)));
+      params.addParam(RichBool(q(kReuse2D.name), false, q(kReuse2D.label), q(kReuse2D.tooltip)));
       params.addParam(RichBool(q(kLoadFabric.name), true, q(kLoadFabric.label), q(kLoadFabric.tooltip)));
       break;
     case FilterId::SelectSelfIntersections:

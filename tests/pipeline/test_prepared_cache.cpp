@@ -169,13 +169,76 @@ TEST_CASE("prepared cache: another plan, garment file, option or tool makes it s
     other.tool += "x";
     expectStale(other, "tool changed (trueseams version or build, or seam/stitch tables)");
   }
-  SECTION("not the thread count, the node budget or the lift's options") {
+  SECTION("the job's resolution or a thickness changed in memory after loading (a caller's override)") {
+    Prepared q = p;
+    q.job.plan.resolution *= 2;
+    expectStale(keyOf(q, p.options), "options changed");
+    q = p;
+    q.job.plan.fabrics.front().thickness += 0.1;
+    expectStale(keyOf(q, p.options), "options changed");
+  }
+  SECTION("not the thread count, the node budget, the lift's options or who watches the progress") {
     ApplyOptions other = p.options;
     other.threads = 1;
     other.maxFabricNodes = 1e9;
     other.normals.tolerance *= 2;
+    other.onProgress = [](const Progress&) {};
     CHECK(keyOf(p, other) == key);
   }
+  SECTION("the build is the file this code runs from, named in the key") {
+    CHECK(key.tool.find("; build fnv1a64:") != std::string::npos);
+  }
+}
+
+TEST_CASE("prepareCached prepares and keeps the 2D work, then reads it back; a changed input rebuilds it",
+          "[pipeline][frames][cache]") {
+  Prepared p = prepareFixture("cache_prepared", 0.3);
+  const std::string cache = p.dir + "/again/prepared.tscache";
+  const CachedPreparation first = prepareCached(p.job, p.options, cache);
+  REQUIRE(first.prepared.status.ok());
+  CHECK(first.checked);
+  CHECK_FALSE(first.used);
+  CHECK(first.load.state == CacheState::Missing);
+  CHECK(first.written.ok());
+  REQUIRE(fs::exists(cache));
+  // The fresh result is prepareFabric's.
+  REQUIRE(first.prepared.nodes.size() == p.fabric.nodes.size());
+  CHECK(first.prepared.fabric.front().positions == p.fabric.fabric.front().positions);
+
+  const CachedPreparation second = prepareCached(p.job, p.options, cache);
+  REQUIRE(second.prepared.status.ok());
+  CHECK(second.used);
+  CHECK(second.prepared.fabric.front().positions == p.fabric.fabric.front().positions);
+  CHECK(second.prepared.fabric.front().height == p.fabric.fabric.front().height);
+  // Lifting what was read gives the fresh lift.
+  const LiftedFabric a = liftFabric(first.prepared, p.options), b = liftFabric(second.prepared, p.options);
+  REQUIRE(a.status.ok());
+  REQUIRE(b.status.ok());
+  CHECK(a.positions == b.positions);
+
+  // An override after loading: not reused, rebuilt and kept.
+  Job thicker = p.job;
+  for (Fabric& f : thicker.plan.fabrics) f.thickness *= 2;
+  const CachedPreparation third = prepareCached(thicker, p.options, cache);
+  REQUIRE(third.prepared.status.ok());
+  CHECK_FALSE(third.used);
+  CHECK(third.load.state == CacheState::Stale);
+  CHECK(third.written.ok());
+  CHECK(prepareCached(thicker, p.options, cache).used);
+
+  // No path: prepareFabric only, nothing read or written.
+  const CachedPreparation none = prepareCached(p.job, p.options, "");
+  CHECK(none.prepared.status.ok());
+  CHECK_FALSE(none.checked);
+  CHECK_FALSE(none.used);
+
+  // A plan that cannot be read: its status, nothing prepared.
+  Job gone = p.job;
+  gone.plan.path = p.dir + "/no_such_plan.json";
+  const CachedPreparation missing = prepareCached(gone, p.options, cache);
+  CHECK(missing.prepared.status.code == ExitCode::BadInput);
+  CHECK(missing.prepared.status.message.find("no_such_plan.json") != std::string::npos);
+  CHECK_FALSE(missing.checked);
 }
 
 TEST_CASE("prepared cache: a truncated, flipped or foreign file is reported, never loaded and never a crash",

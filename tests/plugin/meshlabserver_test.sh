@@ -31,7 +31,10 @@
 #                 the plan that says 2 mm and 0.8 mm; a bad override is exit 255 naming it.
 #   apply_drape   use_current_layer with the plan's own PLY garment as the input mesh:
 #                 the CLI's fabric byte for byte; with another mesh as input: exit 255 and
-#                 our message naming both vertex counts.
+#                 our message naming both vertex counts; a moved and bent frame = the CLI on
+#                 that frame; with reuse_2d, twice: prepared and kept, then reused, both =
+#                 `trueseams apply --frames` on the frame (a thickness override rebuilds the
+#                 cache); stitches=false = `trueseams apply --no-stitch`, no threads.
 #                 Extra argument for the apply cases: <trueseams CLI>.
 #   select        select.mlx via run.sh on a small crossing mesh: the log counts 4 of 5
 #                 faces and the saved PLY's face flags select exactly faces 0-3; on the
@@ -342,6 +345,40 @@ PY
       cmp -s "$work/cli_frame/fabric.ply" "$work/out_frame/fabric.ply" || fail "the frame re-lifted through the plugin differs from trueseams apply on the frame"
       cmp -s "$work/cli/fabric.ply" "$work/out_frame/fabric.ply" && fail "the frame gave the unmoved garment's fabric"
       echo "  drape: the plan's PLY as the layer gives the CLI's fabric; 6 vs $n vertices refused; a moved and bent frame = the CLI on that frame"
+      # Reusing the 2D work: the first run prepares and keeps it, the second reads it; both
+      # lift the frame as `trueseams apply --frames` does, byte for byte.
+      "$cli" apply "$work/fx/ply_plan.json" --frames "$work/fx/frame.ply" -o "$work/cli_frames" >/dev/null ||
+        fail "trueseams apply --frames failed"
+      for pass in 1 2; do
+        (cd "$work" && timeout 200 bash "$runsh" apply "$work/fx/frame.ply" plan="$work/fx/ply_plan.json" outdir="$work/out_reuse" \
+          use_current_layer=true reuse_2d=true) >"$work/reuse_$pass.txt" 2>&1 ||
+          { cat "$work/reuse_$pass.txt" >&2; fail "run.sh apply with reuse_2d failed (pass $pass)"; }
+        cmp -s "$work/cli_frames/frame/fabric.ply" "$work/out_reuse/fabric.ply" ||
+          fail "reuse_2d, pass $pass: fabric.ply differs from trueseams apply --frames on the frame"
+        cmp -s "$work/cli_frames/frame/threads.obj" "$work/out_reuse/threads.obj" ||
+          fail "reuse_2d, pass $pass: threads.obj differs from trueseams apply --frames on the frame"
+      done
+      [ -f "$work/out_reuse/prepared.tscache" ] || fail "reuse_2d kept no prepared.tscache"
+      grep -qF "2D work prepared (cache missing" "$work/reuse_1.txt" || { cat "$work/reuse_1.txt" >&2; fail "first reuse_2d run: no line saying the 2D work was prepared"; }
+      grep -qF "2D work reused from $work/out_reuse/prepared.tscache" "$work/reuse_2.txt" ||
+        { cat "$work/reuse_2.txt" >&2; fail "second reuse_2d run did not reuse the cache"; }
+      grep -qF '"frame"' "$work/out_reuse/report.json" || fail "reuse_2d: report.json names no frame"
+      # An override changes the 2D work: the cache is not used, and the result is the CLI's
+      # on the edited plan.
+      (cd "$work" && timeout 200 bash "$runsh" apply "$work/fx/frame.ply" plan="$work/fx/ply_plan.json" outdir="$work/out_reuse" \
+        use_current_layer=true reuse_2d=true thickness=0.8) >"$work/reuse_3.txt" 2>&1 ||
+        { cat "$work/reuse_3.txt" >&2; fail "run.sh apply with reuse_2d and a thickness failed"; }
+      grep -qF "2D work reused" "$work/reuse_3.txt" && fail "a thickness override reused the 2D work of another thickness"
+      grep -qF "2D work prepared (cache stale" "$work/reuse_3.txt" || { cat "$work/reuse_3.txt" >&2; fail "no stale-cache line after the override"; }
+      echo "  reuse_2d: prepared then reused, both = trueseams apply --frames on the frame; a thickness override rebuilds it"
+      # Stitches off: the CLI's --no-stitch, and no threads file.
+      "$cli" apply "$work/fx/ply_plan.json" --no-stitch -o "$work/cli_nostitch" >/dev/null || fail "trueseams apply --no-stitch failed"
+      (cd "$work" && timeout 200 bash "$runsh" apply "$helper_ply" plan="$work/fx/ply_plan.json" outdir="$work/out_nostitch" \
+        stitches=false) >"$work/nostitch.txt" 2>&1 || { cat "$work/nostitch.txt" >&2; fail "run.sh apply stitches=false failed"; }
+      cmp -s "$work/cli_nostitch/fabric.ply" "$work/out_nostitch/fabric.ply" || fail "stitches=false: fabric.ply differs from --no-stitch"
+      [ -e "$work/out_nostitch/threads.obj" ] && fail "stitches=false wrote threads.obj"
+      [ -e "$work/cli/threads.obj" ] || fail "the stitched run wrote no threads.obj (the comparison means nothing)"
+      echo "  stitches=false: = trueseams apply --no-stitch, no threads"
     fi
     ;;
   select|section)

@@ -355,7 +355,7 @@ CoreRun runCore(const std::string& plan) {
 
 }  // namespace
 
-TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds the fabric layer", "[plugin]") {
+TEST_CASE("filter: Apply moves the progress bar within and as each core stage ends and adds the fabric layer", "[plugin]") {
   const std::string dir = "/tmp/trueseams_plugin_apply_progress";
   writeTwoPanelsPlan(dir);
 
@@ -391,6 +391,19 @@ TEST_CASE("filter: Apply moves the progress bar as each core stage ends and adds
   CHECK(stagesDone == static_cast<int>(pf.timings.size() + lf.timings.size()));
   REQUIRE_FALSE(seen.empty());
   CHECK(seen.back().first == 100);
+  // Within the long stages too, before each stage's own "done": folding per operation.
+  int within = 0;
+  bool foldingBeforeDone = false;
+  for (size_t i = 0; i < seen.size(); ++i)
+    if (seen[i].second.rfind("TrueSeams: folding (", 0) == 0) {
+      ++within;
+      for (size_t j = i + 1; j < seen.size(); ++j)
+        if (seen[j].second == "TrueSeams: folding done") foldingBeforeDone = true;
+    } else if (seen[i].second.find(" of ") != std::string::npos || seen[i].second.find("(iteration ") != std::string::npos) {
+      ++within;
+    }
+  CHECK(foldingBeforeDone);
+  CHECK(within >= static_cast<int>(pf.sewing.operations.size()) + 1 + 2 * static_cast<int>(pf.fabric.size()));
 
   MeshModel* layer = md.mm();
   REQUIRE(layer);

@@ -22,6 +22,7 @@ struct ApplyArgs {
   std::string plan;
   std::string outDir;
   bool noRefine = false;
+  bool noStitch = false;
   bool threadTubes = false;
   double supportEdge = 0;
   double freeEdge = 0;
@@ -70,33 +71,25 @@ int collectFrames(const std::string& pattern, const Job& job, FrameReference& re
 int prepareWithCache(const ApplyArgs& a, const Job& job, const ApplyOptions& opt, PreparedFabric& pf) {
   const std::string path =
       a.noCache ? "" : a.cache.empty() ? (std::filesystem::path(a.outDir) / "prepared.tscache").string() : a.cache;
-  PreparedCacheKey key;
-  if (!path.empty()) {
-    const auto t = std::chrono::steady_clock::now();
-    const PreparedCacheKeyResult kr = preparedCacheKey(job, opt);
-    if (!kr.status.ok()) return fail(static_cast<int>(kr.status.code), kr.status.message);
-    key = kr.key;
-    const CacheLoad load = readPreparedCache(path, key, pf);
-    if (load.ok()) {
-      std::cout << "cache used: " << path << " (" << load.bytes << " bytes, read in " << since(t) << " s; the 2D work is not redone)\n";
-      return 0;
-    }
-    std::cout << "cache " << cacheStateName(load.state) << ": " << path << ": " << load.reason
-              << (load.state == CacheState::Missing ? "; preparing and writing it\n" : "; preparing and rebuilding it\n");
-  } else {
+  CachedPreparation cp = prepareCached(job, opt, path);
+  if (path.empty()) {
     std::cout << "cache not used (--no-cache)\n";
+  } else if (cp.used) {
+    std::cout << "cache used: " << path << " (" << cp.load.bytes << " bytes, read in " << cp.readSeconds
+              << " s; the 2D work is not redone)\n";
+  } else if (cp.checked) {
+    std::cout << "cache " << cacheStateName(cp.load.state) << ": " << path << ": " << cp.load.reason
+              << (cp.load.state == CacheState::Missing ? "; preparing and writing it\n" : "; preparing and rebuilding it\n");
   }
-  pf = prepareFabric(job, opt);
-  if (!pf.status.ok()) return fail(static_cast<int>(pf.status.code), pf.status.message);
-  if (!path.empty()) {
-    const auto t = std::chrono::steady_clock::now();
-    const Status st = writePreparedCache(path, key, pf);
+  if (!cp.prepared.status.ok()) return fail(static_cast<int>(cp.prepared.status.code), cp.prepared.status.message);
+  if (!path.empty() && !cp.used) {
     std::error_code ec;
-    if (st.ok())
-      std::cout << "cache written: " << path << " (" << std::filesystem::file_size(path, ec) << " bytes in " << since(t) << " s)\n";
+    if (cp.written.ok())
+      std::cout << "cache written: " << path << " (" << std::filesystem::file_size(path, ec) << " bytes in " << cp.writeSeconds << " s)\n";
     else
-      std::cout << "warning: cache not written: " << st.message << "\n";
+      std::cout << "warning: cache not written: " << cp.written.message << "\n";
   }
+  pf = std::move(cp.prepared);
   return 0;
 }
 
@@ -107,6 +100,7 @@ int run(const ApplyArgs& a) {
   const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ApplyOptions opt;
   opt.refineSupports = !a.noRefine;
+  opt.stitch = !a.noStitch;
   opt.supportEdgeLength = a.supportEdge;
   opt.allowance.freeEdgeWidth = a.freeEdge;
   opt.maxFabricNodes = a.maxNodes;
@@ -213,6 +207,7 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_option("plan", args->plan, "A trueseams/1 construction plan")->required();
   sub->add_option("-o,--output", args->outDir, "Output folder (created if missing)")->required();
   sub->add_flag("--no-refine", args->noRefine, "Do not refine the garment's triangles near seams (§9.3)");
+  sub->add_flag("--no-stitch", args->noStitch, "Fold the seams but lay no threads (§8): no threads.obj");
   sub->add_flag("--thread-tubes", args->threadTubes, "Also write threads_tubes.ply: the threads as tubes of their thickness");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "Allowance of edges no operation names, mm")->capture_default_str();

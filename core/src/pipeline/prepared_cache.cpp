@@ -4,8 +4,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <sys/stat.h>
 #include <type_traits>
 
@@ -476,12 +479,44 @@ std::string preparedOptionsTag(const ApplyOptions& o) {
   return s;
 }
 
+namespace {
+
+/// The file this code was loaded from: the executable for the CLI, the plugin's shared
+/// object inside MeshLab or PyMeshLab (where /proc/self/exe is MeshLab's own binary, the
+/// same for every build of ours). Found as the mapping that holds this function.
+std::string buildFile() {
+  const auto here = reinterpret_cast<std::uintptr_t>(&buildFile);
+  std::ifstream maps("/proc/self/maps");
+  for (std::string line; std::getline(maps, line);) {
+    std::istringstream in(line);
+    std::string range, perms, offset, dev, inode, path;
+    in >> range >> perms >> offset >> dev >> inode;
+    std::getline(in >> std::ws, path);
+    const size_t dash = range.find('-');
+    if (dash == std::string::npos || path.empty() || path[0] != '/') continue;
+    const std::uintptr_t lo = std::stoull(range.substr(0, dash), nullptr, 16);
+    const std::uintptr_t hi = std::stoull(range.substr(dash + 1), nullptr, 16);
+    if (here >= lo && here < hi) return path;
+  }
+  return "/proc/self/exe";
+}
+
+/// The job's own figures the 2D work reads, as edited in memory after loading (a caller's
+/// overrides of the plan file's resolution or thickness); the plan file's bytes miss those.
+std::string jobTag(const Job& job) {
+  std::string s = "plan.resolution=" + number(job.plan.resolution) + ";";
+  for (const Fabric& f : job.plan.fabrics) s += "fabric.thickness=" + number(f.thickness) + ";";
+  return s;
+}
+
+}  // namespace
+
 PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& options) {
   PreparedCacheKeyResult r;
   r.status = hashFile(job.plan.path, r.key.plan);
   if (r.status.ok()) r.status = hashFile(job.plan.meshPath, r.key.garment);
   if (r.status.ok() && !job.plan.patternPath.empty()) r.status = hashFile(job.plan.patternPath, r.key.pattern);
-  r.key.options = preparedOptionsTag(options);
+  r.key.options = preparedOptionsTag(options) + jobTag(job);
   // The allowance plan always reads the default catalogue; the sewing and the stitching
   // may be given their own.
   const Catalog& shipped = defaultCatalog();
@@ -490,11 +525,39 @@ PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& opti
   if (options.stitching.catalog && options.stitching.catalog != &shipped)
     r.key.tool += "; stitching tables fnv1a64:" + options.stitching.catalog->fingerprint;
   // The version names a release, not a build: another build of the same version may cut or
-  // fold differently. The running executable's bytes (the library is linked into it) tell
-  // builds apart.
+  // fold differently. The bytes of the file this library was linked into tell builds apart.
   std::string build;
-  r.key.tool += hashFile("/proc/self/exe", build).ok() ? "; build " + build : "; build unknown";
+  r.key.tool += hashFile(buildFile(), build).ok() ? "; build " + build : "; build unknown";
   return r;
+}
+
+CachedPreparation prepareCached(const Job& job, const ApplyOptions& options, const std::string& path) {
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point t) { return std::chrono::duration<double>(clock::now() - t).count(); };
+  CachedPreparation out;
+  PreparedCacheKey key;
+  if (!path.empty()) {
+    const auto t = clock::now();
+    const PreparedCacheKeyResult kr = preparedCacheKey(job, options);
+    if (!kr.status.ok()) {
+      out.prepared.status = kr.status;
+      return out;
+    }
+    key = kr.key;
+    out.load = readPreparedCache(path, key, out.prepared, options.sew.catalog ? *options.sew.catalog : defaultCatalog());
+    out.readSeconds = since(t);
+    out.checked = true;
+    if (out.load.ok()) {
+      out.used = true;
+      return out;
+    }
+  }
+  out.prepared = prepareFabric(job, options);
+  if (!out.prepared.status.ok() || path.empty()) return out;
+  const auto t = clock::now();
+  out.written = writePreparedCache(path, key, out.prepared);
+  out.writeSeconds = since(t);
+  return out;
 }
 
 const char* cacheStateName(CacheState state) {

@@ -54,10 +54,12 @@ struct PreparedCacheKeyResult {
 };
 
 /// Hashes the files `job` was read from (job.plan.path, job.plan.meshPath and, if any,
-/// job.plan.patternPath) as they are now, and adds the options and the tool: the
-/// toolFingerprint of defaultCatalog() (the allowance plan always reads it), followed by
-/// the fingerprints of options.sew.catalog and options.stitching.catalog when they are
-/// other catalogues, and a hash of the running executable (the build).
+/// job.plan.patternPath) as they are now, and adds the options (with the job's resolution
+/// and fabric thicknesses, which a caller may have changed after loading) and the tool:
+/// the toolFingerprint of defaultCatalog() (the allowance plan always reads it), followed
+/// by the fingerprints of options.sew.catalog and options.stitching.catalog when they are
+/// other catalogues, and a hash of the file this library is linked into (the build: the
+/// executable, or the MeshLab plugin).
 PreparedCacheKeyResult preparedCacheKey(const Job& job, const ApplyOptions& options);
 
 enum class CacheState {
@@ -103,5 +105,24 @@ Status writePreparedCache(const std::string& path, const PreparedCacheKey& key, 
 /// through the folds read them, and both are done by then).
 CacheLoad readPreparedCache(const std::string& path, const PreparedCacheKey& expected, PreparedFabric& out,
                             const Catalog& catalog = defaultCatalog());
+
+/// What prepareCached did.
+struct CachedPreparation {
+  /// prepareFabric's result, from the cache or made now; its status is the run's (a plan,
+  /// garment or pattern file that cannot be hashed is BadInput naming it).
+  PreparedFabric prepared;
+  bool checked = false;      ///< the cache was read (a path, and the inputs could be hashed)
+  bool used = false;         ///< the 2D work came from the cache
+  CacheLoad load;            ///< how reading went, when checked (why it was not used)
+  Status written;            ///< writing the fresh result: ok, or why not (the run goes on)
+  double readSeconds = 0;    ///< hashing the inputs and reading the cache
+  double writeSeconds = 0;   ///< writing it
+};
+
+/// The 2D work of `job` (prepareFabric) through the cache at `path`: read from it when it
+/// holds this job's (same key, whole), else prepared now and written there for the next
+/// run. An empty path: prepareFabric alone. A cache that cannot be written costs the next
+/// run the time, not this one its result (`written` says why).
+CachedPreparation prepareCached(const Job& job, const ApplyOptions& options, const std::string& path);
 
 }  // namespace trueseams
