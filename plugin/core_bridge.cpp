@@ -11,6 +11,7 @@
 
 #include "trueseams/garment/garment.h"
 #include "trueseams/inspect/inspect.h"
+#include "trueseams/inspect/inspect_job.h"
 #include "trueseams/io/garment_assembly.h"
 #include "trueseams/io/ply_reader.h"
 #include "trueseams/pipeline/apply.h"
@@ -370,6 +371,29 @@ BridgeResult inspectMeshArrays(const MeshArrays& mesh, Unit unit, io::GarmentLay
     report(progress, 60, "TrueSeams: inspecting pieces and seams");
     const InspectionReport rep = inspectGarment(garment);
     result.lines = splitLines(inspectionText(rep));
+    report(progress, 100, "TrueSeams: inspection done");
+  });
+}
+
+BridgeResult inspectLayerWithPlan(const MeshArrays& mesh, const std::string& planPath, const ProgressFn& progress) {
+  return guarded(planPath, [&](BridgeResult& result) {
+    report(progress, 10, "TrueSeams: loading the plan with the layer as its drape");
+    result.status = checkTriangles(mesh);
+    if (!result.status.ok()) return;
+    JobLoadOptions lo;
+    lo.drapedPositions.reserve(mesh.positions.size());
+    for (const auto& p : mesh.positions) lo.drapedPositions.push_back(Vec3d(p[0], p[1], p[2]));
+    JobLoadResult jr = loadJob(planPath, lo);
+    if (!jr.status.ok()) {
+      result.status = jr.status;
+      if (jr.status.message.find("the draped mesh has") != std::string::npos)
+        result.status.message += " (current layer '" + mesh.name + "')";
+      return;
+    }
+    report(progress, 60, "TrueSeams: inspecting pieces and seams");
+    const InspectionReport rep = inspectJob(jr.job);
+    result.lines = splitLines(inspectionText(rep));
+    result.lines.push_back("draped garment: layer '" + mesh.name + "'");
     report(progress, 100, "TrueSeams: inspection done");
   });
 }

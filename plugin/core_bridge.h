@@ -39,6 +39,13 @@ BridgeResult inspectMeshArrays(const MeshArrays& mesh, Unit unit,
                                io::GarmentLayout layout = io::GarmentLayout::Welded,
                                const ProgressFn& progress = {});
 
+/// `trueseams inspect PLAN` with the layer as the plan's drape: the layer must have the
+/// vertices of the garment file the plan names, in the same order, in that file's unit
+/// (the garment opened in MeshLab, or a frame of it); else BadInput naming both counts and
+/// the layer. Pieces are named, and seams and operations found, as the plan's garment file
+/// says: names survive MeshLab, which drops the PLY comments that carry them. Never throws.
+BridgeResult inspectLayerWithPlan(const MeshArrays& mesh, const std::string& planPath, const ProgressFn& progress = {});
+
 /// Parameters of "Apply construction plan", as the user typed them.
 struct ApplyRequest {
   std::string planPath;    ///< a trueseams/1 plan (docs/plan-format.md)

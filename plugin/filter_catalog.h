@@ -42,6 +42,12 @@ inline constexpr ParamText kLayout{
     "How the layer holds its pieces: welded (GarmentCode: one mesh welded at the seams, pieces are the "
     "texture-coordinate islands), pieces (CLO3D-like: each piece its own 3D component, seams are coincident "
     "boundaries) or auto (the reader decides)."};
+inline constexpr ParamText kInspectPlan{
+    "plan", "Plan (optional)",
+    "A trueseams/1 plan whose garment this layer is (the same vertices in the same order: the garment opened in "
+    "MeshLab, or a frame of it). Given: the report is trueseams inspect PLAN's, with the plan's piece names, units, "
+    "operations and construction order, on this layer's positions; Units and Layout are then the plan's. Empty: "
+    "the layer alone, pieces numbered piece_<k> (MeshLab drops the PLY comments that carry their names)."};
 inline constexpr ParamText kPlan{"plan", "Plan",
                                  "The trueseams/1 construction plan (JSON, docs/plan-format.md). It names the "
                                  "garment mesh, its units and the seams to build."};

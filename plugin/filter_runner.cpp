@@ -81,7 +81,13 @@ bool inspect(FilterRun& run, MeshDocument& md, const RichParameterList& params, 
   int unit = 0, layout = 0;
   if (!enumChoice(run, params, param::kUnits, kUnitNames, unit)) return false;
   if (!enumChoice(run, params, param::kLayout, kLayoutNames, layout)) return false;
+  const std::string plan = params.getOpenFileName(q(param::kInspectPlan.name)).toStdString();
   MeshArrays arrays;
+  if (!plan.empty()) {
+    // The plan's garment file gives the pattern; the layer only its positions.
+    if (!currentLayer(run, md, LayerNeeds::Geometry, arrays)) return false;
+    return take(run, inspectLayerWithPlan(arrays, plan, progressFrom(cb)));
+  }
   if (!currentLayer(run, md, LayerNeeds::Texcoords, arrays)) return false;
   const BridgeResult r = inspectMeshArrays(arrays, kUnitChoices[size_t(unit)], kLayoutChoices[size_t(layout)], progressFrom(cb));
   return take(run, r);
@@ -173,6 +179,8 @@ void addFilterParameters(FilterId id, RichParameterList& params) {
     case FilterId::InspectGarment:
       params.addParam(RichEnum(q(kUnits.name), 0, choices(kUnitNames), q(kUnits.label), q(kUnits.tooltip)));
       params.addParam(RichEnum(q(kLayout.name), 0, choices(kLayoutNames), q(kLayout.label), q(kLayout.tooltip)));
+      params.addParam(RichOpenFileParam(q(kInspectPlan.name), "", QStringList() << "*.json", q(kInspectPlan.label),
+                                        q(kInspectPlan.tooltip)));
       break;
     case FilterId::ApplyPlan:
       params.addParam(RichOpenFileParam(q(kPlan.name), "", QStringList() << "*.json", q(kPlan.label), q(kPlan.tooltip)));

@@ -379,6 +379,35 @@ PY
       [ -e "$work/out_nostitch/threads.obj" ] && fail "stitches=false wrote threads.obj"
       [ -e "$work/cli/threads.obj" ] || fail "the stitched run wrote no threads.obj (the comparison means nothing)"
       echo "  stitches=false: = trueseams apply --no-stitch, no threads"
+      # Inspect with the plan: the plan's report (named pieces, operations) on the layer,
+      # line for line what `trueseams inspect PLAN` prints; on the frame too (other lengths,
+      # same pieces); a layer of other vertices is refused naming both counts.
+      plan_report() { awk '/^[0-9]+ piece\(s\), / { on = 1 } on && !/^$/ && !/^draped garment: /' "$1"; }
+      "$cli" inspect "$work/fx/ply_plan.json" > "$work/inspect_plan.cli.txt" || fail "trueseams inspect PLAN failed"
+      (cd "$work" && timeout 100 bash "$scripts/run.sh" inspect "$helper_ply" plan="$work/fx/ply_plan.json") \
+        >"$work/inspect_plan.ml.txt" 2>&1 || { cat "$work/inspect_plan.ml.txt" >&2; fail "run.sh inspect with a plan failed"; }
+      plan_report "$work/inspect_plan.cli.txt" > "$work/inspect_plan.cli.norm"
+      plan_report "$work/inspect_plan.ml.txt" > "$work/inspect_plan.ml.norm"
+      [ -s "$work/inspect_plan.cli.norm" ] || fail "no CLI report for the plan"
+      diff -u "$work/inspect_plan.cli.norm" "$work/inspect_plan.ml.norm" >&2 ||
+        fail "Inspect with the plan differs from trueseams inspect PLAN"
+      grep -q "piece_0" "$work/inspect_plan.ml.norm" && fail "Inspect with the plan still numbers the pieces"
+      names=$(awk '/^pieces:/ {on = 1; next} on && !/^  / {on = 0} on && /^  [^ ]/ {n = $0; sub(/^  /, "", n); sub(/:.*/, "", n); printf "%s ", n}' "$work/inspect_plan.ml.norm")
+      [ -n "$names" ] || fail "no piece names in the plugin's report"
+      "$cli" inspect "$work/fx/frame_plan.json" > "$work/inspect_frame.cli.txt" || fail "trueseams inspect on the frame's plan failed"
+      (cd "$work" && timeout 100 bash "$scripts/run.sh" inspect "$work/fx/frame.ply" plan="$work/fx/ply_plan.json") \
+        >"$work/inspect_frame.ml.txt" 2>&1 || { cat "$work/inspect_frame.ml.txt" >&2; fail "run.sh inspect of the frame with a plan failed"; }
+      plan_report "$work/inspect_frame.cli.txt" > "$work/inspect_frame.cli.norm"
+      plan_report "$work/inspect_frame.ml.txt" > "$work/inspect_frame.ml.norm"
+      diff -u "$work/inspect_frame.cli.norm" "$work/inspect_frame.ml.norm" >&2 ||
+        fail "Inspect of the frame with the plan differs from trueseams inspect on the frame's plan"
+      (cd "$work" && timeout 100 bash "$scripts/run.sh" inspect "$work/other.ply" plan="$work/fx/ply_plan.json") \
+        >"$work/inspect_other.txt" 2>&1
+      rc=$?
+      [ "$rc" = 255 ] || { cat "$work/inspect_other.txt" >&2; fail "Inspect, plan and another mesh: expected exit 255, got $rc"; }
+      grep -qE "TrueSeams: .*the draped mesh has 6 vertices, this garment file has $n;.*\(current layer 'other.ply'\)" "$work/inspect_other.txt" ||
+        { cat "$work/inspect_other.txt" >&2; fail "Inspect with a plan: no message naming both vertex counts"; }
+      echo "  inspect with the plan: = trueseams inspect PLAN (pieces ${names% }), on the frame too; another mesh refused"
     fi
     ;;
   select|section)

@@ -4,7 +4,7 @@
 
 #include "command.h"
 #include "trueseams/inspect/inspect.h"
-#include "trueseams/pipeline/apply.h"
+#include "trueseams/inspect/inspect_job.h"
 #include "trueseams/io/garment_reader.h"
 #include "trueseams/plan/load_job.h"
 
@@ -27,15 +27,7 @@ int run(const InspectArgs& a) {
   if (endsWith(a.input, ".json") || endsWith(a.input, ".JSON")) {
     JobLoadResult jr = loadJob(a.input);
     if (!jr.status.ok()) return fail(static_cast<int>(jr.status.code), jr.status.message);
-    Job& job = jr.job;
-    job.garment.warnings = job.warnings;  // report reader + pattern + plan warnings together
-    report = inspectGarment(job.garment, &job.resolved, &job.correspondence);
-    if (!job.plan.patternPath.empty()) reportPatternMatch(report, job.garment, job.pattern, job.patternMatch);
-    const AllowancePlan cut = allowanceSpecsFromPlan(job.garment, job.resolved, ApplyOptions{}.allowance);
-    if (cut.status.ok()) {
-      report.resolution = job.plan.resolution;
-      report.estimatedBandNodes = estimateBandNodes(cut, job.plan.resolution);
-    }
+    report = inspectJob(jr.job);
   } else {
     io::GarmentReadOptions ro;
     if (!a.units.empty()) {
