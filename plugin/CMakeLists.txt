@@ -185,6 +185,15 @@ if(TRUESEAMS_BUILD_TESTS)
       SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS plugin)
   endforeach()
 
+  # The bundled real skirt through apply.mlx, select.mlx and section.mlx, as a user chains them.
+  add_test(NAME plugin_meshlabserver_skirt
+    COMMAND bash ${_ts_driver} skirt
+      ${TRUESEAMS_MESHLAB_SANDBOX}/bin/meshlabserver
+      ${PROJECT_SOURCE_DIR}/scripts/meshlab
+      ${CMAKE_CURRENT_BINARY_DIR}/test-work/skirt
+      $<TARGET_FILE:trueseams_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(plugin_meshlabserver_skirt PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS plugin)
+
   # The GUI: Filters menu, dialogs, Apply, error box, driven with xdotool under Xvfb. The
   # screenshots are kept in test-artifacts/gui (docs/images/ has the README's copies).
   # Serial: its menu keystrokes are paced for a machine that is not busy with other tests.

@@ -36,6 +36,11 @@
 #                 `trueseams apply --frames` on the frame (a thickness override rebuilds the
 #                 cache); stitches=false = `trueseams apply --no-stitch`, no threads.
 #                 Extra argument for the apply cases: <trueseams CLI>.
+#   skirt         the real GarmentCode skirt plan: apply.mlx via run.sh, the layer saved by
+#                 meshlabserver has the CLI's vertex count and fabric.ply is the CLI's byte
+#                 for byte, piece names in fabric.ply and fabric.obj; select.mlx on the
+#                 saved layer: 0 intersecting faces; section.mlx on it draws section_1.png.
+#                 Extra arguments: <trueseams CLI> <source dir>.
 #   select        select.mlx via run.sh on a small crossing mesh: the log counts 4 of 5
 #                 faces and the saved PLY's face flags select exactly faces 0-3; on the
 #                 same mesh with the squares apart: 0 faces.
@@ -410,6 +415,34 @@ PY
       echo "  inspect with the plan: = trueseams inspect PLAN (pieces ${names% }), on the frame too; another mesh refused"
     fi
     ;;
+  skirt)
+    # The real GarmentCode skirt through every script a user chains: apply.mlx (the fabric
+    # saved by meshlabserver), select.mlx on that saved layer, section.mlx on it.
+    cli=${5:?trueseams CLI}; source_dir=${6:?source dir}
+    export TRUESEAMS_MESHLABSERVER=$server
+    plan="$source_dir/tests/data/plans/garmentcode-skirt.json"
+    grep -q '"mesh"' "$plan" || fail "no skirt plan at $plan"
+    "$cli" apply "$plan" -o "$work/cli" >"$work/cli.txt" 2>&1 || { cat "$work/cli.txt" >&2; fail "trueseams apply on the skirt failed"; }
+    (cd "$work" && timeout 280 bash "$scripts/run.sh" apply plan="$plan" outdir="$work/out" -- -o "$work/layer.ply" -m vq fq vc fc) \
+      >"$work/apply.txt" 2>&1 || { cat "$work/apply.txt" >&2; fail "run.sh apply on the skirt failed"; }
+    cmp -s "$work/cli/fabric.ply" "$work/out/fabric.ply" || fail "skirt: the plugin's fabric.ply differs from the CLI's"
+    cli_n=$(sed -nE 's/^element vertex ([0-9]+)/\1/p' "$work/cli/fabric.ply" | head -n1)
+    ml_n=$(sed -nE 's/^element vertex ([0-9]+)/\1/p' "$work/layer.ply" | head -n1)
+    [ -n "$cli_n" ] && [ "$cli_n" = "$ml_n" ] || fail "skirt: the saved layer has '${ml_n:-no}' vertices, the CLI's fabric $cli_n"
+    # Piece names: in every file the plugin writes, as the CLI's.
+    names=$(grep -a '^comment trueseams piece ' "$work/out/fabric.ply" | awk '{print $5}' | tr '\n' ' ')
+    [ "$names" = "$(grep -a '^comment trueseams piece ' "$work/cli/fabric.ply" | awk '{print $5}' | tr '\n' ' ')" ] && [ -n "$names" ] ||
+      fail "skirt: piece names missing from the plugin's fabric.ply ('$names')"
+    for n in $names; do grep -q "^g .*$n" "$work/out/fabric.obj" || fail "skirt: piece '$n' has no group in fabric.obj"; done
+    (cd "$work" && timeout 200 bash "$scripts/run.sh" select "$work/layer.ply" clearance=0) >"$work/select.txt" 2>&1 ||
+      { cat "$work/select.txt" >&2; fail "run.sh select on the saved skirt layer failed"; }
+    grep -qE "selected 0 of [0-9]+ faces: 0 intersecting pairs" "$work/select.txt" ||
+      { grep -E "selected" "$work/select.txt" >&2; fail "skirt: the saved layer is not intersection-free"; }
+    (cd "$work" && timeout 200 bash "$scripts/run.sh" section "$work/layer.ply" at_worst_intersection=true outdir="$work/sections") \
+      >"$work/section.txt" 2>&1 || { cat "$work/section.txt" >&2; fail "run.sh section on the saved skirt layer failed"; }
+    [ -s "$work/sections/section_1.png" ] || fail "skirt: no section_1.png"
+    echo "  skirt: $ml_n vertices saved = the CLI's, fabric.ply byte-identical, pieces ${names% }, $(grep -oE 'selected 0 of [0-9]+ faces' "$work/select.txt" | head -n1), section drawn"
+    ;;
   select|section)
     export TRUESEAMS_MESHLABSERVER=$server
     # write_crossing <file> <x of the vertical square>: a unit square in z = 0 (faces 0, 1),
@@ -456,7 +489,7 @@ PY
     fi
     ;;
   *)
-    fail "unknown case (inspect, units, no_texcoords, cli_parity, apply, apply_bad_plan, apply_overrides, apply_drape, select, section)"
+    fail "unknown case (inspect, units, no_texcoords, cli_parity, apply, apply_bad_plan, apply_overrides, apply_drape, skirt, select, section)"
     ;;
 esac
 echo "PASS [plugin] $case_name"
