@@ -4,6 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -38,10 +41,17 @@ void checkThreads(const nlohmann::json& r) {
 
 TEST_CASE("trueseams-validate --threads: the threads of every fixture cross no fabric and no thread",
           "[validate][stitch]") {
-  for (const char* name : {"two_panels", "t_shape", "tube", "asymmetric_curved", "collar"}) {
-    INFO(name);
-    const std::string dir = tempFolder(std::string("threads_") + name);
-    REQUIRE(runCli(std::string("fixture ") + name + " -o " + dir).exitCode == 0);
+  // The paper's fixtures on every shape, the round bag (its side seams' threads folded
+  // again by the base seam) and the CLO3D-style skirt.
+  std::vector<std::pair<std::string, std::string>> cases;
+  for (const char* name : {"two_panels", "t_shape", "tube", "asymmetric_curved", "collar"})
+    for (const char* shape : {"flat", "cylinder", "sphere-cap"}) cases.push_back({name, shape});
+  cases.push_back({"bag", "flat"});
+  cases.push_back({"cad_skirt", "flat"});
+  for (const auto& [name, shape] : cases) {
+    INFO(name << " " << shape);
+    const std::string dir = tempFolder("threads_" + name + "_" + shape);
+    REQUIRE(runCli("fixture " + name + " --shape " + shape + " -o " + dir).exitCode == 0);
     checkThreads(applyAndValidate(dir + "/" + name + ".json", dir));
     std::filesystem::remove_all(dir);
   }

@@ -24,9 +24,13 @@ std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, co
 /// one of its segments would meet fabric; up to `rounds` passes. `fabric`, `nodeOffset`, `positions` as for
 /// threadWorldPoints.
 /// Pairs as trueseams-validate sees them: two segments of different threads, or of one
-/// thread more than two thicknesses apart along it. Returns the pairs moved.
+/// thread more than two thicknesses apart along it. Returns the pairs moved. Rounds after the
+/// first look only at what moved, and stop when nothing does; 40, because a pair whose
+/// closest point lies by a stitch node (which stays on its layer) gains a little each round:
+/// the round bag's side seams under its base seam needed 13-20, and kept 3 pairs 0.004 mm
+/// too close with 12.
 int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
-                    const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds = 12);
+                    const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds = 40);
 
 /// threads.obj: `mtllib <mtlName>`, then per thread `g <operation>/row<k>/<thread>`,
 /// `usemtl thread_<rrggbb>`, its `v` lines, one `l` over them and one `p` naming its stitch
