@@ -171,6 +171,21 @@ Status checkTriangles(const MeshArrays& mesh) {
   return Status::success();
 }
 
+// A layer as a plan's drape: its positions, after checking its faces.
+Status drapeFrom(const MeshArrays& mesh, std::vector<Vec3d>& positions) {
+  Status s = checkTriangles(mesh);
+  if (!s.ok()) return s;
+  positions.reserve(mesh.positions.size());
+  for (const auto& p : mesh.positions) positions.push_back(Vec3d(p[0], p[1], p[2]));
+  return s;
+}
+
+// The core names the plan's mesh file when a drape has other vertices; say which layer.
+Status namingLayer(Status st, const MeshArrays& layer) {
+  if (st.message.find("the draped mesh has") != std::string::npos) st.message += " (current layer '" + layer.name + "')";
+  return st;
+}
+
 // The layer as the validator's mesh, after checking its indices; BadInput naming the layer.
 Status layerSoup(const MeshArrays& mesh, validate::TriangleSoup& soup) {
   Status s = checkTriangles(mesh);
@@ -231,18 +246,8 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
 
     report(progress, 2, "TrueSeams: loading the plan and its garment");
     std::vector<Vec3d> drapePositions;
-    if (request.drape) {
-      result.status = checkTriangles(*request.drape);
-      if (!result.status.ok()) return;
-      drapePositions.reserve(request.drape->positions.size());
-      for (const auto& p : request.drape->positions) drapePositions.push_back(Vec3d(p[0], p[1], p[2]));
-    }
-    // The core names the mesh file; say which layer was compared with it.
-    auto nameLayer = [&](Status st) {
-      if (request.drape && st.message.find("the draped mesh has") != std::string::npos)
-        st.message += " (current layer '" + request.drape->name + "')";
-      return st;
-    };
+    if (request.drape && !(result.status = drapeFrom(*request.drape, drapePositions)).ok()) return;
+    auto nameLayer = [&](const Status& st) { return request.drape ? namingLayer(st, *request.drape) : st; };
     // A full run loads the drape in place of the file's positions. Reusing the 2D work, the
     // job is the plan's own garment (whose 2D work the cache keeps) and the drape is lifted
     // as a frame of it, as `trueseams apply --frames` does (pipeline/frames.h).
@@ -378,16 +383,11 @@ BridgeResult inspectMeshArrays(const MeshArrays& mesh, Unit unit, io::GarmentLay
 BridgeResult inspectLayerWithPlan(const MeshArrays& mesh, const std::string& planPath, const ProgressFn& progress) {
   return guarded(planPath, [&](BridgeResult& result) {
     report(progress, 10, "TrueSeams: loading the plan with the layer as its drape");
-    result.status = checkTriangles(mesh);
-    if (!result.status.ok()) return;
     JobLoadOptions lo;
-    lo.drapedPositions.reserve(mesh.positions.size());
-    for (const auto& p : mesh.positions) lo.drapedPositions.push_back(Vec3d(p[0], p[1], p[2]));
+    if (!(result.status = drapeFrom(mesh, lo.drapedPositions)).ok()) return;
     JobLoadResult jr = loadJob(planPath, lo);
     if (!jr.status.ok()) {
-      result.status = jr.status;
-      if (jr.status.message.find("the draped mesh has") != std::string::npos)
-        result.status.message += " (current layer '" + mesh.name + "')";
+      result.status = namingLayer(jr.status, mesh);
       return;
     }
     report(progress, 60, "TrueSeams: inspecting pieces and seams");

@@ -12,6 +12,7 @@ GUI test must not need ImageMagick).
 Reads ZPixmap dumps of 24- and 32-bit TrueColor visuals (Xvfb -screen WxHx24); anything
 else is refused with a one-line message, exit 2.
 """
+import os
 import struct
 import sys
 import zlib
@@ -72,7 +73,6 @@ def write_png(path, width, rows):
         f.write(chunk(b"IHDR", struct.pack(">IIBBBBB", width, len(rows), 8, 2, 0, 0, 0)))
         f.write(chunk(b"IDAT", zlib.compress(raw, 9)))
         f.write(chunk(b"IEND", b""))
-    import os
     os.replace(path + ".part", path)
 
 
