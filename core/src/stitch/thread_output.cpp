@@ -77,9 +77,9 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
 
   // The fabric's triangles near the threads as laid, in cells of a few thread thicknesses
   // (at least 1 mm); triangles larger than 8 cells (coarse fabric, a garment at another
-  // scale) are kept in one list that every query checks, if they come near the threads at
-  // all. Cells are indexed when a move first asks for them: most threads need no move, and
-  // a garment has a million triangles.
+  // scale) in blocks of 8 cells (below), if they come near the threads at all. Cells are
+  // indexed when a move first asks for them: most threads need no move, and a garment has a
+  // million triangles.
   double fcell = 1.0;
   for (const auto& t : result.threads) fcell = std::max(fcell, 4 * t.thickness);
   auto fkey = [&](const Vec3d& p) {
@@ -102,7 +102,26 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     return false;
   };
   std::unordered_map<Cell, std::vector<std::array<int, 3>>, CellHash> fabricCells;  // indexed cells only
-  std::vector<std::array<int, 3>> large;
+  // Large triangles in a grid of 8-cell blocks (a query looks at its segment's blocks
+  // only); one over 4096 blocks (a garment-sized facet) in a list every query checks.
+  const double lcell = 8 * fcell;
+  auto lkey = [&](const Vec3d& p) {
+    return Cell{static_cast<long long>(std::floor(p[0] / lcell)), static_cast<long long>(std::floor(p[1] / lcell)),
+                static_cast<long long>(std::floor(p[2] / lcell))};
+  };
+  std::unordered_map<Cell, std::vector<std::array<int, 3>>, CellHash> largeCells;
+  std::vector<std::array<int, 3>> huge;
+  // Blocks within two of a thread point: a tested segment is under a block long and starts
+  // at a thread point moved by less than a block, so it stays in them. Large triangles
+  // beyond are kept apart, for a query that would leave them.
+  std::unordered_set<Cell, CellHash> threadBlocks, pointBlocks;
+  for (const auto& w : world)
+    for (const auto& p : w) pointBlocks.insert(lkey(p));
+  for (const Cell& b : pointBlocks)
+    for (long long x = -2; x <= 2; ++x)
+      for (long long y = -2; y <= 2; ++y)
+        for (long long z = -2; z <= 2; ++z) threadBlocks.insert({b[0] + x, b[1] + y, b[2] + z});
+  std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
   // Indexes `wanted` (cells not indexed yet) in one pass over the fabric, triangles in order.
   auto indexCells = [&](const std::unordered_set<Cell, CellHash>& wanted) {
@@ -130,7 +149,25 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (apart) continue;
         const Cell ca = fkey(lo), cb = fkey(hi);
         if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
-          if (first) large.push_back(g);
+          if (first) {
+            const Cell la = lkey(lo), lb = lkey(hi);
+            if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
+              huge.push_back(g);
+            } else {
+              bool near = false;
+              for (long long x = la[0]; x <= lb[0] && !near; ++x)
+                for (long long y = la[1]; y <= lb[1] && !near; ++y)
+                  for (long long z = la[2]; z <= lb[2] && !near; ++z) near = threadBlocks.count({x, y, z}) > 0;
+              if (!near) {
+                farLarge.push_back(g);
+              } else {
+                for (long long x = la[0]; x <= lb[0]; ++x)
+                  for (long long y = la[1]; y <= lb[1]; ++y)
+                    for (long long z = la[2]; z <= lb[2]; ++z)
+                      if (threadBlocks.count({x, y, z})) largeCells[{x, y, z}].push_back(g);
+              }
+            }
+          }
           continue;
         }
         if (fresh.empty()) continue;
@@ -160,7 +197,6 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     segmentCells(a, b, missing);
     if (!missing.empty() || !scanned) indexCells(missing);
     const auto ka = fkey(a), kb = fkey(b);
-    std::set<std::array<int, 3>> seen;
     auto hit = [&](const std::array<int, 3>& g) {
       const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
       const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
@@ -172,15 +208,34 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       const double len = d.norm();
       return !((aNode && sp * len < 1e-3) || (bNode && (1 - sp) * len < 1e-3));
     };
-    for (const auto& g : large)
+    for (const auto& g : huge)
       if (hit(g)) return true;
+    {
+      Vec3d lo = a, hi = a;
+      lo.minimize(b);
+      hi.maximize(b);
+      const Cell la = lkey(lo), lb = lkey(hi);
+      bool beyond = false;
+      for (long long x = la[0]; x <= lb[0]; ++x)
+        for (long long y = la[1]; y <= lb[1]; ++y)
+          for (long long z = la[2]; z <= lb[2]; ++z) {
+            if (!threadBlocks.count({x, y, z})) beyond = true;
+            auto it = largeCells.find({x, y, z});
+            if (it == largeCells.end()) continue;
+            for (const auto& g : it->second)
+              if (hit(g)) return true;
+          }
+      if (beyond)
+        for (const auto& g : farLarge)
+          if (hit(g)) return true;
+    }
     for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
       for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
         for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z) {
           auto it = fabricCells.find({x, y, z});
           if (it == fabricCells.end()) continue;
           for (const auto& g : it->second)
-            if (seen.insert(g).second && hit(g)) return true;
+            if (hit(g)) return true;  // a triangle in several cells is tested again: cheaper than a set
         }
     return false;
   };
@@ -222,42 +277,44 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   // before: every other pair has the same ends as when it was found far enough apart.
   std::vector<char> active(segs.size(), 1);
   int moved = 0;
-  for (int round = 0; round < rounds; ++round) {
-    // (cell, segment) entries of the cells an active segment's box, grown by a thread
-    // thickness, overlaps (two segments closer than that share one), sorted by cell and
-    // within a cell by segment.
-    auto segBox = [&](size_t k, Cell& lo, Cell& hi) {
-      const Vec3d& a = world[segs[k].thread][segs[k].index];
-      const Vec3d& b = world[segs[k].thread][segs[k].index + 1];
-      for (int c = 0; c < 3; ++c) {
-        lo[c] = key(std::min(a[c], b[c]) - grow);
-        hi[c] = key(std::max(a[c], b[c]) + grow);
-      }
-    };
-    std::unordered_set<Cell, CellHash> activeCells;
-    const bool all = round == 0;
-    if (!all)
-      for (size_t k = 0; k < segs.size(); ++k) {
-        if (!active[k]) continue;
-        Cell lo, hi;
-        segBox(k, lo, hi);
-        for (long long x = lo[0]; x <= hi[0]; ++x)
-          for (long long y = lo[1]; y <= hi[1]; ++y)
-            for (long long z = lo[2]; z <= hi[2]; ++z) activeCells.insert({x, y, z});
-      }
-    if (!all && activeCells.empty()) break;
-    std::vector<std::pair<Cell, int>> entries;
-    std::vector<Cell> boxLo(segs.size());
-    for (size_t k = 0; k < segs.size(); ++k) {
-      Cell lo, hi;
-      segBox(k, lo, hi);
-      boxLo[k] = lo;
-      for (long long x = lo[0]; x <= hi[0]; ++x)
-        for (long long y = lo[1]; y <= hi[1]; ++y)
-          for (long long z = lo[2]; z <= hi[2]; ++z)
-            if (all || activeCells.count({x, y, z})) entries.push_back({{x, y, z}, static_cast<int>(k)});
+  // Each segment's box, grown by a thread thickness (two segments closer than that share a
+  // cell), and the segments of every cell in increasing order: built in the first round,
+  // then kept up to date for the segments whose points move, so that a later round costs
+  // what moved, not every segment again.
+  auto segBox = [&](size_t k, Cell& lo, Cell& hi) {
+    const Vec3d& a = world[segs[k].thread][segs[k].index];
+    const Vec3d& b = world[segs[k].thread][segs[k].index + 1];
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = key(std::min(a[c], b[c]) - grow);
+      hi[c] = key(std::max(a[c], b[c]) + grow);
     }
-    std::sort(entries.begin(), entries.end());
+  };
+  auto forCells = [](const Cell& lo, const Cell& hi, const auto& f) {
+    for (long long x = lo[0]; x <= hi[0]; ++x)
+      for (long long y = lo[1]; y <= hi[1]; ++y)
+        for (long long z = lo[2]; z <= hi[2]; ++z) f(Cell{x, y, z});
+  };
+  std::vector<Cell> boxLo(segs.size()), boxHi(segs.size());
+  for (size_t k = 0; k < segs.size(); ++k) segBox(k, boxLo[k], boxHi[k]);
+  std::unordered_map<Cell, std::vector<int>, CellHash> cellSegs;
+  for (int round = 0; round < rounds; ++round) {
+    // (cell, segment) entries of the cells an active segment's box overlaps (every cell in
+    // the first round), sorted by cell and within a cell by segment.
+    std::vector<std::pair<Cell, int>> entries;
+    if (round == 0) {
+      for (size_t k = 0; k < segs.size(); ++k)
+        forCells(boxLo[k], boxHi[k], [&](const Cell& c) { entries.push_back({c, static_cast<int>(k)}); });
+      std::sort(entries.begin(), entries.end());
+      for (const auto& [c, k] : entries) cellSegs[c].push_back(k);
+    } else {
+      std::unordered_set<Cell, CellHash> activeCells;
+      for (size_t k = 0; k < segs.size(); ++k)
+        if (active[k]) forCells(boxLo[k], boxHi[k], [&](const Cell& c) { activeCells.insert(c); });
+      if (activeCells.empty()) break;
+      for (const Cell& c : activeCells)
+        for (int k : cellSegs[c]) entries.push_back({c, k});
+      std::sort(entries.begin(), entries.end());
+    }
     std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
     std::vector<char> pushed(segs.size(), 0);
     std::vector<int> list;
@@ -342,8 +399,23 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         continue;
       }
       const int k = firstSeg[at.first] + at.second;  // the segments the point ends
-      if (at.second > 0) active[k - 1] = 1;
-      if (k < firstSeg[at.first + 1]) active[k] = 1;
+      for (int s : {k - 1, k}) {
+        if (s < firstSeg[at.first] || s >= firstSeg[at.first + 1]) continue;
+        active[s] = 1;
+        Cell lo, hi;
+        segBox(s, lo, hi);
+        if (lo == boxLo[s] && hi == boxHi[s]) continue;
+        forCells(boxLo[s], boxHi[s], [&](const Cell& c) {
+          auto& v = cellSegs[c];
+          v.erase(std::lower_bound(v.begin(), v.end(), s));
+        });
+        boxLo[s] = lo;
+        boxHi[s] = hi;
+        forCells(lo, hi, [&](const Cell& c) {
+          auto& v = cellSegs[c];
+          v.insert(std::lower_bound(v.begin(), v.end(), s), s);
+        });
+      }
     }
   }
   return moved;
