@@ -25,7 +25,8 @@
 #                 the CLI's two_panels fixture (cylinder drape): fabric.ply and fabric.obj
 #                 must be byte-identical to `trueseams apply`'s, and the fabric layer
 #                 meshlabserver saves must have as many vertices as the CLI's fabric nodes.
-#   apply_bad_plan  a plan path that does not exist: exit 255 with our message, no output.
+#   apply_bad_plan  a plan path that does not exist, and a plan whose garment mesh does not:
+#                 exit 255 with our message naming the file, no output folder.
 #   apply_overrides  apply.mlx through scripts/meshlab/run.sh with resolution=2 and
 #                 thickness=0.8: fabric.ply byte-identical to `trueseams apply` on a copy of
 #                 the plan that says 2 mm and 0.8 mm; a bad override is exit 255 naming it.
@@ -232,6 +233,7 @@ case "$case_name" in
     "$cli" fixture two_panels --shape cylinder -o "$work/fx" >/dev/null || fail "trueseams fixture failed"
     plan="$work/fx/two_panels.json"
     [ "$case_name" = apply_bad_plan ] && plan="$work/fx/no_such_plan.json"
+    export TRUESEAMS_MESHLABSERVER=$server
     sed -e "s|name=\"plan\" value=\"[^\"]*\"|name=\"plan\" value=\"$plan\"|" \
         -e "s|name=\"outdir\" value=\"[^\"]*\"|name=\"outdir\" value=\"$work/out\"|" \
         "$scripts/apply.mlx" > "$work/apply.mlx" || fail "cannot write $work/apply.mlx"
@@ -242,6 +244,17 @@ case "$case_name" in
       [ "$rc" = 255 ] || { cat "$work/log.txt" >&2; fail "expected exit 255, got $rc"; }
       grep -qF "TrueSeams: $plan" "$work/log.txt" || { cat "$work/log.txt" >&2; fail "our error message naming the plan is missing"; }
       [ -e "$work/out" ] && fail "an output folder was created for a failed run"
+      # A plan whose garment mesh is missing: the message names the mesh file.
+      sed -e 's|"two_panels.obj"|"no_such_garment.obj"|' "$work/fx/two_panels.json" > "$work/fx/no_garment.json"
+      grep -qF no_such_garment.obj "$work/fx/no_garment.json" || fail "could not point the plan at a missing garment"
+      (cd "$work" && timeout 200 bash "$scripts/run.sh" apply plan="$work/fx/no_garment.json" outdir="$work/out_ng") \
+        >"$work/no_garment.txt" 2>&1
+      rc=$?
+      [ "$rc" = 255 ] || { cat "$work/no_garment.txt" >&2; fail "missing garment: expected exit 255, got $rc"; }
+      grep -qE "TrueSeams: .*no_such_garment.obj" "$work/no_garment.txt" ||
+        { cat "$work/no_garment.txt" >&2; fail "missing garment: no message naming the mesh file"; }
+      [ -e "$work/out_ng" ] && fail "an output folder was created for a plan whose garment is missing"
+      echo "  missing plan and missing garment: exit 255, our message naming the file, nothing written"
     else
       [ "$rc" = 0 ] || { cat "$work/log.txt" >&2; fail "meshlabserver exited with $rc"; }
       "$cli" apply "$work/fx/two_panels.json" -o "$work/cli" > "$work/cli.txt" || fail "trueseams apply failed"
