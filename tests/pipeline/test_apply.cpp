@@ -5,6 +5,8 @@
 #include <map>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/cli_runner.h"
 #include "trueseams/fixtures/fixture_plan.h"
 #include "trueseams/io/garment_reader.h"
@@ -157,6 +159,32 @@ TEST_CASE("progress within the long stages comes on the calling thread and chang
     for (size_t i = 0; i < ll.positions.size(); ++i) same = same && ll.positions[i] == lq.positions[i];
     CHECK(same);
   }
+}
+
+TEST_CASE("report.json's piece figures, measured once by prepareFabric, are what the meshes give", "[pipeline]") {
+  const std::string dir = test::tempFolder("apply_measured");
+  const Job job = fixtureJob("t_shape", FixtureShape::Cylinder, dir);
+  PreparedFabric pf = prepareFabric(job);
+  REQUIRE(pf.status.ok());
+  REQUIRE(pf.fabricStats.size() == pf.fabric.size());
+  REQUIRE(pf.patternAreas.size() == pf.garment.pieces.size());
+  for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
+    const FabricMeshStats st = fabricMeshStats(pf.fabric[pi]);  // the meshes after sewing
+    CHECK(pf.fabricStats[pi].nodes == st.nodes);
+    CHECK(pf.fabricStats[pi].triangles == st.triangles);
+    CHECK(pf.fabricStats[pi].minAngleDeg == st.minAngleDeg);
+    CHECK(pf.patternAreas[pi] == pf.garment.pieces[pi].patternArea());
+  }
+  const LiftedFabric lf = liftFabric(pf);
+  REQUIRE(lf.status.ok());
+  REQUIRE(writeApplyOutputs(dir + "/a", job, pf, lf).ok());
+  // Without them (a caller's own PreparedFabric), the writer measures: the same report.
+  pf.fabricStats.clear();
+  pf.patternAreas.clear();
+  REQUIRE(writeApplyOutputs(dir + "/b", job, pf, lf).ok());
+  auto pieces = [](const std::string& path) { return nlohmann::json::parse(test::slurp(path))["pieces"]; };
+  CHECK(pieces(dir + "/a/report.json") == pieces(dir + "/b/report.json"));
+  CHECK(pieces(dir + "/a/report.json").size() == pf.fabric.size());
 }
 
 TEST_CASE("trueseams apply on a fixture writes its outputs; a bad plan writes nothing", "[pipeline][cli]") {

@@ -215,7 +215,15 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.restNodes[o + n] = lift::FabricNodeSupport{cut.piece, cut.triangle, cut.bary, 0.0};
     }
   });
+  measurePrepared(out);
   return out;
+}
+
+void measurePrepared(PreparedFabric& prepared) {
+  prepared.fabricStats.clear();
+  prepared.patternAreas.clear();
+  for (const FabricMesh& m : prepared.fabric) prepared.fabricStats.push_back(fabricMeshStats(m));
+  for (const Piece& p : prepared.garment.pieces) prepared.patternAreas.push_back(p.patternArea());
 }
 
 LiftedFabric liftFabric(const PreparedFabric& prepared, const ApplyOptions& options) {
@@ -494,15 +502,16 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   size_t nodes = 0, tris = 0, bandNodes = 0;
   double maxBandEdge = 0;
   nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+  const bool measured = pf.fabricStats.size() == pf.fabric.size() && pf.patternAreas.size() == pf.garment.pieces.size();
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
-    const FabricMeshStats st = fabricMeshStats(pf.fabric[pi]);
+    const FabricMeshStats st = measured ? pf.fabricStats[pi] : fabricMeshStats(pf.fabric[pi]);
     nodes += st.nodes;
     tris += st.triangles;
     bandNodes += st.bandNodes;
     maxBandEdge = std::max(maxBandEdge, st.maxBandEdge);
     pieces.push_back({{"name", pf.garment.pieces[pi].name},
                       {"cut_area", pf.outlines[pi].area},
-                      {"pattern_area", pf.garment.pieces[pi].patternArea()},
+                      {"pattern_area", measured ? pf.patternAreas[pi] : pf.garment.pieces[pi].patternArea()},
                       {"fabric_nodes", st.nodes},
                       {"fabric_triangles", st.triangles},
                       {"band_nodes", st.bandNodes},

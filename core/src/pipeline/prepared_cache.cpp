@@ -688,6 +688,7 @@ CacheLoad readPreparedCache(const std::string& path, const PreparedCacheKey& exp
     if (!op.variation) return result(CacheState::Corrupt, "payload: operation \"" + op.name + "\" names a variation its seam type lacks");
   }
   pf.status = Status::success();
+  measurePrepared(pf);  // derived, not stored: the same figures as the run that made it
   out = std::move(pf);
   return result(CacheState::Ok, "");
 }

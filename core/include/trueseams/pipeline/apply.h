@@ -91,9 +91,17 @@ struct PreparedFabric {
   lift::SupportRefinementResult refinement;
   fold::SewResult sewing;                  ///< the construction (§4-5): operations, figures
   stitch::StitchResult stitching;          ///< the threads (§8), attached to `fabric`
+  /// report.json's per-piece figures, one per piece, made once by prepareFabric (and on
+  /// loading a cache) so that each frame's report does not measure the 2D meshes again;
+  /// writeApplyOutputs measures them itself when these do not match `fabric`.
+  std::vector<FabricMeshStats> fabricStats;
+  std::vector<double> patternAreas;        ///< mm², per piece of `garment`
   std::vector<StageTiming> timings;
   Status status;  ///< on failure the message names the plan and the operation or piece
 };
+
+/// Fills prepared.fabricStats and prepared.patternAreas from its meshes and garment.
+void measurePrepared(PreparedFabric& prepared);
 
 /// Fabric nodes the seam bands of `plan` will get at `resolution`: Σ band length ×
 /// (captureInside + captureOutside) × 2 / (√3 r²) (fabric_mesh.h referenceNodeCount),
