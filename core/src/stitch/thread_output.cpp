@@ -11,6 +11,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "trueseams/util/error.h"
+
 namespace trueseams {
 namespace stitch {
 namespace {
@@ -407,7 +409,9 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (lo == boxLo[s] && hi == boxHi[s]) continue;
         forCells(boxLo[s], boxHi[s], [&](const Cell& c) {
           auto& v = cellSegs[c];
-          v.erase(std::lower_bound(v.begin(), v.end(), s));
+          const auto it = std::lower_bound(v.begin(), v.end(), s);
+          TRUESEAMS_ASSERT(it != v.end() && *it == s, "a segment is missing from a cell of its box");
+          v.erase(it);
         });
         boxLo[s] = lo;
         boxHi[s] = hi;
