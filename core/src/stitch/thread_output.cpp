@@ -58,6 +58,37 @@ std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, co
   return out;
 }
 
+namespace {
+
+using Cell = std::array<long long, 3>;
+struct CellHash {
+  size_t operator()(const Cell& k) const { return std::hash<long long>()(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL); }
+};
+
+Cell cellOf(const Vec3d& p, double size) {
+  return Cell{static_cast<long long>(std::floor(p[0] / size)), static_cast<long long>(std::floor(p[1] / size)),
+              static_cast<long long>(std::floor(p[2] / size))};
+}
+
+/// The box of cells from a to b (either corner first), grown by `by` cells.
+std::pair<Cell, Cell> cellBox(const Cell& a, const Cell& b, long long by = 0) {
+  Cell lo, hi;
+  for (int k = 0; k < 3; ++k) lo[k] = std::min(a[k], b[k]) - by, hi[k] = std::max(a[k], b[k]) + by;
+  return {lo, hi};
+}
+
+/// Calls f(cell) for every cell of the box until it returns true; whether it did.
+template <class F>
+bool anyCell(const std::pair<Cell, Cell>& box, F&& f) {
+  for (long long x = box.first[0]; x <= box.second[0]; ++x)
+    for (long long y = box.first[1]; y <= box.second[1]; ++y)
+      for (long long z = box.first[2]; z <= box.second[2]; ++z)
+        if (f(Cell{x, y, z})) return true;
+  return false;
+}
+
+}  // namespace
+
 int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
                     const std::vector<Vec3d>& positions, std::vector<std::vector<Vec3d>>& world, int rounds) {
   // A point slides along the layer it is attached to only: a stitch node stays where it
@@ -70,12 +101,6 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     const Vec3d n = rightNormal(positions[o + tri[0]], positions[o + tri[1]], positions[o + tri[2]]);
     return dv - (dv | n) * n;
   };
-  using Cell = std::array<long long, 3>;
-  struct CellHash {
-    size_t operator()(const Cell& k) const {
-      return std::hash<long long>()(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
-    }
-  };
 
   // The fabric's triangles near the threads as laid, in cells of a few thread thicknesses
   // (at least 1 mm); triangles larger than 8 cells (coarse fabric, a garment at another
@@ -84,10 +109,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   // million triangles.
   double fcell = 1.0;
   for (const auto& t : result.threads) fcell = std::max(fcell, 4 * t.thickness);
-  auto fkey = [&](const Vec3d& p) {
-    return Cell{static_cast<long long>(std::floor(p[0] / fcell)), static_cast<long long>(std::floor(p[1] / fcell)),
-                static_cast<long long>(std::floor(p[2] / fcell))};
-  };
+  auto fkey = [&](const Vec3d& p) { return cellOf(p, fcell); };
   std::unordered_set<Cell, CellHash> pointCells;  // cells holding a thread point as laid
   Vec3d tlo(1e300, 1e300, 1e300), thi(-1e300, -1e300, -1e300);
   for (const auto& w : world)
@@ -97,20 +119,13 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       pointCells.insert(fkey(p));
     }
   auto nearThreads = [&](const Cell& c) {  // within one cell of a thread point
-    for (long long x = -1; x <= 1; ++x)
-      for (long long y = -1; y <= 1; ++y)
-        for (long long z = -1; z <= 1; ++z)
-          if (pointCells.count({c[0] + x, c[1] + y, c[2] + z})) return true;
-    return false;
+    return anyCell(cellBox(c, c, 1), [&](const Cell& n) { return pointCells.count(n) > 0; });
   };
   std::unordered_map<Cell, std::vector<std::array<int, 3>>, CellHash> fabricCells;  // indexed cells only
   // Large triangles in a grid of 8-cell blocks (a query looks at its segment's blocks
   // only); one over 4096 blocks (a garment-sized facet) in a list every query checks.
   const double lcell = 8 * fcell;
-  auto lkey = [&](const Vec3d& p) {
-    return Cell{static_cast<long long>(std::floor(p[0] / lcell)), static_cast<long long>(std::floor(p[1] / lcell)),
-                static_cast<long long>(std::floor(p[2] / lcell))};
-  };
+  auto lkey = [&](const Vec3d& p) { return cellOf(p, lcell); };
   std::unordered_map<Cell, std::vector<std::array<int, 3>>, CellHash> largeCells;
   std::vector<std::array<int, 3>> huge;
   // Blocks within two of a thread point: a tested segment is under a block long and starts
@@ -120,9 +135,10 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   for (const auto& w : world)
     for (const auto& p : w) pointBlocks.insert(lkey(p));
   for (const Cell& b : pointBlocks)
-    for (long long x = -2; x <= 2; ++x)
-      for (long long y = -2; y <= 2; ++y)
-        for (long long z = -2; z <= 2; ++z) threadBlocks.insert({b[0] + x, b[1] + y, b[2] + z});
+    anyCell(cellBox(b, b, 2), [&](const Cell& c) {
+      threadBlocks.insert(c);
+      return false;
+    });
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
   // Indexes `wanted` (cells not indexed yet) in one pass over the fabric, triangles in order.
@@ -152,22 +168,17 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         const Cell ca = fkey(lo), cb = fkey(hi);
         if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
           if (first) {
-            const Cell la = lkey(lo), lb = lkey(hi);
+            const auto blocks = cellBox(lkey(lo), lkey(hi));
+            const auto& [la, lb] = blocks;
             if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
               huge.push_back(g);
+            } else if (!anyCell(blocks, [&](const Cell& c) { return threadBlocks.count(c) > 0; })) {
+              farLarge.push_back(g);
             } else {
-              bool near = false;
-              for (long long x = la[0]; x <= lb[0] && !near; ++x)
-                for (long long y = la[1]; y <= lb[1] && !near; ++y)
-                  for (long long z = la[2]; z <= lb[2] && !near; ++z) near = threadBlocks.count({x, y, z}) > 0;
-              if (!near) {
-                farLarge.push_back(g);
-              } else {
-                for (long long x = la[0]; x <= lb[0]; ++x)
-                  for (long long y = la[1]; y <= lb[1]; ++y)
-                    for (long long z = la[2]; z <= lb[2]; ++z)
-                      if (threadBlocks.count({x, y, z})) largeCells[{x, y, z}].push_back(g);
-              }
+              anyCell(blocks, [&](const Cell& c) {
+                if (threadBlocks.count(c)) largeCells[c].push_back(g);
+                return false;
+              });
             }
           }
           continue;
@@ -176,19 +187,18 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         for (int k = 0; k < 3; ++k)
           if (cb[k] < flo[k] || ca[k] > fhi[k]) apart = true;
         if (apart) continue;
-        for (long long x = ca[0]; x <= cb[0]; ++x)
-          for (long long y = ca[1]; y <= cb[1]; ++y)
-            for (long long z = ca[2]; z <= cb[2]; ++z)
-              if (fresh.count({x, y, z})) fabricCells[{x, y, z}].push_back(g);
+        anyCell(cellBox(ca, cb), [&](const Cell& c) {
+          if (fresh.count(c)) fabricCells[c].push_back(g);
+          return false;
+        });
       }
   };
   auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
     if (!((b - a).norm() < 8 * fcell)) return;  // a long run: never tested (below)
-    const Cell ka = fkey(a), kb = fkey(b);
-    for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
-      for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
-        for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z)
-          if (!fabricCells.count({x, y, z})) out.insert({x, y, z});
+    anyCell(cellBox(fkey(a), fkey(b)), [&](const Cell& c) {
+      if (!fabricCells.count(c)) out.insert(c);
+      return false;
+    });
   };
   // Does a segment meet fabric other than at a stitch node at its ends?
   auto segmentCrosses = [&](const Vec3d& a, const Vec3d& b, bool aNode, bool bNode) {
@@ -198,7 +208,6 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     std::unordered_set<Cell, CellHash> missing;
     segmentCells(a, b, missing);
     if (!missing.empty() || !scanned) indexCells(missing);
-    const auto ka = fkey(a), kb = fkey(b);
     auto hit = [&](const std::array<int, 3>& g) {
       const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
       const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
@@ -212,34 +221,24 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     };
     for (const auto& g : huge)
       if (hit(g)) return true;
-    {
-      Vec3d lo = a, hi = a;
-      lo.minimize(b);
-      hi.maximize(b);
-      const Cell la = lkey(lo), lb = lkey(hi);
-      bool beyond = false;
-      for (long long x = la[0]; x <= lb[0]; ++x)
-        for (long long y = la[1]; y <= lb[1]; ++y)
-          for (long long z = la[2]; z <= lb[2]; ++z) {
-            if (!threadBlocks.count({x, y, z})) beyond = true;
-            auto it = largeCells.find({x, y, z});
-            if (it == largeCells.end()) continue;
-            for (const auto& g : it->second)
-              if (hit(g)) return true;
-          }
-      if (beyond)
-        for (const auto& g : farLarge)
-          if (hit(g)) return true;
-    }
-    for (long long x = std::min(ka[0], kb[0]); x <= std::max(ka[0], kb[0]); ++x)
-      for (long long y = std::min(ka[1], kb[1]); y <= std::max(ka[1], kb[1]); ++y)
-        for (long long z = std::min(ka[2], kb[2]); z <= std::max(ka[2], kb[2]); ++z) {
-          auto it = fabricCells.find({x, y, z});
-          if (it == fabricCells.end()) continue;
-          for (const auto& g : it->second)
-            if (hit(g)) return true;  // a triangle in several cells is tested again: cheaper than a set
-        }
-    return false;
+    // A triangle in several cells is tested again: cheaper than a set of those tested.
+    auto hitsIn = [&](const auto& cells, const Cell& c) {
+      auto it = cells.find(c);
+      if (it == cells.end()) return false;
+      for (const auto& g : it->second)
+        if (hit(g)) return true;
+      return false;
+    };
+    bool beyond = false;
+    if (anyCell(cellBox(lkey(a), lkey(b)), [&](const Cell& c) {
+          beyond = beyond || !threadBlocks.count(c);
+          return hitsIn(largeCells, c);
+        }))
+      return true;
+    if (beyond)
+      for (const auto& g : farLarge)
+        if (hit(g)) return true;
+    return anyCell(cellBox(fkey(a), fkey(b)), [&](const Cell& c) { return hitsIn(fabricCells, c); });
   };
   auto crossesFabric = [&](int t, int i) {
     const auto& pts = result.threads[t].points;
@@ -292,9 +291,10 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     }
   };
   auto forCells = [](const Cell& lo, const Cell& hi, const auto& f) {
-    for (long long x = lo[0]; x <= hi[0]; ++x)
-      for (long long y = lo[1]; y <= hi[1]; ++y)
-        for (long long z = lo[2]; z <= hi[2]; ++z) f(Cell{x, y, z});
+    anyCell(std::make_pair(lo, hi), [&](const Cell& c) {
+      f(c);
+      return false;
+    });
   };
   std::vector<Cell> boxLo(segs.size()), boxHi(segs.size());
   for (size_t k = 0; k < segs.size(); ++k) segBox(k, boxLo[k], boxHi[k]);
