@@ -247,7 +247,6 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     report(progress, 2, "TrueSeams: loading the plan and its garment");
     std::vector<Vec3d> drapePositions;
     if (request.drape && !(result.status = drapeFrom(*request.drape, drapePositions)).ok()) return;
-    auto nameLayer = [&](const Status& st) { return request.drape ? namingLayer(st, *request.drape) : st; };
     // A full run loads the drape in place of the file's positions. Reusing the 2D work, the
     // job is the plan's own garment (whose 2D work the cache keeps) and the drape is lifted
     // as a frame of it, as `trueseams apply --frames` does (pipeline/frames.h).
@@ -255,7 +254,7 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     if (request.drape && !request.reuse2D) lo.drapedPositions = drapePositions;
     JobLoadResult jr = loadJob(planPath, lo);
     if (!jr.status.ok()) {
-      result.status = nameLayer(jr.status);
+      result.status = request.drape ? namingLayer(jr.status, *request.drape) : jr.status;
       return;
     }
     Job& job = jr.job;
@@ -281,6 +280,15 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
       report(progress, std::min(90, 10 + 10 * stagesDone + static_cast<int>(9.0 * fraction)),
              "TrueSeams: " + p.stage + " (" + units + ")");
     };
+    // A frame is checked against the garment file before any work, as `apply --frames` does.
+    FrameDrape frame;
+    if (request.reuse2D && request.drape) {
+      FrameReference reference;
+      if (!(result.status = readFrameReference(job.plan.meshPath, reference)).ok()) return;
+      frame.path = "layer '" + request.drape->name + "'";
+      frame.positions = std::move(drapePositions);
+      if (!(result.status = checkFrame(frame, {}, reference)).ok()) return;
+    }
     report(progress, 10, "TrueSeams: cutting, meshing and folding the fabric (2D)");
     PreparedFabric pf;
     std::vector<std::string> cacheLines;
@@ -308,12 +316,9 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     const Garment* drape = &pf.garment;
     std::string framePath;
     if (request.reuse2D && request.drape) {
-      FrameDrape fd;
-      fd.path = "layer '" + request.drape->name + "'";
-      fd.positions = std::move(drapePositions);
-      LiftedFrame lfr = liftFrame(job, pf, fd, options);
+      LiftedFrame lfr = liftFrame(job, pf, frame, options);
       if (!lfr.status.ok()) {
-        result.status = nameLayer(lfr.status);
+        result.status = lfr.status;  // names the layer (frame.path)
         return;
       }
       lf = std::move(lfr.lifted);

@@ -388,7 +388,16 @@ PY
         { cat "$work/reuse_3.txt" >&2; fail "run.sh apply with reuse_2d and a thickness failed"; }
       grep -qF "2D work reused" "$work/reuse_3.txt" && fail "a thickness override reused the 2D work of another thickness"
       grep -qF "2D work prepared (cache stale" "$work/reuse_3.txt" || { cat "$work/reuse_3.txt" >&2; fail "no stale-cache line after the override"; }
-      echo "  reuse_2d: prepared then reused, both = trueseams apply --frames on the frame; a thickness override rebuilds it"
+      # A layer of other vertices is refused before any work, and nothing is written.
+      (cd "$work" && timeout 200 bash "$runsh" apply "$work/other.ply" plan="$work/fx/ply_plan.json" outdir="$work/bad_reuse" \
+        use_current_layer=true reuse_2d=true) >"$work/bad_reuse.txt" 2>&1
+      rc=$?
+      [ "$rc" = 255 ] || { cat "$work/bad_reuse.txt" >&2; fail "reuse_2d, other drape: expected exit 255, got $rc"; }
+      grep -qE "TrueSeams: layer 'other.ply': the frame has 6 vertices, the garment .*two_panels.ply has $n" "$work/bad_reuse.txt" ||
+        { cat "$work/bad_reuse.txt" >&2; fail "reuse_2d, other drape: no message naming the layer and both counts"; }
+      grep -qF "fabric meshing" "$work/bad_reuse.txt" && fail "reuse_2d, other drape: the 2D work ran before the drape was checked"
+      [ -e "$work/bad_reuse" ] && fail "reuse_2d: an output folder was created for a refused drape"
+      echo "  reuse_2d: prepared then reused, both = trueseams apply --frames on the frame; a thickness override rebuilds it; another mesh refused first"
       # Stitches off: the CLI's --no-stitch, and no threads file.
       "$cli" apply "$work/fx/ply_plan.json" --no-stitch -o "$work/cli_nostitch" >/dev/null || fail "trueseams apply --no-stitch failed"
       (cd "$work" && timeout 200 bash "$runsh" apply "$helper_ply" plan="$work/fx/ply_plan.json" outdir="$work/out_nostitch" \

@@ -59,6 +59,13 @@ Status readFrame(const std::string& path, const FrameReference& reference, Frame
   std::vector<std::array<int, 3>> triangles;
   Status st = readMeshArrays(path, f.positions, triangles);
   if (!st.ok()) return st;
+  if (!(st = checkFrame(f, triangles, reference)).ok()) return st;
+  out = std::move(f);
+  return {};
+}
+
+Status checkFrame(const FrameDrape& f, const std::vector<std::array<int, 3>>& triangles, const FrameReference& reference) {
+  const std::string& path = f.path;
   if (f.positions.size() != reference.vertices)
     return Status::failure(ExitCode::BadInput,
                            formatLocated(path, "", "the frame has " + std::to_string(f.positions.size()) + " vertices, the garment " +
@@ -78,7 +85,6 @@ Status readFrame(const std::string& path, const FrameReference& reference, Frame
                                              "its vertices differ from the garment " + reference.garmentPath +
                                                  "'s: a frame must keep the garment's vertex order"));
   }
-  out = std::move(f);
   return {};
 }
 

@@ -42,6 +42,10 @@ Status readFrameReference(const std::string& garmentPath, FrameReference& out);
 /// "frame: what differs"; `out` is untouched on failure.
 Status readFrame(const std::string& path, const FrameReference& reference, FrameDrape& out);
 
+/// The checks of readFrame on a frame already in memory (a MeshLab layer): its vertex
+/// count, and its triangles when `triangles` is not empty. BadInput naming frame.path.
+Status checkFrame(const FrameDrape& frame, const std::vector<std::array<int, 3>>& triangles, const FrameReference& reference);
+
 /// A frame's own drape and its lift.
 struct LiftedFrame {
   Garment drape;         ///< prepared.garment with the frame's world positions
