@@ -293,7 +293,8 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     PreparedFabric pf;
     std::vector<std::string> cacheLines;
     if (request.reuse2D) {
-      const std::string cachePath = (std::filesystem::path(request.outDir) / "prepared.tscache").string();
+      const std::string cachePath =
+          request.cacheFile.empty() ? (std::filesystem::path(request.outDir) / "prepared.tscache").string() : request.cacheFile;
       CachedPreparation cp = prepareCached(job, options, cachePath);
       pf = std::move(cp.prepared);
       if (cp.used)

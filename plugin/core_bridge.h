@@ -66,6 +66,8 @@ struct ApplyRequest {
   /// plan's garment, exactly as `trueseams apply PLAN --frames FRAME` lifts it: a frame bent
   /// away from the plan's drape keeps the plan's support refinement (pipeline/frames.h).
   bool reuse2D = false;
+  /// With reuse2D: the cache file (created with its folder); empty = OUTDIR/prepared.tscache.
+  std::string cacheFile;
 };
 
 /// What "Apply construction plan" made, besides the files.

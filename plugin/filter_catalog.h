@@ -72,6 +72,10 @@ inline constexpr ParamText kReuse2D{
     "garment, the overrides and the plugin are unchanged: with 'Current layer is the drape', each animation frame is "
     "lifted in seconds, exactly as trueseams apply PLAN --frames FRAME lifts it (a frame bent away from the plan's "
     "drape keeps the plan's support refinement). Off: the whole job on the drape, as trueseams apply on that mesh."};
+inline constexpr ParamText kCacheFile{
+    "cache", "2D work cache",
+    "With 'Reuse the 2D work': the cache file, so that frames written to folders of their own share one (as "
+    "trueseams apply --cache). Empty: OUTDIR/prepared.tscache."};
 inline constexpr ParamText kLoadFabric{"load_fabric", "Add the fabric as a layer",
                                        "Show the seamed fabric as a new layer named after the plan: vertex quality = "
                                        "piece, face quality = layer index, colours = the side seen from outside. The "

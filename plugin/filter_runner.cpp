@@ -119,6 +119,7 @@ bool apply(FilterRun& run, MeshDocument& md, const RichParameterList& params, vc
   }
   request.stitches = params.getBool(q(param::kStitches.name));
   request.reuse2D = params.getBool(q(param::kReuse2D.name));
+  request.cacheFile = params.getString(q(param::kCacheFile.name)).toStdString();
   const bool load = params.getBool(q(param::kLoadFabric.name));
   ApplyOutcome outcome;
   if (!take(run, applyPlan(request, &outcome, progressFrom(cb)))) return false;
@@ -190,6 +191,7 @@ void addFilterParameters(FilterId id, RichParameterList& params) {
       params.addParam(RichBool(q(kUseCurrentLayer.name), false, q(kUseCurrentLayer.label), q(kUseCurrentLayer.tooltip)));
       params.addParam(RichBool(q(kStitches.name), true, q(kStitches.label), q(kStitches.tooltip)));
       params.addParam(RichBool(q(kReuse2D.name), false, q(kReuse2D.label), q(kReuse2D.tooltip)));
+      params.addParam(RichString(q(kCacheFile.name), "", q(kCacheFile.label), q(kCacheFile.tooltip)));
       params.addParam(RichBool(q(kLoadFabric.name), true, q(kLoadFabric.label), q(kLoadFabric.tooltip)));
       break;
     case FilterId::SelectSelfIntersections:

@@ -377,6 +377,14 @@ PY
           fail "reuse_2d, pass $pass: threads.obj differs from trueseams apply --frames on the frame"
       done
       [ -f "$work/out_reuse/prepared.tscache" ] || fail "reuse_2d kept no prepared.tscache"
+      # A frame into a folder of its own, sharing that cache.
+      (cd "$work" && timeout 200 bash "$runsh" apply "$work/fx/frame.ply" plan="$work/fx/ply_plan.json" outdir="$work/out_frame2" \
+        use_current_layer=true reuse_2d=true cache="$work/out_reuse/prepared.tscache") >"$work/reuse_shared.txt" 2>&1 ||
+        { cat "$work/reuse_shared.txt" >&2; fail "run.sh apply with a shared cache failed"; }
+      grep -qF "2D work reused from $work/out_reuse/prepared.tscache" "$work/reuse_shared.txt" ||
+        { cat "$work/reuse_shared.txt" >&2; fail "a frame in its own folder did not reuse the named cache"; }
+      cmp -s "$work/cli_frames/frame/fabric.ply" "$work/out_frame2/fabric.ply" || fail "shared cache: fabric.ply differs from apply --frames"
+      [ -e "$work/out_frame2/prepared.tscache" ] && fail "shared cache: a second cache was written into the frame's folder"
       grep -qF "2D work prepared (cache missing" "$work/reuse_1.txt" || { cat "$work/reuse_1.txt" >&2; fail "first reuse_2d run: no line saying the 2D work was prepared"; }
       grep -qF "2D work reused from $work/out_reuse/prepared.tscache" "$work/reuse_2.txt" ||
         { cat "$work/reuse_2.txt" >&2; fail "second reuse_2d run did not reuse the cache"; }
