@@ -229,17 +229,27 @@ TEST_CASE("the collar's three construction orders of Fig. 15 give three differen
        << topNodes[2]);
 }
 
-TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds them with fewer intersections",
+TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds them with fewer intersections; "
+          "the facing-sheet bounds of the lift fewer still",
           "[fold][validate][slow]") {
   // §6.1 at a shallow chunk transition (fold/sew.cpp, shareTransitionNormals): measured
   // against the same garment with every chunk end only pinned along the earlier seam.
   // The shirt (fixtures/shirt.h) is flat-packed: its side seams and the sleeves' underarm
   // seams are 180° folds of the drape. Its shoulder points are clean since the captures
   // reach the allowances' cut edges (fold/sew.cpp extendToCutEdges, allowanceReach);
-  // what intersects is at the underarms, the four-piece junctions on those folds.
+  // what intersects is at the underarms, the four-piece junctions on those folds, where
+  // the allowances lie between the drape's two sheets (lift/sheet_gaps.h).
   const std::string dir = tempFolder("shirt_underarms");
   REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
-  std::array<std::size_t, 2> underarm{{0, 0}}, total{{0, 0}};
+  std::array<std::size_t, 3> underarm{{0, 0, 0}}, total{{0, 0, 0}};
+  auto count = [&](const FoldedCase& f, double thickness, int k) {
+    const validate::ValidationResult r = validateOutput(f, thickness, 1u << 20);
+    REQUIRE(r.status.ok());
+    REQUIRE(r.intersections.size() == r.intersectingPairs);
+    for (const auto& p : r.intersections)
+      if (p.position[1] < 500) ++underarm[k];  // underarms ~430 mm up, shoulders ~610 mm
+    total[k] = r.intersectingPairs;
+  };
   for (int share = 0; share < 2; ++share) {
     JobLoadResult jr = loadJob(dir + "/shirt.json");
     INFO(jr.status.message);
@@ -249,18 +259,25 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
     FoldedCase f{jr.job, prepareFabric(jr.job, ao), {}};
     INFO(f.prepared.status.message);
     REQUIRE(f.prepared.status.ok());
+    const double thickness = jr.job.plan.fabrics.at(0).thickness;
     f.lifted = liftFabric(f.prepared, ao);
     REQUIRE(f.lifted.status.ok());
-    const validate::ValidationResult r = validateOutput(f, jr.job.plan.fabrics.at(0).thickness, 1u << 20);
-    REQUIRE(r.status.ok());
-    REQUIRE(r.intersections.size() == r.intersectingPairs);
-    for (const auto& p : r.intersections)
-      if (p.position[1] < 500) ++underarm[share];  // underarms ~430 mm up, shoulders ~610 mm
-    total[share] = r.intersectingPairs;
+    CHECK(f.lifted.normals.sheetGaps > 0);
+    count(f, thickness, share);
+    if (share == 1) {
+      // The same 2D work lifted with Eq. 9's edge bounds only.
+      ao.normals.sheetGaps = false;
+      f.lifted = liftFabric(f.prepared, ao);
+      REQUIRE(f.lifted.status.ok());
+      CHECK(f.lifted.normals.sheetGaps == 0);
+      count(f, thickness, 2);
+    }
   }
   WARN("shirt intersecting pairs at the underarms / in all: pinned along the side seams " << underarm[0] << " / "
-       << total[0] << ", shared normals " << underarm[1] << " / " << total[1]);
+       << total[0] << ", shared normals " << underarm[1] << " / " << total[1]
+       << ", shared normals without facing-sheet bounds " << underarm[2] << " / " << total[2]);
   CHECK(underarm[1] * 3 < underarm[0]);
   CHECK(total[1] == underarm[1]);  // nothing at the shoulders (measured 75 in all, 249 pinned)
+  CHECK(total[1] * 3 < total[2]);  // measured 11 against 69
   std::filesystem::remove_all(dir);
 }

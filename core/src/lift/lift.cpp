@@ -64,6 +64,19 @@ std::vector<double> triangleMaxHeights(const SeamedSurface& surface,
   return h;
 }
 
+TriangleHeights triangleHeightRanges(const SeamedSurface& surface, const std::vector<FabricNodeSupport>& nodes) {
+  TriangleHeights r;
+  r.below.assign(surface.triangles.size(), 0.0);
+  r.above.assign(surface.triangles.size(), 0.0);
+  for (const auto& n : nodes) {
+    if (!validSupport(surface, n) || !std::isfinite(n.h)) continue;
+    const int t = surface.triangleOf(n.piece, n.face);
+    if (n.h < 0) r.below[t] = std::max(r.below[t], -n.h);
+    else r.above[t] = std::max(r.above[t], n.h);
+  }
+  return r;
+}
+
 Vec2d supportPatternPosition(const SeamedSurface& surface, const FabricNodeSupport& n) {
   TRUESEAMS_ASSERT(validSupport(surface, n), "support names no face");
   const auto& c = surface.patternCorners[surface.triangleOf(n.piece, n.face)];

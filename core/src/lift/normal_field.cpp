@@ -31,6 +31,11 @@ struct AugLag {
   std::vector<char> inRegion;    // per unknown
   std::vector<int> edges;        // edges with an end in the region
   std::vector<double> lambda;    // multipliers, per entry of `edges`
+  std::vector<int> gapVar;       // facing-sheet constraints: unknown, direction, bound
+  std::vector<Vec3d> gapDir;
+  std::vector<double> gapBound;
+  std::vector<int> gaps;         // facing-sheet constraints on unknowns of the region
+  std::vector<double> gapLambda; // multipliers, per entry of `gaps`
   double rho = 1;
   int evaluations = 0;
   std::vector<Vec3d> unit;       // current unit normal per unknown
@@ -42,6 +47,9 @@ struct AugLag {
     const auto& ed = problem->edges[e];
     return ((unit[ed[0]] - unit[ed[1]]).sqrnorm() - chord[e] * chord[e]) * scale[e];
   }
+
+  /// N·ŵ − bound: already an angle near activity (bound < 1).
+  double gapConstraint(int g) const { return (unit[gapVar[g]] | gapDir[g]) - gapBound[g]; }
 
   void normalise(const double* x) {
     for (size_t k = 0; k < vars.size(); ++k) {
@@ -73,6 +81,13 @@ struct AugLag {
       const Vec3d dg = (2.0 * scale[e] * s) * (unit[ed[0]] - unit[ed[1]]);
       if (inRegion[ed[0]]) gradN[ed[0]] += dg;
       if (inRegion[ed[1]]) gradN[ed[1]] -= dg;
+    }
+    for (size_t k = 0; k < gaps.size(); ++k) {
+      const int g = gaps[k];
+      const double s = gapLambda[k] + rho * gapConstraint(g);
+      if (s <= 0) continue;
+      f += 0.5 * s * s / rho;
+      gradN[gapVar[g]] += s * gapDir[g];
     }
     if (grad) {
       // Chain rule through N = x/‖x‖: project out the radial part, divide by ‖x‖.
@@ -146,6 +161,23 @@ NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
   return p;
 }
 
+NormalFieldProblem prepareNormalField(const SeamedSurface& surface, const TriangleHeights& heights) {
+  TRUESEAMS_ASSERT(heights.below.size() == surface.triangles.size() && heights.above.size() == surface.triangles.size(),
+                   "one height range per surface triangle expected");
+  std::vector<double> hmax(surface.triangles.size());
+  for (size_t t = 0; t < hmax.size(); ++t) hmax[t] = std::max(heights.below[t], heights.above[t]);
+  NormalFieldProblem p = prepareNormalField(surface, hmax);
+  p.triangleBelow = heights.below;
+  p.triangleAbove = heights.above;
+  return p;
+}
+
+std::vector<SheetGap> problemSheetGaps(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                                       const std::vector<Vec3d>& reference, const SheetGapOptions& options) {
+  if (problem.triangleBelow.empty()) return {};
+  return facingSheetGaps(surface, reference, problem.triangleBelow, problem.triangleAbove, options);
+}
+
 std::vector<double> edgeAngleBounds(const NormalFieldProblem& problem, const SeamedSurface& surface,
                                     double angleFactor) {
   std::vector<double> theta(problem.edges.size(), M_PI);
@@ -214,21 +246,57 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   al.gradN.resize(n);
   al.inRegion.assign(n, 0);
 
-  auto violations = [&](const std::vector<Vec3d>& unit, double* worst, int* active,
-                        std::vector<int>* violated) {
-    *worst = 0;
-    if (active) *active = 0;
-    if (violated) violated->clear();
-    for (size_t e = 0; e < m; ++e) {
-      const double v = angleBetween(unit[problem.edges[e][0]], unit[problem.edges[e][1]]) - theta[e];
-      *worst = std::max(*worst, v);
-      if (active && v >= -options.tolerance) ++*active;
-      if (violated && v > options.tolerance) violated->push_back(int(e));
+  // Facing-sheet constraints (lift/sheet_gaps.h), on unknowns only: a vertex of no
+  // constrained triangle supports no offset node.
+  if (options.sheetGaps)
+    for (const SheetGap& g : problemSheetGaps(problem, surface, reference, options.sheetGap)) {
+      const int var = problem.vertexVariable[g.vertex];
+      if (var < 0) continue;
+      al.gapVar.push_back(var);
+      al.gapDir.push_back(g.direction);
+      al.gapBound.push_back(g.bound);
     }
+  const size_t mg = al.gapVar.size();
+  r.sheetGaps = static_cast<int>(mg);
+  auto gapViolation = [&](const std::vector<Vec3d>& unit, size_t g) {
+    return std::asin(std::clamp(unit[al.gapVar[g]] | al.gapDir[g], -1.0, 1.0)) - std::asin(al.gapBound[g]);
   };
-  std::vector<int> violated;
-  violations(al.reference, &r.worstReferenceViolation, nullptr, &violated);
-  r.violatedByReference = static_cast<int>(violated.size());
+
+  // Worst violation (radians), active count, and the unknowns of violated constraints.
+  struct Violations {
+    double worst = 0;
+    int active = 0, edges = 0, gaps = 0;
+    std::vector<int> vars;
+  };
+  auto violations = [&](const std::vector<Vec3d>& unit) {
+    Violations v;
+    for (size_t e = 0; e < m; ++e) {
+      const double x = angleBetween(unit[problem.edges[e][0]], unit[problem.edges[e][1]]) - theta[e];
+      v.worst = std::max(v.worst, x);
+      if (x >= -options.tolerance) ++v.active;
+      if (x > options.tolerance) {
+        ++v.edges;
+        v.vars.push_back(problem.edges[e][0]);
+        v.vars.push_back(problem.edges[e][1]);
+      }
+    }
+    for (size_t g = 0; g < mg; ++g) {
+      const double x = gapViolation(unit, g);
+      v.worst = std::max(v.worst, x);
+      if (x >= -options.tolerance) ++v.active;
+      if (x > options.tolerance) {
+        ++v.gaps;
+        v.vars.push_back(al.gapVar[g]);
+      }
+    }
+    return v;
+  };
+  {
+    const Violations ref = violations(al.reference);
+    r.worstReferenceViolation = ref.worst;
+    r.violatedByReference = ref.edges;
+    r.sheetGapsViolatedByReference = ref.gaps;
+  }
 
   for (size_t i = 0; i < n; ++i)
     al.unit[i] = initial.empty() ? al.reference[i] : initial[problem.variableVertex[i]];
@@ -236,8 +304,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     const double l = u.norm();
     u = l > 0 ? u / l : Vec3d(0, 0, 1);
   }
-  double worst = 0;
-  violations(al.unit, &worst, nullptr, &violated);
+  Violations now = violations(al.unit);
 
   // Unknown adjacency (through constrained edges), for growing regions ring by ring.
   std::vector<int> adjStart(n + 1, 0), adj(2 * m);
@@ -249,20 +316,18 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   }
 
   // The objective is separable, so at the optimum every normal that no active constraint
-  // touches is exactly N̄: solving only around the violated edges, and growing the region
-  // while violations remain at or beyond its border, gives the same field as solving all
-  // unknowns at once, at the cost of the region only.
+  // touches is exactly N̄: solving only around the violated constraints, and growing the
+  // region while violations remain at or beyond its border, gives the same field as solving
+  // all unknowns at once, at the cost of the region only.
   int rings = options.regionRings;
-  std::vector<int> grow = violated;  // edges to grow the region around
+  std::vector<int> grow = now.vars;  // unknowns to grow the region around
   for (int growth = 0; growth < 30 && !grow.empty(); ++growth) {
     const size_t before = al.vars.size();
     if (rings <= 0) {
       for (size_t i = 0; i < n; ++i)
         if (!al.inRegion[i]) { al.inRegion[i] = 1; al.vars.push_back(int(i)); }
     } else {
-      std::vector<int> frontier;
-      for (int e : grow)
-        for (int v : problem.edges[e]) frontier.push_back(v);
+      std::vector<int> frontier = grow;
       std::vector<char> seen(n, 0);
       for (int v : frontier) seen[v] = 1;
       for (int ring = 0; ring <= rings; ++ring) {
@@ -282,6 +347,10 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     for (size_t e = 0; e < m; ++e)
       if (al.inRegion[problem.edges[e][0]] || al.inRegion[problem.edges[e][1]]) al.edges.push_back(int(e));
     al.lambda.assign(al.edges.size(), 0.0);
+    al.gaps.clear();
+    for (size_t g = 0; g < mg; ++g)
+      if (al.inRegion[al.gapVar[g]]) al.gaps.push_back(int(g));
+    al.gapLambda.assign(al.gaps.size(), 0.0);
     al.norm.assign(al.vars.size(), 1.0);
     std::vector<double> x(3 * al.vars.size());
     for (size_t k = 0; k < al.vars.size(); ++k)
@@ -298,7 +367,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     opt.set_xtol_rel(1e-10);
     // Penalty: starts moderate and grows only when the violation stalls.
     al.rho = 10.0;
-    double previous = worst, regionWorst = worst;
+    double previous = now.worst, regionWorst = now.worst;
     for (int it = 0; it < options.maxIterations; ++it) {
       ++r.iterations;
       double fval = 0;
@@ -318,23 +387,35 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
                                                          al.unit[problem.edges[e][1]]) - theta[e]);
         al.lambda[k] = std::max(0.0, al.lambda[k] + al.rho * al.constraint(e));
       }
+      for (size_t k = 0; k < al.gaps.size(); ++k) {
+        const int g = al.gaps[k];
+        regionWorst = std::max(regionWorst, gapViolation(al.unit, g));
+        al.gapLambda[k] = std::max(0.0, al.gapLambda[k] + al.rho * al.gapConstraint(g));
+      }
       reportProgress(options.onProgress, "normal field", static_cast<size_t>(r.iterations), 0);
       if (regionWorst <= options.tolerance) break;
       if (regionWorst > 0.25 * previous) al.rho = std::min(al.rho * 10, 1e12);
       previous = regionWorst;
     }
-    violations(al.unit, &worst, nullptr, &violated);
+    now = violations(al.unit);
     // Grow around violations, and around active constraints that reach a fixed normal:
     // that normal would move at the global optimum.
-    grow = violated;
+    grow = now.vars;
     for (size_t k = 0; k < al.edges.size(); ++k) {
       const auto& ed = problem.edges[al.edges[k]];
-      if (al.lambda[k] > 0 && !(al.inRegion[ed[0]] && al.inRegion[ed[1]])) grow.push_back(al.edges[k]);
+      if (al.lambda[k] > 0 && !(al.inRegion[ed[0]] && al.inRegion[ed[1]])) {
+        grow.push_back(ed[0]);
+        grow.push_back(ed[1]);
+      }
     }
   }
   r.regionUnknowns = static_cast<int>(al.vars.size());
   r.evaluations = al.evaluations;
-  violations(al.unit, &r.worstViolation, &r.activeConstraints, nullptr);
+  {
+    const Violations end = violations(al.unit);
+    r.worstViolation = end.worst;
+    r.activeConstraints = end.active;
+  }
   for (size_t i = 0; i < n; ++i) r.normals[problem.variableVertex[i]] = al.unit[i];
   if (r.worstViolation > options.tolerance)
     r.status = Status::failure(ExitCode::NotConverged,

@@ -237,7 +237,7 @@ LiftSetup setupOn(const PreparedFabric& prepared, const Garment& drape) {
   Stopwatch sw;
   LiftSetup setup;
   setup.surface = lift::buildSeamedSurface(drape);
-  setup.problem = lift::prepareNormalField(setup.surface, lift::triangleMaxHeights(setup.surface, prepared.nodes));
+  setup.problem = lift::prepareNormalField(setup.surface, lift::triangleHeightRanges(setup.surface, prepared.nodes));
   setup.seconds = sw.seconds();
   return setup;
 }
@@ -608,6 +608,8 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                        {"constraints", nf.constraints},
                        {"active_constraints", nf.activeConstraints},
                        {"violated_by_reference", nf.violatedByReference},
+                       {"sheet_gaps", nf.sheetGaps},
+                       {"sheet_gaps_violated_by_reference", nf.sheetGapsViolatedByReference},
                        {"worst_violation_rad", nf.worstViolation},
                        {"worst_reference_violation_rad", nf.worstReferenceViolation},
                        {"unknowns", nf.unknowns},

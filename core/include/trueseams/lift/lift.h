@@ -3,6 +3,7 @@
 #include <array>
 #include <vector>
 
+#include "trueseams/lift/normal_field.h"
 #include "trueseams/lift/surface.h"
 #include "trueseams/util/status.h"
 
@@ -43,6 +44,11 @@ LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& nor
 /// existing face are ignored (liftNodes reports them).
 std::vector<double> triangleMaxHeights(const SeamedSurface& surface,
                                        const std::vector<FabricNodeSupport>& nodes);
+
+/// Signed height ranges per surface triangle for prepareNormalField (and its facing-sheet
+/// constraints): the deepest node below and the highest above the surface each triangle
+/// supports, mm. Nodes naming no existing face are ignored.
+TriangleHeights triangleHeightRanges(const SeamedSurface& surface, const std::vector<FabricNodeSupport>& nodes);
 
 /// Pattern-space position of a node's support (the barycentric combination of the face's
 /// pattern corners), mm. Precondition: the support names an existing face.

@@ -17,6 +17,11 @@
 // Triangles with h_max = 0 impose nothing; vertices touching no constrained triangle keep
 // N̄ exactly.
 //
+// Where the drape folds back on itself (a flat-packed garment's side), facing sheets lie
+// closer in world space than any rate bound along the surface accounts for; problems
+// prepared with signed height ranges add the per-vertex facing-sheet bounds of
+// lift/sheet_gaps.h to Eq. 9 (same solver, same region growth).
+//
 // Solver. nlopt's SLSQP is dense in the unknowns, and nlopt's own AUGLAG hands each
 // constraint a dense gradient of all unknowns (O(constraints × unknowns) per evaluation),
 // so neither scales to tens of thousands of normals. We run the augmented Lagrangian
@@ -36,6 +41,7 @@
 #include <array>
 #include <vector>
 
+#include "trueseams/lift/sheet_gaps.h"
 #include "trueseams/lift/surface.h"
 #include "trueseams/util/progress.h"
 #include "trueseams/util/status.h"
@@ -58,6 +64,11 @@ struct NormalFieldOptions {
   /// 8: on a creased shirt (3,059 violated edges) 8 outer iterations instead of 66 at 3, half the
   /// time; regions still stay local where violations are few.
   int regionRings = 8;
+  /// Facing-sheet constraints (lift/sheet_gaps.h) on problems prepared with height ranges:
+  /// where the drape folds back on itself, offsets towards the other sheet stay within a
+  /// share of the gap. Off: Eq. 9's edge bounds only.
+  bool sheetGaps = true;
+  SheetGapOptions sheetGap;
   /// Stage "normal field": one unit per outer iteration, total 0 (not known in advance).
   ProgressCallback onProgress;
 };
@@ -66,10 +77,12 @@ struct NormalFieldResult {
   std::vector<Vec3d> normals;  ///< one unit normal per surface vertex
   Status status;               ///< NotConverged when worstViolation > tolerance at the end
   int constraints = 0;         ///< constrained edges (one per edge, most restrictive bound)
-  int activeConstraints = 0;   ///< constraints with angle ≥ θ_max − tolerance at the end
-  int violatedByReference = 0; ///< constraints the reference normals N̄ violate
-  double worstViolation = 0;   ///< max(0, max over edges of acos(N_v·N_w) − θ_max), radians
+  int activeConstraints = 0;   ///< constraints (edges and facing sheets) within tolerance of binding at the end
+  int violatedByReference = 0; ///< edge constraints the reference normals N̄ violate
+  double worstViolation = 0;   ///< max(0, worst edge acos(N_v·N_w) − θ_max, worst facing-sheet asin(N·ŵ) − asin(bound)), radians
   double worstReferenceViolation = 0;  ///< the same for N̄, radians
+  int sheetGaps = 0;           ///< facing-sheet constraints (lift/sheet_gaps.h)
+  int sheetGapsViolatedByReference = 0;  ///< of those, the ones N̄ violates
   int unknowns = 0;            ///< vertices of constrained triangles (candidates to move)
   int regionUnknowns = 0;      ///< of those, the ones in the solved region at the end
   int iterations = 0;          ///< augmented Lagrangian outer iterations, all regions
@@ -89,6 +102,15 @@ struct NormalFieldProblem {
   /// edgeTriangleStart[e+1]).
   std::vector<int> edgeTriangleStart;
   std::vector<int> edgeTriangles;
+  /// Per surface triangle, the deepest (below, −h) and highest (above, +h) node it
+  /// supports, mm (>= 0); empty when prepared from |h| only (no facing-sheet constraints).
+  std::vector<double> triangleBelow, triangleAbove;
+};
+
+/// Per surface triangle, the largest depth below and height above the surface of the
+/// fabric nodes it supports (mm, >= 0; 0 where it supports none on that side).
+struct TriangleHeights {
+  std::vector<double> below, above;
 };
 
 /// Prepares Eq. 9 for `surface` with per-triangle maximum |h| `triangleHMax` (mm, one per
@@ -96,6 +118,11 @@ struct NormalFieldProblem {
 /// Precondition: triangleHMax.size() == surface.triangles.size(), all values finite, >= 0.
 NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
                                       const std::vector<double>& triangleHMax);
+
+/// The same with signed height ranges (h_max = max(below, above) per triangle), which also
+/// enables the facing-sheet constraints of lift/sheet_gaps.h.
+/// Precondition: one finite value >= 0 per surface triangle in both vectors.
+NormalFieldProblem prepareNormalField(const SeamedSurface& surface, const TriangleHeights& heights);
 
 /// The per-edge bound θ_max (radians, in [0, π]) for the current world positions of
 /// `surface`, one per problem edge.
@@ -110,6 +137,11 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
                                    const NormalFieldOptions& options = {},
                                    const std::vector<Vec3d>& reference = {},
                                    const std::vector<Vec3d>& initial = {});
+
+/// The facing-sheet constraints `problem` gets on the current world positions of `surface`
+/// (empty for a problem prepared from |h| only).
+std::vector<SheetGap> problemSheetGaps(const NormalFieldProblem& problem, const SeamedSurface& surface,
+                                       const std::vector<Vec3d>& reference, const SheetGapOptions& options = {});
 
 /// Per-edge constraint check of any normal field against `problem` on `surface`:
 /// the worst violation acos(N_v·N_w) − θ_max (radians, may be negative when all hold).

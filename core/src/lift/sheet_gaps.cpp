@@ -1,0 +1,167 @@
+#include "trueseams/lift/sheet_gaps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace lift {
+
+Vec3d closestPointOnTriangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const Vec3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab | ap, d2 = ac | ap;
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3d bp = p - b;
+  const double d3 = ab | bp, d4 = ac | bp;
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3d cp = p - c;
+  const double d5 = ab | cp, d6 = ac | cp;
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double den = va + vb + vc;
+  if (!(std::abs(den) > 0)) return a;  // degenerate triangle: its first corner
+  return a + (vb / den) * ab + (vc / den) * ac;
+}
+
+std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::vector<Vec3d>& reference,
+                                      const std::vector<double>& below, const std::vector<double>& above,
+                                      const SheetGapOptions& options) {
+  const size_t nt = surface.triangles.size(), nv = surface.points.size();
+  TRUESEAMS_ASSERT(reference.size() == nv, "one reference normal per surface vertex");
+  TRUESEAMS_ASSERT(below.size() == nt && above.size() == nt, "one height range per surface triangle");
+  TRUESEAMS_ASSERT(options.fraction > 0 && options.fraction <= 1, "SheetGapOptions::fraction in (0, 1]");
+  std::vector<SheetGap> out;
+  // Per vertex, the deepest and highest node its triangles carry.
+  std::vector<double> hb(nv, 0.0), ha(nv, 0.0);
+  for (size_t t = 0; t < nt; ++t) {
+    TRUESEAMS_ASSERT(std::isfinite(below[t]) && below[t] >= 0 && std::isfinite(above[t]) && above[t] >= 0,
+                     "height ranges must be finite and >= 0");
+    for (int v : surface.triangles[t]) {
+      hb[v] = std::max(hb[v], below[t]);
+      ha[v] = std::max(ha[v], above[t]);
+    }
+  }
+  // Beyond h/κ a facing sheet cannot bind (the bound reaches 1).
+  double reach = 0;
+  for (size_t v = 0; v < nv; ++v) reach = std::max(reach, std::max(hb[v], ha[v]) / options.fraction);
+  if (!(reach > 0)) return out;
+
+  // Triangles filed in a uniform grid, as sorted (cell, triangle). Cells at least `reach`
+  // wide (a query looks one cell round its own), and no smaller than nine triangles in ten,
+  // so that a drape's few large triangles (a CAD export's flat panel) file into a few
+  // cells, not into thousands.
+  std::vector<double> extent;
+  extent.reserve(nt);
+  for (const auto& tri : surface.triangles) {
+    Vec3d lo = surface.points[tri[0]], hi = lo;
+    for (int k = 1; k < 3; ++k) {
+      lo.minimize(surface.points[tri[k]]);
+      hi.maximize(surface.points[tri[k]]);
+    }
+    extent.push_back(std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}));
+  }
+  double typical = 0;
+  if (!extent.empty()) {
+    auto at = extent.begin() + static_cast<std::ptrdiff_t>(0.9 * (extent.size() - 1));
+    std::nth_element(extent.begin(), at, extent.end());
+    typical = *at;
+  }
+  const double cell = std::max(reach, typical);
+  auto key = [](long long i, long long j, long long k) {
+    return ((i & 0x1FFFFF) << 42) | ((j & 0x1FFFFF) << 21) | (k & 0x1FFFFF);
+  };
+  auto coord = [&](double x) { return static_cast<long long>(std::floor(x / cell)); };
+  std::vector<Vec3d> normal(nt, Vec3d(0, 0, 0));
+  std::vector<std::pair<long long, int>> filed;
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = surface.triangles[t];
+    const Vec3d& a = surface.points[tri[0]];
+    const Vec3d& b = surface.points[tri[1]];
+    const Vec3d& c = surface.points[tri[2]];
+    const Vec3d n = OpenMesh::cross(b - a, c - a);
+    const double l = n.norm();
+    if (!(l > 0)) continue;  // degenerate: no side to face
+    normal[t] = n / l;
+    Vec3d lo = a, hi = a;
+    lo.minimize(b); lo.minimize(c);
+    hi.maximize(b); hi.maximize(c);
+    for (long long i = coord(lo[0]); i <= coord(hi[0]); ++i)
+      for (long long j = coord(lo[1]); j <= coord(hi[1]); ++j)
+        for (long long k = coord(lo[2]); k <= coord(hi[2]); ++k) filed.push_back({key(i, j, k), static_cast<int>(t)});
+  }
+  std::sort(filed.begin(), filed.end());
+
+  for (size_t v = 0; v < nv; ++v) {
+    if (!(hb[v] > 0) && !(ha[v] > 0)) continue;
+    const Vec3d& x = surface.points[v];
+    const Vec3d& nref = reference[v];
+    const double r = std::max(hb[v], ha[v]) / options.fraction;
+    // Nearest facing point on each side: [0] below v, [1] above.
+    std::array<double, 2> best{{r, r}};
+    std::array<Vec3d, 2> dir{{Vec3d(0, 0, 0), Vec3d(0, 0, 0)}};
+    std::array<bool, 2> found{{false, false}};
+    const long long ci = coord(x[0]), cj = coord(x[1]), ck = coord(x[2]);
+    for (long long i = ci - 1; i <= ci + 1; ++i)
+      for (long long j = cj - 1; j <= cj + 1; ++j)
+        for (long long k = ck - 1; k <= ck + 1; ++k) {
+          const long long kk = key(i, j, k);
+          auto it = std::lower_bound(filed.begin(), filed.end(), std::make_pair(kk, std::numeric_limits<int>::min()));
+          for (; it != filed.end() && it->first == kk; ++it) {
+            const int t = it->second;
+            const auto& tri = surface.triangles[t];
+            if (tri[0] == int(v) || tri[1] == int(v) || tri[2] == int(v)) continue;
+            const Vec3d& nt3 = normal[t];
+            if (!((nt3 | nref) < options.facingDot)) continue;  // v's own sheet, or not facing
+            const Vec3d q = closestPointOnTriangle(x, surface.points[tri[0]], surface.points[tri[1]],
+                                                   surface.points[tri[2]]);
+            const Vec3d d = q - x;
+            const double g = d.norm();
+            // Coincident sheets: the gap has no direction; the sheet's own normal gives it
+            // (below v when the sheet's outside faces away from v's inside).
+            const Vec3d u = g > 1e-12 ? d / g : -nref;
+            const int side = (u | nref) < 0 ? 0 : 1;
+            // Facing: v lies on the triangle's inner side for a sheet below (insides face
+            // each other), on its outer side for a sheet above.
+            const double across = u | nt3;
+            if (side == 0 ? !(across > 0) : !(across < 0)) continue;
+            if (g < best[side] || (!found[side] && g <= r)) {
+              best[side] = g;
+              dir[side] = u;
+              found[side] = true;
+            }
+          }
+        }
+    for (int side = 0; side < 2; ++side) {
+      if (!found[side]) continue;
+      const double h = side == 0 ? hb[v] : ha[v];
+      if (!(h > 0)) continue;
+      const double bound = options.fraction * best[side] / h;
+      if (bound >= 1) continue;
+      SheetGap sg;
+      sg.vertex = static_cast<int>(v);
+      // Below: the offset moves along −N, towards the sheet when N·(x − q) > 0.
+      sg.direction = side == 0 ? -dir[side] : dir[side];
+      sg.bound = bound;
+      sg.gap = best[side];
+      out.push_back(sg);
+      // ... and the layer's depth under (or height over) its own sheet, N·N̄ on both
+      // sides: on a wedge opening into the fold the nearest point's direction leans off
+      // v's normal, and a layer bounded along it alone still reaches through the other
+      // sheet (the flat-packed shirt's right underarm at κ = 0.5: 69 intersecting pairs
+      // with the first bound alone, 17 with both).
+      sg.direction = nref;
+      out.push_back(sg);
+    }
+  }
+  return out;
+}
+
+}  // namespace lift
+}  // namespace trueseams
