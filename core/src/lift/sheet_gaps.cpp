@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "trueseams/util/error.h"
 
@@ -53,10 +52,11 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
   for (size_t v = 0; v < nv; ++v) reach = std::max(reach, std::max(hb[v], ha[v]) / options.fraction);
   if (!(reach > 0)) return out;
 
-  // Triangles filed in a uniform grid, as sorted (cell, triangle). Cells at least `reach`
-  // wide (a query looks one cell round its own), and no smaller than nine triangles in ten,
-  // so that a drape's few large triangles (a CAD export's flat panel) file into a few
-  // cells, not into thousands.
+  // Triangles filed in a uniform grid, as sorted (cell, triangle): one no wider than 99
+  // triangles in 100 under the cell of its bounding box's low corner (a query looks that
+  // much further down), a wider one under every cell its box touches. Cells at least
+  // `reach` and that typical width wide: a triangle in one cell or a few, a drape's rare
+  // large ones (a CAD export's flat panel) in a few, not in thousands.
   std::vector<double> extent;
   extent.reserve(nt);
   for (const auto& tri : surface.triangles) {
@@ -69,8 +69,9 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
   }
   double typical = 0;
   if (!extent.empty()) {
-    auto at = extent.begin() + static_cast<std::ptrdiff_t>(0.9 * (extent.size() - 1));
-    std::nth_element(extent.begin(), at, extent.end());
+    std::vector<double> sorted = extent;
+    auto at = sorted.begin() + static_cast<std::ptrdiff_t>(0.99 * (sorted.size() - 1));
+    std::nth_element(sorted.begin(), at, sorted.end());
     typical = *at;
   }
   const double cell = std::max(reach, typical);
@@ -92,14 +93,82 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
     Vec3d lo = a, hi = a;
     lo.minimize(b); lo.minimize(c);
     hi.maximize(b); hi.maximize(c);
+    if (extent[t] <= typical) {
+      filed.push_back({key(coord(lo[0]), coord(lo[1]), coord(lo[2])), static_cast<int>(t)});
+      continue;
+    }
     for (long long i = coord(lo[0]); i <= coord(hi[0]); ++i)
       for (long long j = coord(lo[1]); j <= coord(hi[1]); ++j)
         for (long long k = coord(lo[2]); k <= coord(hi[2]); ++k) filed.push_back({key(i, j, k), static_cast<int>(t)});
   }
   std::sort(filed.begin(), filed.end());
+  // Per cell, the cone of its triangles' normals: a cell whose every normal lies within
+  // acos(facingDot) of N̄_v holds nothing facing v (on a smooth drape: every cell).
+  const double facingAngle = std::acos(std::clamp(options.facingDot, -1.0, 1.0));
+  struct Cell {
+    long long key;
+    int begin, end;
+    Vec3d axis;
+    double spread;  // radians: no normal of the cell lies farther from axis
+    double minCos;  // skip the cell for an N̄ with N̄·axis >= minCos (2: never)
+  };
+  std::vector<Cell> cells;
+  for (size_t i = 0; i < filed.size();) {
+    size_t j = i;
+    Vec3d sum(0, 0, 0);
+    for (; j < filed.size() && filed[j].first == filed[i].first; ++j) sum += normal[filed[j].second];
+    Cell c{filed[i].first, static_cast<int>(i), static_cast<int>(j), Vec3d(0, 0, 0), M_PI, 2.0};
+    if (sum.norm() > 1e-9) {
+      c.axis = sum / sum.norm();
+      double minDot = 1;
+      for (size_t k = i; k < j; ++k) minDot = std::min(minDot, c.axis | normal[filed[k].second]);
+      // Every normal lies within `spread` of the axis; none faces N̄ when
+      // angle(axis, N̄) + spread <= facingAngle.
+      c.spread = std::acos(std::clamp(minDot, -1.0, 1.0));
+      if (c.spread < facingAngle) c.minCos = std::cos(facingAngle - c.spread);
+    }
+    cells.push_back(c);
+    i = j;
+  }
 
-  for (size_t v = 0; v < nv; ++v) {
-    if (!(hb[v] > 0) && !(ha[v] > 0)) continue;
+  auto findCell = [&](long long kk) -> const Cell* {
+    auto ct = std::lower_bound(cells.begin(), cells.end(), kk, [](const Cell& c, long long q) { return c.key < q; });
+    return ct != cells.end() && ct->key == kk ? &*ct : nullptr;
+  };
+  // A vertex's query reaches from its cell 2 cells down to 1 up (r + typical <= 2 cells).
+  // Where every normal filed there lies within half of acos(facingDot) of one axis, no two
+  // face each other and none faces N̄ (a mean of normals among them): the whole cell's
+  // vertices are skipped with one test (a smooth drape: all of them).
+  auto quiet = [&](long long ci, long long cj, long long ck) {
+    Vec3d sum(0, 0, 0);
+    std::vector<const Cell*> around;
+    for (long long i = ci - 2; i <= ci + 1; ++i)
+      for (long long j = cj - 2; j <= cj + 1; ++j)
+        for (long long k = ck - 2; k <= ck + 1; ++k)
+          if (const Cell* c = findCell(key(i, j, k))) {
+            if (!(c->spread < M_PI)) return false;
+            around.push_back(c);
+            sum += c->axis * static_cast<double>(c->end - c->begin);
+          }
+    if (!(sum.norm() > 1e-9)) return around.empty();
+    const Vec3d axis = sum / sum.norm();
+    double spread = 0;
+    for (const Cell* c : around) spread = std::max(spread, std::acos(std::clamp(axis | c->axis, -1.0, 1.0)) + c->spread);
+    return 2 * spread <= facingAngle;
+  };
+  std::vector<std::pair<long long, int>> queries;
+  for (size_t v = 0; v < nv; ++v)
+    if (hb[v] > 0 || ha[v] > 0)
+      queries.push_back({key(coord(surface.points[v][0]), coord(surface.points[v][1]), coord(surface.points[v][2])), static_cast<int>(v)});
+  std::sort(queries.begin(), queries.end());
+  bool skip = false;
+  for (size_t qi = 0; qi < queries.size(); ++qi) {
+    const size_t v = static_cast<size_t>(queries[qi].second);
+    if (qi == 0 || queries[qi].first != queries[qi - 1].first) {
+      const Vec3d& x = surface.points[v];
+      skip = quiet(coord(x[0]), coord(x[1]), coord(x[2]));
+    }
+    if (skip) continue;
     const Vec3d& x = surface.points[v];
     const Vec3d& nref = reference[v];
     const double r = std::max(hb[v], ha[v]) / options.fraction;
@@ -107,14 +176,15 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
     std::array<double, 2> best{{r, r}};
     std::array<Vec3d, 2> dir{{Vec3d(0, 0, 0), Vec3d(0, 0, 0)}};
     std::array<bool, 2> found{{false, false}};
-    const long long ci = coord(x[0]), cj = coord(x[1]), ck = coord(x[2]);
-    for (long long i = ci - 1; i <= ci + 1; ++i)
-      for (long long j = cj - 1; j <= cj + 1; ++j)
-        for (long long k = ck - 1; k <= ck + 1; ++k) {
-          const long long kk = key(i, j, k);
-          auto it = std::lower_bound(filed.begin(), filed.end(), std::make_pair(kk, std::numeric_limits<int>::min()));
-          for (; it != filed.end() && it->first == kk; ++it) {
-            const int t = it->second;
+    // The cells that can hold a triangle within r of x (at most three per axis).
+    const double down = r + typical;
+    for (long long i = coord(x[0] - down); i <= coord(x[0] + r); ++i)
+      for (long long j = coord(x[1] - down); j <= coord(x[1] + r); ++j)
+        for (long long k = coord(x[2] - down); k <= coord(x[2] + r); ++k) {
+          const Cell* ct = findCell(key(i, j, k));
+          if (!ct || (ct->axis | nref) >= ct->minCos) continue;
+          for (int at = ct->begin; at < ct->end; ++at) {
+            const int t = filed[at].second;
             const auto& tri = surface.triangles[t];
             if (tri[0] == int(v) || tri[1] == int(v) || tri[2] == int(v)) continue;
             const Vec3d& nt3 = normal[t];
@@ -160,6 +230,7 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
       out.push_back(sg);
     }
   }
+  std::stable_sort(out.begin(), out.end(), [](const SheetGap& a, const SheetGap& b) { return a.vertex < b.vertex; });
   return out;
 }
 
