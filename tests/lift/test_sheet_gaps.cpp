@@ -31,7 +31,97 @@ TriangleHeights uniform(const SeamedSurface& s, double below, double above) {
   return h;
 }
 
+/// facingSheetGaps without its grid and cones: every triangle against every vertex.
+std::vector<SheetGap> bruteForceGaps(const SeamedSurface& s, const std::vector<Vec3d>& ref, const TriangleHeights& h,
+                                     const SheetGapOptions& o = {}) {
+  std::vector<double> hb(s.points.size(), 0), ha(s.points.size(), 0);
+  for (size_t t = 0; t < s.triangles.size(); ++t)
+    for (int v : s.triangles[t]) {
+      hb[v] = std::max(hb[v], h.below[t]);
+      ha[v] = std::max(ha[v], h.above[t]);
+    }
+  std::vector<SheetGap> out;
+  for (size_t v = 0; v < s.points.size(); ++v) {
+    const double r = std::max(hb[v], ha[v]) / o.fraction;
+    if (!(r > 0)) continue;
+    std::array<double, 2> best{{1e300, 1e300}};
+    std::array<Vec3d, 2> dir;
+    for (const auto& tri : s.triangles) {  // in index order: ties to the lowest, as facingSheetGaps
+      if (tri[0] == int(v) || tri[1] == int(v) || tri[2] == int(v)) continue;
+      Vec3d n = OpenMesh::cross(s.points[tri[1]] - s.points[tri[0]], s.points[tri[2]] - s.points[tri[0]]);
+      if (!(n.norm() > 0)) continue;
+      n /= n.norm();
+      if (!((n | ref[v]) < o.facingDot)) continue;
+      const Vec3d d = closestPointOnTriangle(s.points[v], s.points[tri[0]], s.points[tri[1]], s.points[tri[2]]) - s.points[v];
+      const double g = d.norm();
+      if (g > r) continue;
+      const Vec3d u = g > 1e-12 ? d / g : -ref[v];
+      const int side = (u | ref[v]) < 0 ? 0 : 1;
+      if (side == 0 ? !((u | n) > 0) : !((u | n) < 0)) continue;
+      if (g < best[side]) { best[side] = g; dir[side] = u; }
+    }
+    for (int side = 0; side < 2; ++side) {
+      const double hh = side == 0 ? hb[v] : ha[v];
+      if (!(best[side] <= r) || !(hh > 0) || !(o.fraction * best[side] / hh < 1)) continue;
+      out.push_back({int(v), side == 0 ? -dir[side] : dir[side], o.fraction * best[side] / hh, best[side]});
+      out.push_back({int(v), ref[v], o.fraction * best[side] / hh, best[side]});
+    }
+  }
+  return out;
+}
+
+void sameGaps(const std::vector<SheetGap>& a, const std::vector<SheetGap>& b) {
+  REQUIRE(a.size() == b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].vertex == b[i].vertex);
+    CHECK(a[i].gap == Approx(b[i].gap).margin(1e-12));
+    CHECK(a[i].bound == Approx(b[i].bound).margin(1e-12));
+    CHECK((a[i].direction - b[i].direction).norm() < 1e-9);
+  }
+}
+
 }  // namespace
+
+TEST_CASE("facingSheetGaps finds what comparing every vertex with every triangle finds", "[lift]") {
+  SECTION("a sheet folded back, below and above, any reference normals") {
+    Garment g = singlePiece(40, 4, 1.0, foldBack(20.0, 0.05));
+    SeamedSurface s = buildSeamedSurface(g);
+    TriangleHeights h = uniform(s, 0.5, 0);
+    for (size_t t = 0; t < h.above.size(); t += 3) h.above[t] = 0.3;  // a few nodes above
+    auto ref = averagedVertexNormals(s);
+    const auto gaps = facingSheetGaps(s, ref, h.below, h.above);
+    CHECK_FALSE(gaps.empty());
+    sameGaps(gaps, bruteForceGaps(s, ref, h));
+    // Reference normals that are no mean of the drape's: the cones must not skip them.
+    for (size_t v = 0; v < ref.size(); v += 5) ref[v] = -ref[v];
+    sameGaps(facingSheetGaps(s, ref, h.below, h.above), bruteForceGaps(s, ref, h));
+  }
+  SECTION("a fine sheet over one large triangle facing it (a coarse panel under a refined one)") {
+    SeamedSurface s;
+    const int n = 12;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) s.points.push_back(Vec3d(i * 0.5, j * 0.5, 0.2));
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = j * (n + 1) + i;
+        s.triangles.push_back({a, a + 1, a + n + 2});
+        s.triangles.push_back({a, a + n + 2, a + n + 1});
+      }
+    const int big = static_cast<int>(s.points.size());
+    s.points.push_back(Vec3d(-100, -100, 0));
+    s.points.push_back(Vec3d(0, 150, 0));
+    s.points.push_back(Vec3d(100, -100, 0));  // clockwise seen from above: normal −z
+    s.triangles.push_back({big, big + 1, big + 2});
+    TriangleHeights h = uniform(s, 0.5, 0);
+    h.below.back() = 0;  // the large triangle carries nothing
+    const auto ref = averagedVertexNormals(s);
+    const auto gaps = facingSheetGaps(s, ref, h.below, h.above);
+    // Every vertex of the fine sheet: 0.2 mm over the large triangle, bound 0.4 · 0.2 / 0.5.
+    CHECK(gaps.size() == 2 * static_cast<size_t>((n + 1) * (n + 1)));
+    for (const SheetGap& sg : gaps) CHECK(sg.gap == Approx(0.2));
+    sameGaps(gaps, bruteForceGaps(s, ref, h));
+  }
+}
 
 TEST_CASE("closestPointOnTriangle: each Voronoi region of the triangle", "[lift]") {
   const Vec3d a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);

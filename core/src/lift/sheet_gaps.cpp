@@ -136,39 +136,39 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
     return ct != cells.end() && ct->key == kk ? &*ct : nullptr;
   };
   // A vertex's query reaches from its cell 2 cells down to 1 up (r + typical <= 2 cells).
-  // Where every normal filed there lies within half of acos(facingDot) of one axis, no two
-  // face each other and none faces N̄ (a mean of normals among them): the whole cell's
-  // vertices are skipped with one test (a smooth drape: all of them).
-  auto quiet = [&](long long ci, long long cj, long long ck) {
+  // One cone round every normal filed there, per cell of vertices: a vertex whose N̄ lies
+  // within acos(facingDot) of all of it meets nothing facing it, with one test (a smooth
+  // drape: every vertex).
+  auto around = [&](long long ci, long long cj, long long ck) {
     Vec3d sum(0, 0, 0);
-    std::vector<const Cell*> around;
+    std::vector<const Cell*> in;
     for (long long i = ci - 2; i <= ci + 1; ++i)
       for (long long j = cj - 2; j <= cj + 1; ++j)
         for (long long k = ck - 2; k <= ck + 1; ++k)
           if (const Cell* c = findCell(key(i, j, k))) {
-            if (!(c->spread < M_PI)) return false;
-            around.push_back(c);
+            in.push_back(c);
             sum += c->axis * static_cast<double>(c->end - c->begin);
           }
-    if (!(sum.norm() > 1e-9)) return around.empty();
-    const Vec3d axis = sum / sum.norm();
-    double spread = 0;
-    for (const Cell* c : around) spread = std::max(spread, std::acos(std::clamp(axis | c->axis, -1.0, 1.0)) + c->spread);
-    return 2 * spread <= facingAngle;
+    Cell cone{0, 0, 0, Vec3d(0, 0, 0), 0.0, in.empty() ? -2.0 : 2.0};  // nothing filed: skip all
+    if (!(sum.norm() > 1e-9)) return cone;
+    cone.axis = sum / sum.norm();
+    for (const Cell* c : in) cone.spread = std::max(cone.spread, std::acos(std::clamp(cone.axis | c->axis, -1.0, 1.0)) + c->spread);
+    if (cone.spread < facingAngle) cone.minCos = std::cos(facingAngle - cone.spread);
+    return cone;
   };
   std::vector<std::pair<long long, int>> queries;
   for (size_t v = 0; v < nv; ++v)
     if (hb[v] > 0 || ha[v] > 0)
       queries.push_back({key(coord(surface.points[v][0]), coord(surface.points[v][1]), coord(surface.points[v][2])), static_cast<int>(v)});
   std::sort(queries.begin(), queries.end());
-  bool skip = false;
+  Cell cone{};
   for (size_t qi = 0; qi < queries.size(); ++qi) {
     const size_t v = static_cast<size_t>(queries[qi].second);
     if (qi == 0 || queries[qi].first != queries[qi - 1].first) {
       const Vec3d& x = surface.points[v];
-      skip = quiet(coord(x[0]), coord(x[1]), coord(x[2]));
+      cone = around(coord(x[0]), coord(x[1]), coord(x[2]));
     }
-    if (skip) continue;
+    if ((cone.axis | reference[v]) >= cone.minCos) continue;
     const Vec3d& x = surface.points[v];
     const Vec3d& nref = reference[v];
     const double r = std::max(hb[v], ha[v]) / options.fraction;
@@ -176,6 +176,7 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
     std::array<double, 2> best{{r, r}};
     std::array<Vec3d, 2> dir{{Vec3d(0, 0, 0), Vec3d(0, 0, 0)}};
     std::array<bool, 2> found{{false, false}};
+    std::array<int, 2> bestTriangle{{-1, -1}};
     // The cells that can hold a triangle within r of x (at most three per axis).
     const double down = r + typical;
     for (long long i = coord(x[0] - down); i <= coord(x[0] + r); ++i)
@@ -201,9 +202,11 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
             // each other), on its outer side for a sheet above.
             const double across = u | nt3;
             if (side == 0 ? !(across > 0) : !(across < 0)) continue;
-            if (g < best[side] || (!found[side] && g <= r)) {
+            // Ties go to the lowest triangle: the same answer in any filing order.
+            if (g < best[side] || (g == best[side] && (!found[side] || t < bestTriangle[side]))) {
               best[side] = g;
               dir[side] = u;
+              bestTriangle[side] = t;
               found[side] = true;
             }
           }
