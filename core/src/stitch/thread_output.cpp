@@ -139,6 +139,37 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       threadBlocks.insert(c);
       return false;
     });
+  // The thread blocks again as a dense bitmap over their bounding box (when it stays under
+  // 2^26 blocks: a garment at any sane scale), so that the scans over the fabric below test
+  // each triangle far from the threads (most of a garment) with an array read, not a hash.
+  Cell blo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, bhi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
+  for (const Cell& c : threadBlocks)
+    for (int k = 0; k < 3; ++k) blo[k] = std::min(blo[k], c[k]), bhi[k] = std::max(bhi[k], c[k]);
+  std::vector<char> blockMap;
+  std::array<long long, 3> bdim{{0, 0, 0}};
+  if (!threadBlocks.empty()) {
+    for (int k = 0; k < 3; ++k) bdim[k] = bhi[k] - blo[k] + 1;
+    if (bdim[0] * bdim[1] * bdim[2] <= (1LL << 26)) {
+      blockMap.assign(static_cast<size_t>(bdim[0] * bdim[1] * bdim[2]), 0);
+      for (const Cell& c : threadBlocks) blockMap[((c[0] - blo[0]) * bdim[1] + (c[1] - blo[1])) * bdim[2] + (c[2] - blo[2])] = 1;
+    }
+  }
+  // May a box of cells (fine) hold a cell near the threads? False only when none of its
+  // blocks is a thread block (near-thread cells lie in thread blocks).
+  auto mayBeNear = [&](const Cell& ca, const Cell& cb) {
+    if (blockMap.empty()) return !threadBlocks.empty();
+    Cell la, lb;
+    for (int k = 0; k < 3; ++k) {
+      la[k] = std::max(blo[k], static_cast<long long>(std::floor(static_cast<double>(ca[k]) / 8)));
+      lb[k] = std::min(bhi[k], static_cast<long long>(std::floor(static_cast<double>(cb[k]) / 8)));
+      if (la[k] > lb[k]) return false;
+    }
+    for (long long x = la[0]; x <= lb[0]; ++x)
+      for (long long y = la[1]; y <= lb[1]; ++y)
+        for (long long z = la[2]; z <= lb[2]; ++z)
+          if (blockMap[((x - blo[0]) * bdim[1] + (y - blo[1])) * bdim[2] + (z - blo[2])]) return true;
+    return false;
+  };
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
   // Indexes `wanted` (cells not indexed yet) in one pass over the fabric, triangles in order.
@@ -186,7 +217,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (fresh.empty()) continue;
         for (int k = 0; k < 3; ++k)
           if (cb[k] < flo[k] || ca[k] > fhi[k]) apart = true;
-        if (apart) continue;
+        if (apart || !mayBeNear(ca, cb)) continue;
         anyCell(cellBox(ca, cb), [&](const Cell& c) {
           if (fresh.count(c)) fabricCells[c].push_back(g);
           return false;
