@@ -304,6 +304,29 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     const double l = u.norm();
     u = l > 0 ? u / l : Vec3d(0, 0, 1);
   }
+  // A facing-sheet bound along N̄ itself (lift/sheet_gaps.h) has no tangential gradient at
+  // N = N̄, where the field starts, and neither has the objective: a violated one there
+  // would never move. Such a normal starts turned a little away (0.05 rad) along the
+  // descent of its other bounds (away from the facing sheet), or along any tangent.
+  for (size_t g0 = 0, g1 = 0; g0 < mg; g0 = g1) {  // a vertex's bounds are consecutive
+    const int i = al.gapVar[g0];
+    for (g1 = g0; g1 < mg && al.gapVar[g1] == i; ++g1) {}
+    Vec3d& nv = al.unit[i];
+    bool stuck = false;
+    Vec3d t(0, 0, 0);
+    for (size_t g = g0; g < g1; ++g) {
+      const Vec3d tangential = al.gapDir[g] - (al.gapDir[g] | nv) * nv;
+      stuck = stuck || (gapViolation(al.unit, g) > options.tolerance && tangential.norm() <= 1e-6);
+      t -= tangential;
+    }
+    if (!stuck) continue;
+    if (t.norm() < 1e-9) {
+      t = OpenMesh::cross(nv, std::abs(nv[0]) < 0.9 ? Vec3d(1, 0, 0) : Vec3d(0, 1, 0));
+      t -= (t | nv) * nv;
+    }
+    nv = std::cos(0.05) * nv + std::sin(0.05) * (t / t.norm());
+    nv /= nv.norm();
+  }
   Violations now = violations(al.unit);
 
   // Unknown adjacency (through constrained edges), for growing regions ring by ring.
