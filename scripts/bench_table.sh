@@ -23,14 +23,18 @@ echo "machine: $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -n1
 
 # Garments: the real GarmentCode skirt, and the generated GarmentCode-like shirt (6 panels,
 # 12 stitches, two mirrored; cyclic armholes) at its default 15 mm and at 5 mm triangles,
-# and hemmed (body, cuffs, neckline: cyclic hems across the seams).
+# and hemmed (body, cuffs, neckline: cyclic hems across the seams); the sweatshirt-scale
+# garment (12 panels: long sleeves, cuffs and a collar band on cyclic seams, hemmed) at
+# 5 mm triangles.
 "$new" fixture shirt -o "$work/shirt15" >/dev/null 2>&1
 "$new" fixture shirt --edge-length 5 -o "$work/shirt5" >/dev/null 2>&1
 "$new" fixture shirt --edge-length 5 --hems -o "$work/shirt5h" >/dev/null 2>&1
+"$new" fixture sweatshirt --edge-length 5 -o "$work/sweat5" >/dev/null 2>&1
 garments=("skirt|$here/tests/data/plans/garmentcode-skirt.json"
           "shirt, 15 mm input|$work/shirt15/shirt.json"
           "shirt, 5 mm input|$work/shirt5/shirt.json"
-          "shirt hemmed, 5 mm input|$work/shirt5h/shirt.json")
+          "shirt hemmed, 5 mm input|$work/shirt5h/shirt.json"
+          "sweatshirt, 5 mm input|$work/sweat5/sweatshirt.json")
 
 row() {  # label binary plan threads -> one table row
   local label="$1" bin="$2" plan="$3" threads="$4" out="$work/out" flag=()

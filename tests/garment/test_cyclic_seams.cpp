@@ -99,8 +99,10 @@ Plan defaultPlan() {
   return r.plan;
 }
 
-Garment readShirt() {
-  const ExportedGarment x = makeShirt();
+Garment readShirt(bool sweatshirt = false) {
+  ShirtOptions so;
+  so.sweatshirt = sweatshirt;
+  const ExportedGarment x = makeShirt(so);
   io::GarmentReadOptions ro;
   ro.unit = x.meshUnit;
   io::GarmentReadResult r = io::readGarmentFromMemory(x.mesh, x.name + ".obj", ro);
@@ -108,9 +110,11 @@ Garment readShirt() {
   REQUIRE(r.status.ok());
   // The reader names the pieces piece_<k>; matching the pattern would give them the panel
   // names, in this order (fixtures/shirt.h).
-  const char* panels[] = {"front", "back", "rfsleeve", "rbsleeve", "lfsleeve", "lbsleeve"};
-  REQUIRE(r.garment.pieces.size() == 6);
-  for (size_t p = 0; p < 6; ++p) r.garment.pieces[p].name = panels[p];
+  const char* panels[] = {"front", "back", "rfsleeve", "rbsleeve", "lfsleeve", "lbsleeve",
+                          "rfcuff", "rbcuff", "lfcuff", "lbcuff", "fcollar", "bcollar"};
+  const size_t n = sweatshirt ? 12 : 6;
+  REQUIRE(r.garment.pieces.size() == n);
+  for (size_t p = 0; p < n; ++p) r.garment.pieces[p].name = panels[p];
   return r.garment;
 }
 
@@ -174,6 +178,48 @@ TEST_CASE("the shirt's armholes are cyclic seams sewn after the body and sleeve 
   ResolveOptions single;
   single.groupCyclicSeams = false;
   CHECK(resolvePlan(defaultPlan(), g, nullptr, single).operations.size() == 12);
+}
+
+TEST_CASE("the sweatshirt's armholes, cuffs and collar are cyclic two-chunk seams, each after the seams joining its pieces",
+          "[garment][plan]") {
+  const Garment g = readShirt(true);
+  REQUIRE(g.seams.size() == 24);
+  const auto cycles = findCyclicSeams(g, allSeams(g));
+  REQUIRE(cycles.size() == 5);
+  std::multiset<std::set<std::string>> loops;
+  for (const auto& c : cycles) {
+    CHECK(c.seams.size() == 2);
+    for (const auto& side : c.sides) loops.insert(pieceNames(g, side));
+    requireClosedSides(g, c.sides);
+  }
+  const std::multiset<std::set<std::string>> expected = {
+      {"front", "back"}, {"front", "back"}, {"front", "back"},  // two armholes, the neckline
+      {"rfsleeve", "rbsleeve"}, {"rfsleeve", "rbsleeve"},       // the right armhole, the right sleeve's end
+      {"lfsleeve", "lbsleeve"}, {"lfsleeve", "lbsleeve"},
+      {"rfcuff", "rbcuff"}, {"lfcuff", "lbcuff"}, {"fcollar", "bcollar"}};
+  CHECK(loops == expected);
+
+  const ResolvedPlan r = resolvePlan(defaultPlan(), g);
+  INFO(r.status.message);
+  REQUIRE(r.status.ok());
+  REQUIRE(r.operations.size() == 19);  // 14 seams of two pieces, 5 cyclic
+  std::multiset<int> sewn;
+  for (size_t k = 0; k < r.operations.size(); ++k) {
+    const ResolvedOperation& ro = r.operations[k];
+    sewn.insert(ro.detectedSeams.begin(), ro.detectedSeams.end());
+    if (ro.sides[0].size() == 1) continue;
+    // A cyclic seam comes after every seam joining the pieces of either of its sides.
+    for (const auto& side : ro.sides) {
+      std::set<int> pieces;
+      for (const auto& c : side) pieces.insert(c.piece);
+      for (size_t j = 0; j < r.operations.size(); ++j) {
+        const ResolvedOperation& other = r.operations[j];
+        if (other.sides[0].size() != 1) continue;
+        if (pieces.count(other.sides[0][0].piece) && pieces.count(other.sides[1][0].piece)) CHECK(j < k);
+      }
+    }
+  }
+  for (int s = 0; s < 24; ++s) CHECK(sewn.count(s) == 1);
 }
 
 TEST_CASE("the round bag's base, sewn to two panels joined at two side seams, is one cyclic seam", "[garment]") {

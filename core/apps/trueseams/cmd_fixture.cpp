@@ -73,7 +73,7 @@ int run(const FixtureArgs& a) {
   if (!fx && !isExported)
     return fail(2, "unknown fixture \"" + a.name + "\" (expected one of: " + joined(fixtureNames()) + ", " +
                        joined(exported) + ")");
-  if (a.hems && a.name != "shirt") return fail(2, "--hems is for the shirt");
+  if (a.hems && a.name != "shirt") return fail(2, "--hems is for the shirt (the sweatshirt comes hemmed)");
   if (!isExported && (a.namedGroups || a.noMirror))
     return fail(2, "--named-groups and --no-mirror are for the exported garments (" + joined(exported) + ")");
   io::GarmentLayout layout;
@@ -113,12 +113,12 @@ CommandRegistration reg("fixture", [](CLI::App& app, int& exitCode) {
   CLI::App* sub = app.add_subcommand("fixture", "Write a built-in test garment (OBJ, mm) and the plan that sews it");
   sub->add_option("name", args->name,
                   "Fixture: " + joined(fixtureNames()) + " (built in), or " + joined(exportedGarmentNames()) +
-                      " (written as their exporters write them: a CLO3D-style pieces export, a GarmentCode shirt)")
+                      " (written as their exporters write them: a CLO3D-style pieces export, a GarmentCode shirt, a sweatshirt-scale GarmentCode-like garment with cuffs and a collar)")
       ->required();
   sub->add_option("-o,--output", args->outDir, "Output folder (created if missing)");
   sub->add_option("--shape", args->shape, "flat, cylinder or sphere-cap (the 3D drape)")->capture_default_str();
   sub->add_option("--edge-length", args->edgeLength,
-                  "Target triangle edge length, mm; 0 = the fixture's default (10, cad_skirt 12, shirt 15)")
+                  "Target triangle edge length, mm; 0 = the fixture's default (10, cad_skirt 12, shirt and sweatshirt 15)")
       ->capture_default_str();
   sub->add_option("--scale", args->scale, "Scale factor on every length")->capture_default_str();
   sub->add_option("--radius", args->radius, "Bend radius for cylinder / sphere-cap, mm (0 = automatic)")->capture_default_str();
@@ -127,7 +127,7 @@ CommandRegistration reg("fixture", [](CLI::App& app, int& exitCode) {
   sub->add_option("--allowance", args->allowance, "Seam allowance, mm")->capture_default_str();
   sub->add_option("--thickness", args->thickness, "Fabric thickness, mm")->capture_default_str();
   sub->add_flag("--named-groups", args->namedGroups, "cad_skirt: name its groups (default: empty names, as CLO3D writes them)");
-  sub->add_flag("--no-mirror", args->noMirror, "cad_skirt, shirt: write no mirrored pieces / vt islands");
+  sub->add_flag("--no-mirror", args->noMirror, "cad_skirt, shirt, sweatshirt: write no mirrored pieces / vt islands");
   sub->add_flag("--hems", args->hems, "shirt: the plan also hems the body, the cuffs and the neckline (by GarmentCode panel edge)");
   sub->callback([args, &exitCode] { exitCode = run(*args); });
 });
