@@ -388,7 +388,11 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     opt.set_vector_storage(static_cast<unsigned>(options.lbfgsHistory));
     opt.set_ftol_rel(1e-12);
     opt.set_xtol_rel(1e-10);
-    // Penalty: starts moderate and grows only when the violation stalls.
+    // Penalty: starts moderate and grows only when the violation stalls. With facing-sheet
+    // bounds it stops at 1e6: pressed between those and Eq. 9's edge bounds, a larger
+    // penalty leaves L-BFGS no step to take (the flat-packed shirt at 5 mm triangles:
+    // stalled at 0.002 rad for 400 iterations, 101 s; capped, 15 iterations, 15 s).
+    const double rhoMax = mg > 0 ? 1e6 : 1e12;
     al.rho = 10.0;
     double previous = now.worst, regionWorst = now.worst;
     for (int it = 0; it < options.maxIterations; ++it) {
@@ -417,7 +421,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       }
       reportProgress(options.onProgress, "normal field", static_cast<size_t>(r.iterations), 0);
       if (regionWorst <= options.tolerance) break;
-      if (regionWorst > 0.25 * previous) al.rho = std::min(al.rho * 10, 1e12);
+      if (regionWorst > 0.25 * previous) al.rho = std::min(al.rho * 10, rhoMax);
       previous = regionWorst;
     }
     now = violations(al.unit);
