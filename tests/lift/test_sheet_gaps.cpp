@@ -202,6 +202,7 @@ TEST_CASE("normal field on a sheet folded back: Eq. 9 alone lets facing layers c
     CHECK(r.sheetGaps > 0);
     CHECK(r.sheetGapsViolatedByReference > 0);
     CHECK(r.worstViolation <= 1e-4);
+    CHECK(r.worstSheetGapViolation <= 1e-3);
     // Eq. 9's edge bounds still hold.
     CHECK(worstAngleViolation(problem, s, r.normals, 0.5) <= 1e-4);
     CHECK_FALSE(liftedLayersIntersect(s, r.normals, scaledHeights, 1));

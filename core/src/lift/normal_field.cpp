@@ -217,7 +217,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   NormalFieldResult r;
   TRUESEAMS_ASSERT(problem.vertexCount == int(surface.points.size()),
                    "normal field problem prepared for another surface");
-  TRUESEAMS_ASSERT(options.angleFactor > 0 && options.tolerance > 0 && options.maxIterations >= 1,
+  TRUESEAMS_ASSERT(options.angleFactor > 0 && options.tolerance > 0 && options.sheetGapTolerance > 0 && options.maxIterations >= 1,
                    "invalid NormalFieldOptions");
   const std::vector<Vec3d> reference =
       referenceIn.empty() ? averagedVertexNormals(surface) : referenceIn;
@@ -262,9 +262,13 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     return std::asin(std::clamp(unit[al.gapVar[g]] | al.gapDir[g], -1.0, 1.0)) - std::asin(al.gapBound[g]);
   };
 
-  // Worst violation (radians), active count, and the unknowns of violated constraints.
+  // A facing-sheet bound counts as met within sheetGapTolerance; `worst` weighs its
+  // violation so that both kinds meet at `tolerance`.
+  const double gapWeight = options.tolerance / options.sheetGapTolerance;
+  // Worst violations (radians; `worst` weighted), active count, and the unknowns of
+  // violated constraints.
   struct Violations {
-    double worst = 0;
+    double worst = 0, worstEdge = 0, worstGap = 0;
     int active = 0, edges = 0, gaps = 0;
     std::vector<int> vars;
   };
@@ -273,6 +277,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     for (size_t e = 0; e < m; ++e) {
       const double x = angleBetween(unit[problem.edges[e][0]], unit[problem.edges[e][1]]) - theta[e];
       v.worst = std::max(v.worst, x);
+      v.worstEdge = std::max(v.worstEdge, x);
       if (x >= -options.tolerance) ++v.active;
       if (x > options.tolerance) {
         ++v.edges;
@@ -281,8 +286,9 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       }
     }
     for (size_t g = 0; g < mg; ++g) {
-      const double x = gapViolation(unit, g);
+      const double x = gapWeight * gapViolation(unit, g);
       v.worst = std::max(v.worst, x);
+      v.worstGap = std::max(v.worstGap, x / gapWeight);
       if (x >= -options.tolerance) ++v.active;
       if (x > options.tolerance) {
         ++v.gaps;
@@ -293,7 +299,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   };
   {
     const Violations ref = violations(al.reference);
-    r.worstReferenceViolation = ref.worst;
+    r.worstReferenceViolation = ref.worstEdge;
     r.violatedByReference = ref.edges;
     r.sheetGapsViolatedByReference = ref.gaps;
   }
@@ -316,7 +322,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     Vec3d t(0, 0, 0);
     for (size_t g = g0; g < g1; ++g) {
       const Vec3d tangential = al.gapDir[g] - (al.gapDir[g] | nv) * nv;
-      stuck = stuck || (gapViolation(al.unit, g) > options.tolerance && tangential.norm() <= 1e-6);
+      stuck = stuck || (gapViolation(al.unit, g) > options.sheetGapTolerance && tangential.norm() <= 1e-6);
       t -= tangential;
     }
     if (!stuck) continue;
@@ -416,7 +422,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       }
       for (size_t k = 0; k < al.gaps.size(); ++k) {
         const int g = al.gaps[k];
-        regionWorst = std::max(regionWorst, gapViolation(al.unit, g));
+        regionWorst = std::max(regionWorst, gapWeight * gapViolation(al.unit, g));
         al.gapLambda[k] = std::max(0.0, al.gapLambda[k] + al.rho * al.gapConstraint(g));
       }
       reportProgress(options.onProgress, "normal field", static_cast<size_t>(r.iterations), 0);
@@ -440,7 +446,8 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   r.evaluations = al.evaluations;
   {
     const Violations end = violations(al.unit);
-    r.worstViolation = end.worst;
+    r.worstViolation = end.worstEdge;
+    r.worstSheetGapViolation = end.worstGap;
     r.activeConstraints = end.active;
   }
   for (size_t i = 0; i < n; ++i) r.normals[problem.variableVertex[i]] = al.unit[i];
@@ -449,6 +456,11 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
                                "normal field: worst constraint violation " +
                                    std::to_string(r.worstViolation) + " rad > tolerance " +
                                    std::to_string(options.tolerance) + " rad after " +
+                                   std::to_string(r.iterations) + " iterations");
+  else if (r.worstSheetGapViolation > options.sheetGapTolerance)
+    r.status = Status::failure(ExitCode::NotConverged,
+                               "normal field: worst facing-sheet violation " + std::to_string(r.worstSheetGapViolation) +
+                                   " rad > tolerance " + std::to_string(options.sheetGapTolerance) + " rad after " +
                                    std::to_string(r.iterations) + " iterations");
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.cpuSeconds = double(std::clock() - c0) / CLOCKS_PER_SEC;

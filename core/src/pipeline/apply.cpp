@@ -610,6 +610,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                        {"violated_by_reference", nf.violatedByReference},
                        {"sheet_gaps", nf.sheetGaps},
                        {"sheet_gaps_violated_by_reference", nf.sheetGapsViolatedByReference},
+                       {"worst_sheet_gap_violation_rad", nf.worstSheetGapViolation},
                        {"worst_violation_rad", nf.worstViolation},
                        {"worst_reference_violation_rad", nf.worstReferenceViolation},
                        {"unknowns", nf.unknowns},

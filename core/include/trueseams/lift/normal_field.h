@@ -69,18 +69,23 @@ struct NormalFieldOptions {
   /// share of the gap. Off: Eq. 9's edge bounds only.
   bool sheetGaps = true;
   SheetGapOptions sheetGap;
+  /// Allowed facing-sheet violation, radians (> 0): an offset h·1e-3 past κg, far inside
+  /// the (1 − 2κ)g the bounds leave; held to `tolerance`, the 5 mm shirt's field took 19 s
+  /// instead of 11.
+  double sheetGapTolerance = 1e-3;
   /// Stage "normal field": one unit per outer iteration, total 0 (not known in advance).
   ProgressCallback onProgress;
 };
 
 struct NormalFieldResult {
   std::vector<Vec3d> normals;  ///< one unit normal per surface vertex
-  Status status;               ///< NotConverged when worstViolation > tolerance at the end
+  Status status;               ///< NotConverged when worstViolation > tolerance (or the facing-sheet one > sheetGapTolerance) at the end
   int constraints = 0;         ///< constrained edges (one per edge, most restrictive bound)
   int activeConstraints = 0;   ///< constraints (edges and facing sheets) within tolerance of binding at the end
   int violatedByReference = 0; ///< edge constraints the reference normals N̄ violate
-  double worstViolation = 0;   ///< max(0, worst edge acos(N_v·N_w) − θ_max, worst facing-sheet asin(N·ŵ) − asin(bound)), radians
+  double worstViolation = 0;   ///< max(0, max over edges of acos(N_v·N_w) − θ_max), radians
   double worstReferenceViolation = 0;  ///< the same for N̄, radians
+  double worstSheetGapViolation = 0;   ///< max(0, max over facing-sheet bounds of asin(N·ŵ) − asin(bound)), radians
   int sheetGaps = 0;           ///< facing-sheet constraints (lift/sheet_gaps.h)
   int sheetGapsViolatedByReference = 0;  ///< of those, the ones N̄ violates
   int unknowns = 0;            ///< vertices of constrained triangles (candidates to move)
