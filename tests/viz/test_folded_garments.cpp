@@ -277,7 +277,7 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
        << total[0] << ", shared normals " << underarm[1] << " / " << total[1]
        << ", shared normals without facing-sheet bounds " << underarm[2] << " / " << total[2]);
   CHECK(underarm[1] * 3 < underarm[0]);
-  CHECK(total[1] == underarm[1]);  // nothing at the shoulders (measured 75 in all, 249 pinned)
+  CHECK(total[1] == underarm[1]);  // nothing at the shoulders (measured 11 in all, 876 pinned)
   CHECK(total[1] * 3 < total[2]);  // measured 11 against 69
   std::filesystem::remove_all(dir);
 }

@@ -53,17 +53,6 @@ LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& nor
   return r;
 }
 
-std::vector<double> triangleMaxHeights(const SeamedSurface& surface,
-                                       const std::vector<FabricNodeSupport>& nodes) {
-  std::vector<double> h(surface.triangles.size(), 0.0);
-  for (const auto& n : nodes) {
-    if (!validSupport(surface, n) || !std::isfinite(n.h)) continue;
-    double& t = h[surface.triangleOf(n.piece, n.face)];
-    t = std::max(t, std::abs(n.h));
-  }
-  return h;
-}
-
 TriangleHeights triangleHeightRanges(const SeamedSurface& surface, const std::vector<FabricNodeSupport>& nodes) {
   TriangleHeights r;
   r.below.assign(surface.triangles.size(), 0.0);
@@ -75,6 +64,14 @@ TriangleHeights triangleHeightRanges(const SeamedSurface& surface, const std::ve
     else r.above[t] = std::max(r.above[t], n.h);
   }
   return r;
+}
+
+std::vector<double> triangleMaxHeights(const SeamedSurface& surface,
+                                       const std::vector<FabricNodeSupport>& nodes) {
+  const TriangleHeights r = triangleHeightRanges(surface, nodes);
+  std::vector<double> h(r.below.size());
+  for (size_t t = 0; t < h.size(); ++t) h[t] = std::max(r.below[t], r.above[t]);
+  return h;
 }
 
 Vec2d supportPatternPosition(const SeamedSurface& surface, const FabricNodeSupport& n) {

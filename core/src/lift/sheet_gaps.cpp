@@ -57,15 +57,17 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
   // much further down), a wider one under every cell its box touches. Cells at least
   // `reach` and that typical width wide: a triangle in one cell or a few, a drape's rare
   // large ones (a CAD export's flat panel) in a few, not in thousands.
-  std::vector<double> extent;
-  extent.reserve(nt);
-  for (const auto& tri : surface.triangles) {
+  std::vector<std::array<Vec3d, 2>> box(nt);  // bounding box per triangle
+  std::vector<double> extent(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const auto& tri = surface.triangles[t];
     Vec3d lo = surface.points[tri[0]], hi = lo;
     for (int k = 1; k < 3; ++k) {
       lo.minimize(surface.points[tri[k]]);
       hi.maximize(surface.points[tri[k]]);
     }
-    extent.push_back(std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}));
+    box[t] = {lo, hi};
+    extent[t] = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
   }
   double typical = 0;
   if (!extent.empty()) {
@@ -90,9 +92,7 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
     const double l = n.norm();
     if (!(l > 0)) continue;  // degenerate: no side to face
     normal[t] = n / l;
-    Vec3d lo = a, hi = a;
-    lo.minimize(b); lo.minimize(c);
-    hi.maximize(b); hi.maximize(c);
+    const auto& [lo, hi] = box[t];
     if (extent[t] <= typical) {
       filed.push_back({key(coord(lo[0]), coord(lo[1]), coord(lo[2])), static_cast<int>(t)});
       continue;

@@ -140,35 +140,36 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       return false;
     });
   // The thread blocks again as a dense bitmap over their bounding box (when it stays under
-  // 2^26 blocks: a garment at any sane scale), so that the scans over the fabric below test
-  // each triangle far from the threads (most of a garment) with an array read, not a hash.
+  // 2^26 blocks: a garment at any sane scale), so that every test, above all the scans over
+  // the fabric below (most of a garment far from the threads), reads an array, not a hash.
   Cell blo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, bhi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
   for (const Cell& c : threadBlocks)
     for (int k = 0; k < 3; ++k) blo[k] = std::min(blo[k], c[k]), bhi[k] = std::max(bhi[k], c[k]);
   std::vector<char> blockMap;
   std::array<long long, 3> bdim{{0, 0, 0}};
+  auto blockIndex = [&](const Cell& c) { return ((c[0] - blo[0]) * bdim[1] + (c[1] - blo[1])) * bdim[2] + (c[2] - blo[2]); };
   if (!threadBlocks.empty()) {
     for (int k = 0; k < 3; ++k) bdim[k] = bhi[k] - blo[k] + 1;
     if (bdim[0] * bdim[1] * bdim[2] <= (1LL << 26)) {
       blockMap.assign(static_cast<size_t>(bdim[0] * bdim[1] * bdim[2]), 0);
-      for (const Cell& c : threadBlocks) blockMap[((c[0] - blo[0]) * bdim[1] + (c[1] - blo[1])) * bdim[2] + (c[2] - blo[2])] = 1;
+      for (const Cell& c : threadBlocks) blockMap[blockIndex(c)] = 1;
     }
   }
-  // May a box of cells (fine) hold a cell near the threads? False only when none of its
-  // blocks is a thread block (near-thread cells lie in thread blocks).
+  auto isThreadBlock = [&](const Cell& c) {
+    if (blockMap.empty()) return threadBlocks.count(c) > 0;
+    for (int k = 0; k < 3; ++k)
+      if (c[k] < blo[k] || c[k] > bhi[k]) return false;
+    return blockMap[blockIndex(c)] != 0;
+  };
+  // May a box of (fine) cells hold a cell near the threads? Near-thread cells lie in
+  // thread blocks.
   auto mayBeNear = [&](const Cell& ca, const Cell& cb) {
-    if (blockMap.empty()) return !threadBlocks.empty();
-    Cell la, lb;
-    for (int k = 0; k < 3; ++k) {
-      la[k] = std::max(blo[k], static_cast<long long>(std::floor(static_cast<double>(ca[k]) / 8)));
-      lb[k] = std::min(bhi[k], static_cast<long long>(std::floor(static_cast<double>(cb[k]) / 8)));
-      if (la[k] > lb[k]) return false;
-    }
-    for (long long x = la[0]; x <= lb[0]; ++x)
-      for (long long y = la[1]; y <= lb[1]; ++y)
-        for (long long z = la[2]; z <= lb[2]; ++z)
-          if (blockMap[((x - blo[0]) * bdim[1] + (y - blo[1])) * bdim[2] + (z - blo[2])]) return true;
-    return false;
+    auto block = [](const Cell& c) {
+      Cell out;
+      for (int k = 0; k < 3; ++k) out[k] = static_cast<long long>(std::floor(static_cast<double>(c[k]) / 8));
+      return out;
+    };
+    return anyCell(cellBox(block(ca), block(cb)), isThreadBlock);
   };
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
@@ -203,11 +204,11 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
             const auto& [la, lb] = blocks;
             if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
               huge.push_back(g);
-            } else if (!anyCell(blocks, [&](const Cell& c) { return threadBlocks.count(c) > 0; })) {
+            } else if (!anyCell(blocks, isThreadBlock)) {
               farLarge.push_back(g);
             } else {
               anyCell(blocks, [&](const Cell& c) {
-                if (threadBlocks.count(c)) largeCells[c].push_back(g);
+                if (isThreadBlock(c)) largeCells[c].push_back(g);
                 return false;
               });
             }
@@ -262,7 +263,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     };
     bool beyond = false;
     if (anyCell(cellBox(lkey(a), lkey(b)), [&](const Cell& c) {
-          beyond = beyond || !threadBlocks.count(c);
+          beyond = beyond || !isThreadBlock(c);
           return hitsIn(largeCells, c);
         }))
       return true;
