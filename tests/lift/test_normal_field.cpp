@@ -197,3 +197,43 @@ TEST_CASE("solving around the violations gives the field of the whole problem", 
   CAPTURE(a.regionUnknowns, b.regionUnknowns, a.evaluations, b.evaluations);
   CHECK(worst < 1e-3);
 }
+
+TEST_CASE("the region's parts are solved apart: the same field on 1 and 2 threads, and as a whole", "[lift]") {
+  // Two 90-degree creases 30 mm apart (a step): two parts of the region, one per crease.
+  auto step = [](const Vec2d& q) {
+    const double x1 = 15, x2 = 45;
+    if (q[0] <= x1) return Vec3d(q[0], q[1], 0);
+    if (q[0] <= x2) return Vec3d(x1, q[1], q[0] - x1);
+    return Vec3d(x1 + q[0] - x2, q[1], x2 - x1);
+  };
+  Garment g = singlePiece(60, 6, 1.0, Map3(step));
+  SeamedSurface s = buildSeamedSurface(g);
+  const auto problem = prepareNormalField(s, std::vector<double>(s.triangles.size(), 2.0));
+  NormalFieldOptions one;
+  one.tolerance = 1e-6;
+  one.threads = 1;
+  NormalFieldOptions two = one;
+  two.threads = 2;
+  NormalFieldOptions whole = one;
+  whole.regionRings = 0;
+  const auto a = solveNormalField(problem, s, one);
+  const auto b = solveNormalField(problem, s, two);
+  const auto c = solveNormalField(problem, s, whole);
+  REQUIRE(a.status.ok());
+  REQUIRE(b.status.ok());
+  REQUIRE(c.status.ok());
+  CHECK(a.parts >= 2);
+  CHECK(c.parts == 1);
+  CHECK(a.iterations == b.iterations);
+  CHECK(a.evaluations == b.evaluations);
+  size_t differing = 0;
+  double worst = 0;
+  for (size_t i = 0; i < a.normals.size(); ++i) {
+    if (a.normals[i] != b.normals[i]) ++differing;
+    worst = std::max(worst, (a.normals[i] - c.normals[i]).norm());
+  }
+  CHECK(differing == 0);
+  CAPTURE(a.parts, a.regionUnknowns, c.regionUnknowns);
+  CHECK(worst < 1e-3);
+  checkUnit(a.normals);
+}

@@ -142,13 +142,17 @@ TEST_CASE("progress within the long stages comes on the calling thread and chang
     }
     if (threads == 1) CHECK(seen["fabric meshing"].size() == pieces);
     CHECK(seen["folding"].size() == ops + 1);
-    // The normal field counts outer iterations, with no total (the collar's crease needs some).
-    CHECK(ll.normals.iterations > 0);
-    for (size_t k = 0; k < seen["normal field"].size(); ++k) {
-      CHECK(seen["normal field"][k].total == 0);
-      CHECK(seen["normal field"][k].done == k + 1);
+    // The normal field counts the region's parts as they are solved, with no total (the
+    // collar's crease needs some); on one thread each part is reported.
+    const auto& nfp = seen["normal field"];
+    CHECK(ll.normals.parts > 0);
+    REQUIRE(!nfp.empty());
+    for (size_t k = 0; k < nfp.size(); ++k) {
+      CHECK(nfp[k].total == 0);
+      if (threads == 1) CHECK(nfp[k].done == k + 1);
+      if (k) CHECK(nfp[k].done > nfp[k - 1].done);
     }
-    CHECK(seen["normal field"].size() == static_cast<size_t>(ll.normals.iterations));
+    CHECK(nfp.back().done == static_cast<size_t>(ll.normals.parts));
     // The stages come in pipeline order, each once.
     const std::vector<std::string> expected{"allowance outlines", "fabric meshing", "folding", "stitching", "normal field"};
     CHECK(order == expected);

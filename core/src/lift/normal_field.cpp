@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "trueseams/util/error.h"
+#include "trueseams/util/parallel.h"
 
 namespace trueseams {
 namespace lift {
@@ -19,28 +20,22 @@ double angleBetween(const Vec3d& a, const Vec3d& b) {
   return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
 }
 
-/// Data shared with the nlopt callback: the augmented Lagrangian of the current outer
-/// iteration, over the unknowns of the current region (`vars`); the other unknowns keep
-/// their normals in `unit`.
-struct AugLag {
+/// What every part of the region shares: the problem's data per unknown, edge and
+/// facing-sheet bound, the current normals and the multipliers. A part writes only the
+/// entries of its own unknowns, edges and bounds, so parts run side by side.
+struct Field {
   const NormalFieldProblem* problem = nullptr;
   std::vector<Vec3d> reference;  // N̄ per unknown
   std::vector<double> chord;     // 2 sin(θ/2) per edge
   std::vector<double> scale;     // 1 / (2 max(chord, floor)) per edge
-  std::vector<int> vars;         // unknowns optimised now
   std::vector<char> inRegion;    // per unknown
-  std::vector<int> edges;        // edges with an end in the region
-  std::vector<double> lambda;    // multipliers, per entry of `edges`
   std::vector<int> gapVar;       // facing-sheet constraints: unknown, direction, bound
   std::vector<Vec3d> gapDir;
   std::vector<double> gapBound;
-  std::vector<int> gaps;         // facing-sheet constraints on unknowns of the region
-  std::vector<double> gapLambda; // multipliers, per entry of `gaps`
-  double rho = 1;
-  int evaluations = 0;
   std::vector<Vec3d> unit;       // current unit normal per unknown
-  std::vector<double> norm;      // scratch: ‖x_k‖ per entry of vars
   std::vector<Vec3d> gradN;      // scratch: gradient wrt N per unknown
+  std::vector<double> lambda;    // multiplier per edge
+  std::vector<double> gapLambda; // multiplier per facing-sheet constraint
 
   /// g_e in chord form, scaled so that near activity it reads like an angle (radians).
   double constraint(int e) const {
@@ -50,50 +45,64 @@ struct AugLag {
 
   /// N·ŵ − bound: already an angle near activity (bound < 1).
   double gapConstraint(int g) const { return (unit[gapVar[g]] | gapDir[g]) - gapBound[g]; }
+};
+
+/// One connected part of the region (unknowns joined by constrained edges with both ends
+/// in the region) and the augmented Lagrangian of its current outer iteration, the data
+/// of the nlopt callback. Its edges include those to fixed normals outside the region.
+struct Part {
+  Field* field = nullptr;
+  std::vector<int> vars;         // unknowns optimised, ascending
+  std::vector<int> edges;        // edges with an end among vars, ascending
+  std::vector<int> gaps;         // facing-sheet constraints on vars, ascending
+  std::vector<double> norm;      // scratch: ‖x_k‖ per entry of vars
+  double rho = 1;
+  int evaluations = 0;
+  int iterations = 0;
 
   void normalise(const double* x) {
+    Field& f = *field;
     for (size_t k = 0; k < vars.size(); ++k) {
       const int i = vars[k];
       Vec3d v(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
       double l = v.norm();
-      if (!(l > 1e-300)) { v = reference[i]; l = 1; }
+      if (!(l > 1e-300)) { v = f.reference[i]; l = 1; }
       norm[k] = l;
-      unit[i] = v / l;
+      f.unit[i] = v / l;
     }
   }
 
   double value(const double* x, double* grad) {
+    Field& fd = *field;
     ++evaluations;
     normalise(x);
     double f = 0;
     for (int i : vars) {
-      const Vec3d d = unit[i] - reference[i];
+      const Vec3d d = fd.unit[i] - fd.reference[i];
       f += d.sqrnorm();
-      gradN[i] = 2.0 * d;
+      fd.gradN[i] = 2.0 * d;
     }
-    for (size_t k = 0; k < edges.size(); ++k) {
-      const int e = edges[k];
-      const double s = lambda[k] + rho * constraint(e);
+    for (int e : edges) {
+      const double s = fd.lambda[e] + rho * fd.constraint(e);
       if (s <= 0) continue;
       // (ρ/2)·max(0, g + λ/ρ)²: value s²/(2ρ), gradient s·∇g.
       f += 0.5 * s * s / rho;
-      const auto& ed = problem->edges[e];
-      const Vec3d dg = (2.0 * scale[e] * s) * (unit[ed[0]] - unit[ed[1]]);
-      if (inRegion[ed[0]]) gradN[ed[0]] += dg;
-      if (inRegion[ed[1]]) gradN[ed[1]] -= dg;
+      const auto& ed = fd.problem->edges[e];
+      const Vec3d dg = (2.0 * fd.scale[e] * s) * (fd.unit[ed[0]] - fd.unit[ed[1]]);
+      if (fd.inRegion[ed[0]]) fd.gradN[ed[0]] += dg;
+      if (fd.inRegion[ed[1]]) fd.gradN[ed[1]] -= dg;
     }
-    for (size_t k = 0; k < gaps.size(); ++k) {
-      const int g = gaps[k];
-      const double s = gapLambda[k] + rho * gapConstraint(g);
+    for (int g : gaps) {
+      const double s = fd.gapLambda[g] + rho * fd.gapConstraint(g);
       if (s <= 0) continue;
       f += 0.5 * s * s / rho;
-      gradN[gapVar[g]] += s * gapDir[g];
+      fd.gradN[fd.gapVar[g]] += s * fd.gapDir[g];
     }
     if (grad) {
       // Chain rule through N = x/‖x‖: project out the radial part, divide by ‖x‖.
       for (size_t k = 0; k < vars.size(); ++k) {
         const int i = vars[k];
-        const Vec3d g = (gradN[i] - OpenMesh::dot(gradN[i], unit[i]) * unit[i]) / norm[k];
+        const Vec3d g = (fd.gradN[i] - OpenMesh::dot(fd.gradN[i], fd.unit[i]) * fd.unit[i]) / norm[k];
         grad[3 * k] = g[0];
         grad[3 * k + 1] = g[1];
         grad[3 * k + 2] = g[2];
@@ -104,7 +113,7 @@ struct AugLag {
 };
 
 double nloptCallback(unsigned n, const double* x, double* grad, void* data) {
-  return static_cast<AugLag*>(data)->value(x, grad);
+  return static_cast<Part*>(data)->value(x, grad);
 }
 
 }  // namespace
@@ -232,7 +241,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   const size_t m = problem.edges.size();
   const auto theta = edgeAngleBounds(problem, surface, options.angleFactor);
 
-  AugLag al;
+  Field al;
   al.problem = &problem;
   al.reference.resize(n);
   for (size_t i = 0; i < n; ++i) al.reference[i] = reference[problem.variableVertex[i]];
@@ -245,6 +254,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   al.unit.resize(n);
   al.gradN.resize(n);
   al.inRegion.assign(n, 0);
+  al.lambda.assign(m, 0.0);
 
   // Facing-sheet constraints (lift/sheet_gaps.h), on unknowns only: a vertex of no
   // constrained triangle supports no offset node.
@@ -257,6 +267,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       al.gapBound.push_back(g.bound);
     }
   const size_t mg = al.gapVar.size();
+  al.gapLambda.assign(mg, 0.0);
   r.sheetGaps = static_cast<int>(mg);
   auto gapViolation = [&](const std::vector<Vec3d>& unit, size_t g) {
     return std::asin(std::clamp(unit[al.gapVar[g]] | al.gapDir[g], -1.0, 1.0)) - std::asin(al.gapBound[g]);
@@ -344,17 +355,76 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     for (const auto& e : problem.edges) { adj[fill[e[0]]++] = e[1]; adj[fill[e[1]]++] = e[0]; }
   }
 
+  // Penalty: starts moderate and grows only when the violation stalls. With facing-sheet
+  // bounds it stops at 1e6: pressed between those and Eq. 9's edge bounds, a larger
+  // penalty leaves L-BFGS no step to take (the flat-packed shirt at 5 mm triangles:
+  // stalled at 0.002 rad for 400 iterations, 101 s; capped, 15 iterations, 15 s).
+  const double rhoMax = mg > 0 ? 1e6 : 1e12;
+  // The augmented Lagrangian of one part, from its current normals; multipliers start at 0.
+  auto solvePart = [&](Part& part) {
+    for (int e : part.edges) al.lambda[e] = 0;
+    for (int g : part.gaps) al.gapLambda[g] = 0;
+    part.norm.assign(part.vars.size(), 1.0);
+    std::vector<double> x(3 * part.vars.size());
+    for (size_t k = 0; k < part.vars.size(); ++k)
+      for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[part.vars[k]][c];
+    auto partWorst = [&] {
+      double w = 0;
+      for (int e : part.edges)
+        w = std::max(w, angleBetween(al.unit[problem.edges[e][0]], al.unit[problem.edges[e][1]]) - theta[e]);
+      for (int g : part.gaps) w = std::max(w, gapWeight * gapViolation(al.unit, g));
+      return w;
+    };
+    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
+    opt.set_min_objective(nloptCallback, &part);
+    opt.set_maxeval(options.maxInnerEvaluations);
+    // nlopt sizes the L-BFGS history from a memory budget (hundreds of vectors at this
+    // size), which makes each iteration cost O(history · unknowns); a short history is the
+    // usual choice and measured several times faster here.
+    opt.set_vector_storage(static_cast<unsigned>(options.lbfgsHistory));
+    opt.set_ftol_rel(1e-12);
+    opt.set_xtol_rel(1e-10);
+    part.rho = 10.0;
+    double previous = partWorst();
+    for (int it = 0; it < options.maxIterations; ++it) {
+      ++part.iterations;
+      double fval = 0;
+      try {
+        opt.optimize(x, fval);
+      } catch (const nlopt::roundoff_limited&) {
+        // x holds the best point found; the outer loop decides whether it is good enough.
+      } catch (const std::runtime_error&) {
+      }
+      part.normalise(x.data());
+      for (size_t k = 0; k < part.vars.size(); ++k)
+        for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[part.vars[k]][c];  // keep ‖x‖ = 1
+      for (int e : part.edges) al.lambda[e] = std::max(0.0, al.lambda[e] + part.rho * al.constraint(e));
+      for (int g : part.gaps) al.gapLambda[g] = std::max(0.0, al.gapLambda[g] + part.rho * al.gapConstraint(g));
+      const double worst = partWorst();
+      if (worst <= options.tolerance) break;
+      if (worst > 0.25 * previous) part.rho = std::min(part.rho * 10, rhoMax);
+      previous = worst;
+    }
+  };
+
   // The objective is separable, so at the optimum every normal that no active constraint
   // touches is exactly N̄: solving only around the violated constraints, and growing the
   // region while violations remain at or beyond its border, gives the same field as solving
-  // all unknowns at once, at the cost of the region only.
+  // all unknowns at once, at the cost of the region only. The region's connected parts
+  // share no constraint, so each is solved on its own (side by side, each to its own
+  // convergence), and a part that did not grow is not solved again: its normals and the
+  // fixed ones around it are as it left them.
+  std::vector<int> regionVars;
+  std::vector<char> added(n, 0);  // joined the region in the current growth
+  size_t partsSolved = 0;
   int rings = options.regionRings;
+
   std::vector<int> grow = now.vars;  // unknowns to grow the region around
   for (int growth = 0; growth < 30 && !grow.empty(); ++growth) {
-    const size_t before = al.vars.size();
+    std::vector<int> newVars;
     if (rings <= 0) {
       for (size_t i = 0; i < n; ++i)
-        if (!al.inRegion[i]) { al.inRegion[i] = 1; al.vars.push_back(int(i)); }
+        if (!al.inRegion[i]) newVars.push_back(int(i));
     } else {
       std::vector<int> frontier = grow;
       std::vector<char> seen(n, 0);
@@ -362,7 +432,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       for (int ring = 0; ring <= rings; ++ring) {
         std::vector<int> next;
         for (int v : frontier) {
-          if (!al.inRegion[v]) { al.inRegion[v] = 1; al.vars.push_back(v); }
+          if (!al.inRegion[v] && !added[v]) { added[v] = 1; newVars.push_back(v); }
           if (ring == rings) continue;
           for (int k = adjStart[v]; k < adjStart[v + 1]; ++k)
             if (!seen[adj[k]]) { seen[adj[k]] = 1; next.push_back(adj[k]); }
@@ -371,79 +441,80 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       }
       rings *= 2;
     }
-    if (al.vars.size() == before) break;  // nothing left to grow into: not converged
-    al.edges.clear();
-    for (size_t e = 0; e < m; ++e)
-      if (al.inRegion[problem.edges[e][0]] || al.inRegion[problem.edges[e][1]]) al.edges.push_back(int(e));
-    al.lambda.assign(al.edges.size(), 0.0);
-    al.gaps.clear();
-    for (size_t g = 0; g < mg; ++g)
-      if (al.inRegion[al.gapVar[g]]) al.gaps.push_back(int(g));
-    al.gapLambda.assign(al.gaps.size(), 0.0);
-    al.norm.assign(al.vars.size(), 1.0);
-    std::vector<double> x(3 * al.vars.size());
-    for (size_t k = 0; k < al.vars.size(); ++k)
-      for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[al.vars[k]][c];
+    if (newVars.empty()) break;  // nothing left to grow into: not converged
+    for (int v : newVars) { al.inRegion[v] = 1; added[v] = 1; regionVars.push_back(v); }
 
-    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
-    opt.set_min_objective(nloptCallback, &al);
-    opt.set_maxeval(options.maxInnerEvaluations);
-    // nlopt sizes the L-BFGS history from a memory budget (hundreds of vectors at this
-    // size), which makes each iteration cost O(history · unknowns); a short history is the
-    // usual choice and measured several times faster here.
-    opt.set_vector_storage(static_cast<unsigned>(options.lbfgsHistory));
-    opt.set_ftol_rel(1e-12);
-    opt.set_xtol_rel(1e-10);
-    // Penalty: starts moderate and grows only when the violation stalls. With facing-sheet
-    // bounds it stops at 1e6: pressed between those and Eq. 9's edge bounds, a larger
-    // penalty leaves L-BFGS no step to take (the flat-packed shirt at 5 mm triangles:
-    // stalled at 0.002 rad for 400 iterations, 101 s; capped, 15 iterations, 15 s).
-    const double rhoMax = mg > 0 ? 1e6 : 1e12;
-    al.rho = 10.0;
-    double previous = now.worst, regionWorst = now.worst;
-    for (int it = 0; it < options.maxIterations; ++it) {
-      ++r.iterations;
-      double fval = 0;
-      try {
-        opt.optimize(x, fval);
-      } catch (const nlopt::roundoff_limited&) {
-        // x holds the best point found; the outer loop decides whether it is good enough.
-      } catch (const std::runtime_error&) {
-      }
-      al.normalise(x.data());
-      for (size_t k = 0; k < al.vars.size(); ++k)
-        for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[al.vars[k]][c];  // keep ‖x‖ = 1
-      regionWorst = 0;
-      for (size_t k = 0; k < al.edges.size(); ++k) {
-        const int e = al.edges[k];
-        regionWorst = std::max(regionWorst, angleBetween(al.unit[problem.edges[e][0]],
-                                                         al.unit[problem.edges[e][1]]) - theta[e]);
-        al.lambda[k] = std::max(0.0, al.lambda[k] + al.rho * al.constraint(e));
-      }
-      for (size_t k = 0; k < al.gaps.size(); ++k) {
-        const int g = al.gaps[k];
-        regionWorst = std::max(regionWorst, gapWeight * gapViolation(al.unit, g));
-        al.gapLambda[k] = std::max(0.0, al.gapLambda[k] + al.rho * al.gapConstraint(g));
-      }
-      reportProgress(options.onProgress, "normal field", static_cast<size_t>(r.iterations), 0);
-      if (regionWorst <= options.tolerance) break;
-      if (regionWorst > 0.25 * previous) al.rho = std::min(al.rho * 10, rhoMax);
-      previous = regionWorst;
+    // Connected parts of the region (union-find over edges with both ends in it); the
+    // parts to solve are those that took in new unknowns.
+    std::vector<int> parent(n);
+    for (int v : regionVars) parent[v] = v;
+    auto find = [&](int v) {
+      while (parent[v] != v) v = parent[v] = parent[parent[v]];
+      return v;
+    };
+    for (size_t e = 0; e < m; ++e) {
+      const int a = problem.edges[e][0], b = problem.edges[e][1];
+      if (!al.inRegion[a] || !al.inRegion[b]) continue;
+      const int ra = find(a), rb = find(b);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
     }
+    std::vector<int> partOf(n, -1);  // by root, then by unknown
+    std::vector<Part> parts;
+    std::vector<int> sorted = regionVars;
+    std::sort(sorted.begin(), sorted.end());
+    for (int v : sorted) {
+      const int root = find(v);
+      if (added[v] && partOf[root] < 0) {
+        partOf[root] = static_cast<int>(parts.size());
+        parts.emplace_back();
+        parts.back().field = &al;
+      }
+    }
+    for (int v : sorted) {
+      const int p = partOf[find(v)];
+      if (p >= 0) parts[p].vars.push_back(v);
+    }
+    for (size_t e = 0; e < m; ++e) {
+      const int a = problem.edges[e][0], b = problem.edges[e][1];
+      const int pa = al.inRegion[a] ? partOf[find(a)] : -1;
+      const int pb = al.inRegion[b] ? partOf[find(b)] : -1;
+      if (pa >= 0 || pb >= 0) parts[pa >= 0 ? pa : pb].edges.push_back(int(e));
+    }
+    for (size_t g = 0; g < mg; ++g)
+      if (al.inRegion[al.gapVar[g]]) {
+        const int p = partOf[find(al.gapVar[g])];
+        if (p >= 0) parts[p].gaps.push_back(int(g));
+      }
+    for (int v : newVars) added[v] = 0;
+
+    // Largest parts first, so that a big one does not start last.
+    std::vector<size_t> order(parts.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t x, size_t y) { return parts[x].vars.size() > parts[y].vars.size(); });
+    parallelFor(
+        parts.size(), options.threads, [&](size_t k) { solvePart(parts[order[k]]); },
+        [&](size_t done) { reportProgress(options.onProgress, "normal field", partsSolved + done, 0); });
+    partsSolved += parts.size();
+    r.parts += static_cast<int>(parts.size());
+    for (const Part& part : parts) {
+      r.iterations += part.iterations;
+      r.evaluations += part.evaluations;
+    }
+
     now = violations(al.unit);
     // Grow around violations, and around active constraints that reach a fixed normal:
     // that normal would move at the global optimum.
     grow = now.vars;
-    for (size_t k = 0; k < al.edges.size(); ++k) {
-      const auto& ed = problem.edges[al.edges[k]];
-      if (al.lambda[k] > 0 && !(al.inRegion[ed[0]] && al.inRegion[ed[1]])) {
+    for (size_t e = 0; e < m; ++e) {
+      const auto& ed = problem.edges[e];
+      if (al.lambda[e] > 0 && al.inRegion[ed[0]] != al.inRegion[ed[1]]) {
         grow.push_back(ed[0]);
         grow.push_back(ed[1]);
       }
     }
   }
-  r.regionUnknowns = static_cast<int>(al.vars.size());
-  r.evaluations = al.evaluations;
+  r.regionUnknowns = static_cast<int>(regionVars.size());
   {
     const Violations end = violations(al.unit);
     r.worstViolation = end.worstEdge;

@@ -250,6 +250,7 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
   Stopwatch sn;
   lift::NormalFieldOptions normals = options.normals;
   if (options.onProgress) normals.onProgress = options.onProgress;
+  normals.threads = options.threads;
   out.normals = lift::solveNormalField(problem, surface, normals);
   record(out.timings, options, {"normal field", sn.seconds()});
   if (out.normals.status.code == ExitCode::BadInput) {
@@ -614,6 +615,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                        {"worst_violation_rad", nf.worstViolation},
                        {"worst_reference_violation_rad", nf.worstReferenceViolation},
                        {"unknowns", nf.unknowns},
+                       {"parts", nf.parts},
                        {"iterations", nf.iterations}};
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   double total = 0;

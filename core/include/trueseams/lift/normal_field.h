@@ -33,7 +33,9 @@
 //
 // Only a region around the violated edges is solved: the objective is separable, so at the
 // optimum a normal that no active constraint touches is exactly N̄; the region grows while
-// violations remain at its border, so the result is the global one.
+// violations remain at its border, so the result is the global one. The region's connected
+// parts share no constraint and are solved apart, each to its own convergence (a garment's
+// creases are many small parts and a few large ones), on several threads if allowed.
 //
 // Precompute / solve split: which edges are constrained and by which triangles depends
 // only on topology and the heights (the 2D work), prepared once; d_t, N̄ and the solve
@@ -57,7 +59,10 @@ struct NormalFieldOptions {
   /// needs no tight solve (on a creased shirt 100 gives the same worst violation and region
   /// as 2000, 4x faster).
   int maxInnerEvaluations = 100;
-  int lbfgsHistory = 10;      ///< L-BFGS stored correction pairs (>= 1)
+  /// L-BFGS stored correction pairs (>= 1). Each iteration costs O(history · unknowns),
+  /// most of the solve: 5 instead of 10 gave the same objective (within 0.05 %) and the same
+  /// intersection count on the creased shirt and the sweatshirt, in 0.7-0.8x the time.
+  int lbfgsHistory = 5;
   /// Solve only around the violated edges: the region starts `regionRings` rings of
   /// constrained edges around them and doubles its growth while violations remain at its
   /// border (exact, see the solver notes). <= 0 optimises every unknown at once.
@@ -73,7 +78,11 @@ struct NormalFieldOptions {
   /// the (1 − 2κ)g the bounds leave; held to `tolerance`, the 5 mm shirt's field took 19 s
   /// instead of 11.
   double sheetGapTolerance = 1e-3;
-  /// Stage "normal field": one unit per outer iteration, total 0 (not known in advance).
+  /// Threads for the region's connected parts, solved side by side: 0 = every core, 1 = one.
+  /// The result does not depend on it (each part is solved alone, in the same way).
+  int threads = 1;
+  /// Stage "normal field": one unit per connected part solved, total 0 (not known in
+  /// advance); called on the calling thread only.
   ProgressCallback onProgress;
 };
 
@@ -90,7 +99,8 @@ struct NormalFieldResult {
   int sheetGapsViolatedByReference = 0;  ///< of those, the ones N̄ violates
   int unknowns = 0;            ///< vertices of constrained triangles (candidates to move)
   int regionUnknowns = 0;      ///< of those, the ones in the solved region at the end
-  int iterations = 0;          ///< augmented Lagrangian outer iterations, all regions
+  int parts = 0;               ///< connected parts of the region solved (a part solved again after it grew counts again)
+  int iterations = 0;          ///< augmented Lagrangian outer iterations, summed over the parts solved
   int evaluations = 0;         ///< objective + gradient evaluations, all L-BFGS runs
   double seconds = 0;          ///< wall time of the solve
   double cpuSeconds = 0;       ///< processor time of the solve (single-threaded)
