@@ -780,10 +780,28 @@ class Sewing {
     return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
   }
 
+  /// Per global node, the operations that captured it (CSR over nodes, ops ascending): most
+  /// nodes were captured by none, and the refinement asks this of every mesh edge.
+  std::vector<int> capturedStart_, capturedOps_;
+
+  void indexCaptures() {
+    const size_t nodes = state_.size();
+    capturedStart_.assign(nodes + 1, 0);
+    for (const SewnOperation& op : ops_)
+      for (const CapturedNode& c : op.captured) ++capturedStart_[c.node + 1];
+    for (size_t g = 0; g < nodes; ++g) capturedStart_[g + 1] += capturedStart_[g];
+    capturedOps_.resize(capturedStart_[nodes]);
+    std::vector<int> fill(capturedStart_.begin(), capturedStart_.end() - 1);
+    for (size_t k = 0; k < ops_.size(); ++k)
+      for (const CapturedNode& c : ops_[k].captured) capturedOps_[fill[c.node]++] = static_cast<int>(k);
+  }
+
+  /// Precondition: indexCaptures() since the last node was added.
   bool turnsTooMuch(int ga, int gb, double restLength) const {
-    for (size_t k = 0; k < ops_.size(); ++k) {
+    for (int c = capturedStart_[ga]; c < capturedStart_[ga + 1]; ++c) {
+      const int k = capturedOps_[c];
       const int ra = record_[k][ga], rb = record_[k][gb];
-      if (ra < 0 || rb < 0) continue;
+      if (rb < 0) continue;
       const CapturedNode& a = ops_[k].captured[ra];
       const CapturedNode& b = ops_[k].captured[rb];
       if (a.side != b.side) continue;
@@ -801,6 +819,9 @@ class Sewing {
   void refine(SewResult& out) {
     for (int round = 0; round < opt_.refinementRounds; ++round) {
       int splits = 0;
+      // Nodes added below are midpoints of this round's marked edges, in the mesh being
+      // split; the edges asked about afterwards belong to other meshes.
+      indexCaptures();
       for (size_t m = 0; m < meshes_.size(); ++m) {
         FabricMesh& mesh = meshes_[m];
         const auto& l2g = localToGlobal_[m];
