@@ -829,6 +829,8 @@ class Sewing {
         for (const auto& t : mesh.triangles)
           for (int e = 0; e < 3; ++e) {
             const int a = t[e], b = t[(e + 1) % 3];
+            const int ga = l2g[a];
+            if (capturedStart_[ga] == capturedStart_[ga + 1]) continue;  // no fold moved it
             const long long key = edgeKey(a, b);
             if (mid.count(key)) continue;
             if (turnsTooMuch(l2g[a], l2g[b], (mesh.positions[a] - mesh.positions[b]).norm())) mid.emplace(key, -1);

@@ -189,17 +189,19 @@ std::vector<SheetGap> problemSheetGaps(const NormalFieldProblem& problem, const 
 
 std::vector<double> edgeAngleBounds(const NormalFieldProblem& problem, const SeamedSurface& surface,
                                     double angleFactor) {
+  // Appendix A.2: θ_max = c·d/h_max per triangle (once, not once per edge), the most
+  // restrictive over an edge's triangles.
+  std::vector<double> triangleTheta(surface.triangles.size(), M_PI);
+  for (size_t t = 0; t < surface.triangles.size(); ++t) {
+    if (!(problem.triangleHMax[t] > 0)) continue;
+    const auto& tri = surface.triangles[t];
+    const double d = minimumAltitude(surface.points[tri[0]], surface.points[tri[1]], surface.points[tri[2]]);
+    triangleTheta[t] = angleFactor * d / problem.triangleHMax[t];
+  }
   std::vector<double> theta(problem.edges.size(), M_PI);
   for (size_t e = 0; e < problem.edges.size(); ++e) {
-    for (int k = problem.edgeTriangleStart[e]; k < problem.edgeTriangleStart[e + 1]; ++k) {
-      const int t = problem.edgeTriangles[k];
-      const auto& tri = surface.triangles[t];
-      const double d = minimumAltitude(surface.points[tri[0]], surface.points[tri[1]],
-                                       surface.points[tri[2]]);
-      // Appendix A.2: θ_max = c·d/h_max, the most restrictive over the edge's triangles.
-      const double th = angleFactor * d / problem.triangleHMax[t];
-      theta[e] = std::min(theta[e], th);
-    }
+    for (int k = problem.edgeTriangleStart[e]; k < problem.edgeTriangleStart[e + 1]; ++k)
+      theta[e] = std::min(theta[e], triangleTheta[problem.edgeTriangles[k]]);
     theta[e] = std::max(0.0, std::min(theta[e], M_PI));
   }
   return theta;
@@ -308,12 +310,10 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     }
     return v;
   };
-  {
-    const Violations ref = violations(al.reference);
-    r.worstReferenceViolation = ref.worstEdge;
-    r.violatedByReference = ref.edges;
-    r.sheetGapsViolatedByReference = ref.gaps;
-  }
+  Violations ref = violations(al.reference);
+  r.worstReferenceViolation = ref.worstEdge;
+  r.violatedByReference = ref.edges;
+  r.sheetGapsViolatedByReference = ref.gaps;
 
   for (size_t i = 0; i < n; ++i)
     al.unit[i] = initial.empty() ? al.reference[i] : initial[problem.variableVertex[i]];
@@ -344,13 +344,17 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     nv = std::cos(0.05) * nv + std::sin(0.05) * (t / t.norm());
     nv /= nv.norm();
   }
-  Violations now = violations(al.unit);
+  // Starting from N̄ itself (most frames of a smooth drape), the violations are N̄'s.
+  Violations now = al.unit == al.reference ? std::move(ref) : violations(al.unit);
 
-  // Unknown adjacency (through constrained edges), for growing regions ring by ring.
-  std::vector<int> adjStart(n + 1, 0), adj(2 * m);
-  for (const auto& e : problem.edges) { ++adjStart[e[0] + 1]; ++adjStart[e[1] + 1]; }
-  for (size_t i = 0; i < n; ++i) adjStart[i + 1] += adjStart[i];
-  {
+  // Unknown adjacency (through constrained edges), for growing regions ring by ring; not
+  // needed where nothing is violated.
+  std::vector<int> adjStart, adj;
+  if (!now.vars.empty()) {
+    adjStart.assign(n + 1, 0);
+    adj.resize(2 * m);
+    for (const auto& e : problem.edges) { ++adjStart[e[0] + 1]; ++adjStart[e[1] + 1]; }
+    for (size_t i = 0; i < n; ++i) adjStart[i + 1] += adjStart[i];
     std::vector<int> fill(adjStart.begin(), adjStart.end() - 1);
     for (const auto& e : problem.edges) { adj[fill[e[0]]++] = e[1]; adj[fill[e[1]]++] = e[0]; }
   }
@@ -515,12 +519,10 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     }
   }
   r.regionUnknowns = static_cast<int>(regionVars.size());
-  {
-    const Violations end = violations(al.unit);
-    r.worstViolation = end.worstEdge;
-    r.worstSheetGapViolation = end.worstGap;
-    r.activeConstraints = end.active;
-  }
+  // `now` holds the violations of the field as it ends (measured after the last solve).
+  r.worstViolation = now.worstEdge;
+  r.worstSheetGapViolation = now.worstGap;
+  r.activeConstraints = now.active;
   for (size_t i = 0; i < n; ++i) r.normals[problem.variableVertex[i]] = al.unit[i];
   if (r.worstViolation > options.tolerance)
     r.status = Status::failure(ExitCode::NotConverged,
