@@ -74,7 +74,9 @@ struct FoldedCase {
 
 inline FoldedCase sewCase(const FoldCase& c) {
   FoldedCase f{foldCaseJob(c), {}, {}};
-  f.prepared = prepareFabric(f.job);
+  ApplyOptions o;
+  o.keepCaptures = true;  // the tests read the folded nodes
+  f.prepared = prepareFabric(f.job, o);
   INFO(f.prepared.status.message);
   REQUIRE(f.prepared.status.ok());
   f.lifted = liftFabric(f.prepared);

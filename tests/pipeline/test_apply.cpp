@@ -254,3 +254,28 @@ TEST_CASE("trueseams apply gives the same bytes on 1 thread and on 2", "[pipelin
     }
   }
 }
+
+TEST_CASE("the folded nodes are let go after stitching unless kept; the lift does not need them", "[pipeline]") {
+  const std::string dir = test::tempFolder("apply_captures");
+  const Job job = fixtureJob("t_shape", FixtureShape::Flat, dir);
+  const PreparedFabric lean = prepareFabric(job);
+  ApplyOptions keep;
+  keep.keepCaptures = true;
+  const PreparedFabric full = prepareFabric(job, keep);
+  REQUIRE(lean.status.ok());
+  REQUIRE(full.status.ok());
+  REQUIRE(lean.sewing.operations.size() == full.sewing.operations.size());
+  size_t kept = 0;
+  for (size_t k = 0; k < lean.sewing.operations.size(); ++k) {
+    CHECK(lean.sewing.operations[k].captured.empty());
+    kept += full.sewing.operations[k].captured.size();
+    // The figures the report gives stay.
+    CHECK(lean.sewing.operations[k].figures.captured == full.sewing.operations[k].figures.captured);
+  }
+  CHECK(kept > 0);
+  const LiftedFabric a = liftFabric(lean), b = liftFabric(full);
+  REQUIRE(a.status.ok());
+  REQUIRE(b.status.ok());
+  CHECK(a.positions == b.positions);
+  CHECK(a.threads == b.threads);
+}

@@ -86,7 +86,9 @@ inline std::unique_ptr<StitchedCase> stitchCase(const FoldCase& c, int stitchTyp
   for (auto& ro : job.resolved.operations)
     if (ro.op.kind != OperationKind::PieceFold) ro.op.stitchType = stitchType;
   out->f.job = std::move(job);
-  out->f.prepared = prepareFabric(out->f.job);
+  ApplyOptions o;
+  o.keepCaptures = true;  // the tests read the folded nodes
+  out->f.prepared = prepareFabric(out->f.job, o);
   INFO(out->f.prepared.status.message);
   REQUIRE(out->f.prepared.status.ok());
   out->f.lifted = liftFabric(out->f.prepared);

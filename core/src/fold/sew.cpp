@@ -110,7 +110,6 @@ class Sewing {
   std::vector<double> half_;
   std::vector<std::vector<int>> nodesOnPiece_;  // rebuilt per operation
   std::vector<SewnOperation> ops_;
-  std::vector<std::vector<int>> record_;  // per op, per global node: index into captured, or -1
   // Per op, per side, per segment: bit 0 when the side goes on before its start (a chunk
   // before it, or the side closes there), bit 1 after its end.
   std::vector<std::array<std::vector<char>, 2>> continues_;
@@ -131,7 +130,6 @@ class Sewing {
     const Piece& p = g_.pieces[s.piece];
     const int fi = std::clamp(p.fabric, 0, static_cast<int>(fabrics_.size()) - 1);
     half_.push_back(0.5 * fabrics_[fi].thickness);
-    for (auto& r : record_) r.push_back(-1);
     return gid;
   }
 
@@ -243,7 +241,6 @@ class Sewing {
       s.h = folded[1];
       ++op.figures.moved[hit.side];
     }
-    record_[&op - ops_.data()][gid] = static_cast<int>(op.captured.size());
     op.captured.push_back(c);
     return Status::success();
   }
@@ -421,7 +418,6 @@ class Sewing {
       }
       if (widened) continue;
       // Eq. 6 and §5.3.
-      record_.emplace_back(state_.size(), -1);
       continues_.push_back(goesOn);
       ops_.push_back(std::move(op));
       SewnOperation& live = ops_.back();
@@ -780,9 +776,11 @@ class Sewing {
     return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
   }
 
-  /// Per global node, the operations that captured it (CSR over nodes, ops ascending): most
-  /// nodes were captured by none, and the refinement asks this of every mesh edge.
-  std::vector<int> capturedStart_, capturedOps_;
+  /// Per global node, the operations that captured it and where (CSR over nodes, ops
+  /// ascending; entries are (operation, index into its captured)): most nodes were captured
+  /// by none, and the refinement asks this of every mesh edge.
+  std::vector<int> capturedStart_;
+  std::vector<std::array<int, 2>> capturedBy_;
 
   void indexCaptures() {
     const size_t nodes = state_.size();
@@ -790,17 +788,25 @@ class Sewing {
     for (const SewnOperation& op : ops_)
       for (const CapturedNode& c : op.captured) ++capturedStart_[c.node + 1];
     for (size_t g = 0; g < nodes; ++g) capturedStart_[g + 1] += capturedStart_[g];
-    capturedOps_.resize(capturedStart_[nodes]);
+    capturedBy_.resize(capturedStart_[nodes]);
     std::vector<int> fill(capturedStart_.begin(), capturedStart_.end() - 1);
     for (size_t k = 0; k < ops_.size(); ++k)
-      for (const CapturedNode& c : ops_[k].captured) capturedOps_[fill[c.node]++] = static_cast<int>(k);
+      for (size_t i = 0; i < ops_[k].captured.size(); ++i)
+        capturedBy_[fill[ops_[k].captured[i].node]++] = {static_cast<int>(k), static_cast<int>(i)};
+  }
+
+  /// Where operation k captured node g, or -1. Precondition: indexCaptures() since g was added.
+  int capturedIndex(int k, int g) const {
+    for (int c = capturedStart_[g]; c < capturedStart_[g + 1]; ++c)
+      if (capturedBy_[c][0] == k) return capturedBy_[c][1];
+    return -1;
   }
 
   /// Precondition: indexCaptures() since the last node was added.
   bool turnsTooMuch(int ga, int gb, double restLength) const {
     for (int c = capturedStart_[ga]; c < capturedStart_[ga + 1]; ++c) {
-      const int k = capturedOps_[c];
-      const int ra = record_[k][ga], rb = record_[k][gb];
+      const int k = capturedBy_[c][0];
+      const int ra = capturedBy_[c][1], rb = capturedIndex(k, gb);
       if (rb < 0) continue;
       const CapturedNode& a = ops_[k].captured[ra];
       const CapturedNode& b = ops_[k].captured[rb];

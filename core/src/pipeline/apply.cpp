@@ -20,6 +20,7 @@
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
+#include "trueseams/util/memory.h"
 #include "trueseams/util/error.h"
 #include "trueseams/util/parallel.h"
 
@@ -189,6 +190,11 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       }
       record(out.timings, options, {"stitching", ss.seconds()});
     }
+    if (!options.keepCaptures)
+      for (fold::SewnOperation& op : out.sewing.operations) std::vector<fold::CapturedNode>().swap(op.captured);
+    // Folding's working memory (Sewing) and the captures are gone: give the pages back
+    // before the lift's arrays are made (sweatshirt peak 534 -> 503 MB).
+    releaseFreedMemory();
   }
 
   size_t total = 0;
@@ -282,13 +288,19 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
       std::vector<char> moved(out.positions.size(), 0);
       for (size_t n = 0; n < moved.size(); ++n)
         moved[n] = (out.positions[n] - flat.positions[n]).sqrnorm() > 0 ? 1 : 0;
+      // A piece at a time: pieces share no node, so no edge, and their node ranges ascend,
+      // so the pieces' sorted lists joined are the sorted list of all (the half-edges of
+      // one piece, not of the garment, are in memory at once).
       std::vector<std::array<int, 3>> tris;
-      for (size_t pi = 0; pi < prepared.fabric.size(); ++pi)
+      for (size_t pi = 0; pi < prepared.fabric.size(); ++pi) {
+        tris.clear();
         for (const auto& t : prepared.fabric[pi].triangles) {
           const std::array<int, 3> g{t[0] + prepared.nodeOffset[pi], t[1] + prepared.nodeOffset[pi], t[2] + prepared.nodeOffset[pi]};
           if (moved[g[0]] || moved[g[1]] || moved[g[2]]) tris.push_back(g);
         }
-      out.restAngles = lift::ironingRestAngles(tris, out.positions, flat.positions);
+        const auto piece = lift::ironingRestAngles(tris, out.positions, flat.positions);
+        out.restAngles.insert(out.restAngles.end(), piece.begin(), piece.end());
+      }
     }
     record(out.timings, options, {"rest angles", sr.seconds()});
   }
@@ -316,7 +328,7 @@ namespace {
 
 std::uint8_t byte(double c) { return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0)); }
 
-std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf) {
+void fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf, AtomicFileWriter& out) {
   size_t nv = 0, nf = 0;
   for (const auto& m : pf.fabric) { nv += m.positions.size(); nf += m.triangles.size(); }
   std::string h = "ply\nformat binary_little_endian 1.0\ncomment TrueSeams fabric, units mm\ncomment units mm\n";
@@ -328,21 +340,35 @@ std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabr
        "property uchar wrong_red\nproperty uchar wrong_green\nproperty uchar wrong_blue\n"
        "element face " + std::to_string(nf) + "\nproperty list uchar int vertex_indices\nend_header\n";
   // Records written in place (a frame writes ~50 MB of them: appending field by field was
-  // most of its formatting time). Little-endian hosts only, as the header says.
-  constexpr size_t kVertex = 5 * 4 + 4 + 4 + 6, kFace = 1 + 3 * 4;
-  std::string s = h;
-  s.resize(h.size() + nv * kVertex + nf * kFace);
-  char* w = s.data() + h.size();
+  // most of its formatting time), a block at a time. Little-endian hosts only, as the
+  // header says.
+  constexpr size_t kVertex = 5 * 4 + 4 + 4 + 6, kFace = 1 + 3 * 4, kBlock = 1 << 16;
+  out.append(h.data(), h.size());
+  std::string& s = out.buffer();
+  char* w = nullptr;
+  char* end = nullptr;
+  auto reserve = [&](size_t bytes) {  // room for one record
+    if (w && w + bytes <= end) return;
+    s.resize(w ? size_t(w - s.data()) : s.size());
+    out.flushIfFull();
+    const size_t used = s.size();
+    s.resize(used + kBlock * bytes);
+    w = s.data() + used;
+    end = s.data() + s.size();
+  };
   auto write = [&w](const auto v) {
     std::memcpy(w, &v, sizeof v);
     w += sizeof v;
   };
+  size_t written = 0;
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& m = pf.fabric[pi];
     const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
     const std::uint8_t colour[6] = {byte(fab.right[0]), byte(fab.right[1]), byte(fab.right[2]),
                                     byte(fab.wrong[0]), byte(fab.wrong[1]), byte(fab.wrong[2])};
     for (size_t n = 0; n < m.positions.size(); ++n) {
+      reserve(kVertex);
+      written += kVertex;
       const Vec3d& p = lf.positions[pf.nodeOffset[pi] + n];
       write(float(p[0])); write(float(p[1])); write(float(p[2]));
       write(float(m.positions[n][0])); write(float(m.positions[n][1]));
@@ -354,11 +380,14 @@ std::string fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabr
   }
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi)
     for (const auto& t : pf.fabric[pi].triangles) {
+      reserve(kFace);
+      written += kFace;
       write(std::uint8_t(3));
       for (int k = 0; k < 3; ++k) write(std::int32_t(t[k] + pf.nodeOffset[pi]));
     }
-  TRUESEAMS_ASSERT(w == s.data() + s.size(), "fabric.ply records do not fill the size computed for them");
-  return s;
+  if (w) s.resize(size_t(w - s.data()));
+  out.flushIfFull();
+  TRUESEAMS_ASSERT(written == nv * kVertex + nf * kFace, "fabric.ply records do not match its header's counts");
 }
 
 /// Fixed 5 decimals (10 nm on millimetres): far below any fabric feature, and a third
@@ -376,14 +405,10 @@ void appendIndex(std::string& s, size_t i) {
   s.append(buf, r.ptr);
 }
 
-std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf) {
-  std::string s = "# TrueSeams fabric: world positions and pattern coordinates (vt) in millimetres\n"
-                  "# This file uses millimeters as units for non-parametric coordinates.\n";
-  {
-    size_t nv = 0, nf = 0;
-    for (const auto& m : pf.fabric) { nv += m.positions.size(); nf += m.triangles.size(); }
-    s.reserve(s.size() + nv * 90 + nf * 45);
-  }
+void fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf, AtomicFileWriter& out) {
+  std::string& s = out.buffer();
+  s += "# TrueSeams fabric: world positions and pattern coordinates (vt) in millimetres\n"
+       "# This file uses millimeters as units for non-parametric coordinates.\n";
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& m = pf.fabric[pi];
     const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
@@ -392,6 +417,7 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
       s += "v ";
       for (int k = 0; k < 3; ++k) { appendNumber(s, p[k]); s += ' '; }
       for (int k = 0; k < 3; ++k) { appendNumber(s, fab.right[k]); s += k < 2 ? ' ' : '\n'; }
+      out.flushIfFull();
     }
   }
   for (const auto& m : pf.fabric)
@@ -401,6 +427,7 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
       s += ' ';
       appendNumber(s, q[1]);
       s += '\n';
+      out.flushIfFull();
     }
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     s += "g " + pf.garment.pieces[pi].name + "\n";
@@ -414,19 +441,19 @@ std::string fabricObj(const Job& job, const PreparedFabric& pf, const LiftedFabr
         appendIndex(s, idx);
       }
       s += '\n';
+      out.flushIfFull();
     }
   }
-  return s;
 }
 
 /// rest_angles.txt (see writeApplyOutputs).
-std::string restAnglesText(const LiftedFabric& lf) {
-  std::string angles =
+void restAnglesText(const LiftedFabric& lf, AtomicFileWriter& out) {
+  std::string& angles = out.buffer();
+  angles +=
       "# TrueSeams ironing rest angles (paper 7.2): per fabric edge folded by the seams, the dihedral angle the\n"
       "# folds put into it (folded minus unfolded on the same drape), radians, > 0 when its two faces turn towards\n"
       "# their right side. v0 v1 are vertex indices of fabric.ply from 0; edges not listed rest at their drape angle.\n"
       "# v0 v1 angle\n";
-  angles.reserve(angles.size() + lf.restAngles.size() * 28);
   for (const auto& ra : lf.restAngles) {
     appendIndex(angles, static_cast<size_t>(ra.a));
     angles += ' ';
@@ -434,8 +461,8 @@ std::string restAnglesText(const LiftedFabric& lf) {
     angles += ' ';
     appendNumber(angles, ra.angle);
     angles += '\n';
+    out.flushIfFull();
   }
-  return angles;
 }
 
 }  // namespace
@@ -473,20 +500,31 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   for (const auto& op : pf.sewing.operations) opNames.push_back(op.name);
   const bool withThreads = files.threads && !pf.stitching.threads.empty();
   const bool withAngles = files.restAngles && lf.restAnglesComputed;
-  // Each file formatted, written and let go by one task: at most `threads` of them are in
-  // memory at once (the skirt's fabric.obj alone is 134 MB), not all of them.
-  std::vector<std::pair<std::string, std::function<std::string()>>> jobs;
-  if (files.fabricPly) jobs.push_back({"fabric.ply", [&] { return fabricPly(job, pf, lf); }});
-  if (files.fabricObj) jobs.push_back({"fabric.obj", [&] { return fabricObj(job, pf, lf); }});
-  if (withAngles) jobs.push_back({"rest_angles.txt", [&] { return restAnglesText(lf); }});
+  // Each file formatted and written by one task, a megabyte at a time: the large ones are
+  // never held whole (the skirt's fabric.obj is 134 MB).
+  using Format = std::function<void(AtomicFileWriter&)>;
+  auto whole = [](std::function<std::string()> f) -> Format {
+    return [f](AtomicFileWriter& out) {
+      const std::string text = f();
+      out.append(text.data(), text.size());
+    };
+  };
+  std::vector<std::pair<std::string, Format>> jobs;
+  if (files.fabricPly) jobs.push_back({"fabric.ply", [&](AtomicFileWriter& out) { fabricPly(job, pf, lf, out); }});
+  if (files.fabricObj) jobs.push_back({"fabric.obj", [&](AtomicFileWriter& out) { fabricObj(job, pf, lf, out); }});
+  if (withAngles) jobs.push_back({"rest_angles.txt", [&](AtomicFileWriter& out) { restAnglesText(lf, out); }});
   if (withThreads) {
-    jobs.push_back({"threads.obj", [&] { return stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl"); }});
-    jobs.push_back({"threads.mtl", [&] { return stitch::threadsMtl(pf.stitching); }});
-    if (threadTubes) jobs.push_back({"threads_tubes.ply", [&] { return stitch::threadTubesPly(pf.stitching, lf.threads); }});
+    jobs.push_back({"threads.obj", whole([&] { return stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl"); })});
+    jobs.push_back({"threads.mtl", whole([&] { return stitch::threadsMtl(pf.stitching); })});
+    if (threadTubes) jobs.push_back({"threads_tubes.ply", whole([&] { return stitch::threadTubesPly(pf.stitching, lf.threads); })});
   }
   const std::string dir = fs::path(outDir).string();
   std::vector<Status> wrote(jobs.size());
-  parallelFor(jobs.size(), threads, [&](size_t k) { wrote[k] = writeFileAtomic((fs::path(dir) / jobs[k].first).string(), jobs[k].second()); });
+  parallelFor(jobs.size(), threads, [&](size_t k) {
+    AtomicFileWriter out((fs::path(dir) / jobs[k].first).string());
+    jobs[k].second(out);
+    wrote[k] = out.commit();
+  });
   for (const Status& st : wrote)  // the first file that failed, whatever the threads
     if (!st.ok()) return st;
 

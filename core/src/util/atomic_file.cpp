@@ -1,5 +1,7 @@
 #include "trueseams/util/atomic_file.h"
 
+#include "trueseams/util/error.h"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,27 +12,64 @@
 
 namespace trueseams {
 
-Status writeFileAtomic(const std::string& path, const std::string& content) {
+AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   std::random_device rd;
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(rd());
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f)
-    return Status::failure(ExitCode::WriteFailed,
-                           formatLocated(path, "", std::string("cannot write: ") + std::strerror(errno)));
-  const size_t n = content.empty() ? 0 : std::fwrite(content.data(), 1, content.size(), f);
-  const bool flushed = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (n != content.size() || !flushed || !closed) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return Status::failure(ExitCode::WriteFailed, formatLocated(path, "", "write failed: " + why));
+  tmp_ = path_ + ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(rd());
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (!file_)
+    status_ = Status::failure(ExitCode::WriteFailed,
+                              formatLocated(path_, "", std::string("cannot write: ") + std::strerror(errno)));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (done_ || !file_) return;
+  std::fclose(file_);
+  std::remove(tmp_.c_str());
+}
+
+void AtomicFileWriter::put(const char* data, std::size_t n) {
+  if (!status_.ok() || n == 0) return;
+  if (std::fwrite(data, 1, n, file_) != n)
+    status_ = Status::failure(ExitCode::WriteFailed, formatLocated(path_, "", std::string("write failed: ") + std::strerror(errno)));
+}
+
+void AtomicFileWriter::flush() {
+  put(buffer_.data(), buffer_.size());
+  buffer_.clear();
+}
+
+void AtomicFileWriter::append(const char* data, std::size_t n) {
+  if (buffer_.size() + n < kFlushBytes) {
+    buffer_.append(data, n);
+    return;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return Status::failure(ExitCode::WriteFailed, formatLocated(path, "", "cannot rename into place: " + why));
-  }
-  return Status::success();
+  flush();
+  put(data, n);
+}
+
+Status AtomicFileWriter::commit() {
+  TRUESEAMS_ASSERT(!done_, "AtomicFileWriter committed twice");
+  done_ = true;
+  if (!file_) return status_;
+  flush();
+  bool ok = status_.ok();
+  const bool flushed = ok && std::fflush(file_) == 0 && ::fsync(::fileno(file_)) == 0;
+  const std::string why = std::strerror(errno);
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (ok && (!flushed || !closed))
+    status_ = Status::failure(ExitCode::WriteFailed, formatLocated(path_, "", "write failed: " + why));
+  if (status_.ok() && std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    status_ = Status::failure(ExitCode::WriteFailed,
+                              formatLocated(path_, "", std::string("cannot rename into place: ") + std::strerror(errno)));
+  if (!status_.ok()) std::remove(tmp_.c_str());
+  return status_;
+}
+
+Status writeFileAtomic(const std::string& path, const std::string& content) {
+  AtomicFileWriter w(path);
+  w.append(content.data(), content.size());
+  return w.commit();
 }
 
 Status readFileToString(const std::string& path, std::string& out) {

@@ -70,6 +70,11 @@ struct ApplyOptions {
   /// Compute the ironing rest angles (§7.2) when lifting. Off: LiftedFabric::restAngles
   /// stays empty (frames that do not write rest_angles.txt save ~0.5 s each on the skirt).
   bool restAngles = true;
+  /// Keep every operation's folded nodes (fold::SewnOperation::captured) in the prepared
+  /// fabric. Only stitching reads them, so by default they are let go after it (about 80
+  /// bytes per captured node: 58 MB on the sweatshirt-scale garment); a prepared cache never
+  /// holds them. On: kept, for inspecting the folding.
+  bool keepCaptures = false;
   /// Threads for the work that is independent per piece (allowance outlines, fabric
   /// meshing, node supports) and for formatting the output files: 0 = every core, 1 = one.
   /// The output does not depend on it.
