@@ -39,7 +39,7 @@ FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperatio
   for (size_t m = 0; m < fabric.size(); ++m) {
     triIndex_[m].assign(fabric[m].triangles.size(), -1);
     for (size_t t = 0; t < fabric[m].triangles.size(); ++t) {
-      Tri tri{static_cast<int>(m), static_cast<int>(t), {}};
+      Tri tri{static_cast<int>(m), static_cast<int>(t), {}, 0, 0, 0, 0};
       bool all = true;
       for (int k = 0; k < 3 && all; ++k) {
         const int g = gidOf[m][fabric[m].triangles[t][k]];
@@ -57,6 +57,16 @@ FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperatio
         b = std::max(b, tri.p[k][0]);
       }
       if (b - a > 0.5 * (hi_ - lo_)) continue;
+      for (int axis : {1, 2}) {
+        double l = tri.p[0][axis], h = l;
+        for (int k = 1; k < 3; ++k) {
+          l = std::min(l, tri.p[k][axis]);
+          h = std::max(h, tri.p[k][axis]);
+        }
+        const double pad = 1e-6 + 1e-6 * (h - l);
+        (axis == 1 ? tri.muLo : tri.hLo) = l - pad;
+        (axis == 1 ? tri.muHi : tri.hHi) = h + pad;
+      }
       triIndex_[m][t] = static_cast<int>(tris_.size());
       tris_.push_back(tri);
     }
@@ -138,9 +148,12 @@ std::vector<double> FoldedStack::segmentHits(const Vec3d& p, const Vec3d& q) con
   std::vector<double> out;
   const double a = std::min(p[0], q[0]), b = std::max(p[0], q[0]);
   if (b < lo_ || a > hi_) return out;
+  const double muA = std::min(p[1], q[1]), muB = std::max(p[1], q[1]);
+  const double hA = std::min(p[2], q[2]), hB = std::max(p[2], q[2]);
   for (int c = cell(a); c <= cell(b); ++c)
     for (int i : cells_[c]) {
       const Tri& t = tris_[i];
+      if (muB < t.muLo || muA > t.muHi || hB < t.hLo || hA > t.hHi) continue;  // boxes apart
       double s, u, v;
       if (!lineTriangle(p, q - p, t.p[0], t.p[1], t.p[2], s, u, v)) continue;
       if (s >= -1e-12 && s <= 1 + 1e-12) out.push_back(s);
@@ -151,8 +164,13 @@ std::vector<double> FoldedStack::segmentHits(const Vec3d& p, const Vec3d& q) con
 std::vector<LayerCrossing> FoldedStack::cast(const Vec3d& base, const Vec3d& axis) const {
   std::vector<LayerCrossing> out;
   if (base[0] < lo_ || base[0] > hi_) return out;
+  // A needle along ±h (most) meets only triangles over its μ, one along ±μ (a crease's)
+  // only those beside its h.
+  const bool alongH = axis[0] == 0 && axis[1] == 0, alongMu = axis[0] == 0 && axis[2] == 0;
   for (int i : cells_[cell(base[0])]) {
     const Tri& t = tris_[i];
+    if (alongH && (base[1] < t.muLo || base[1] > t.muHi)) continue;
+    if (alongMu && (base[2] < t.hLo || base[2] > t.hHi)) continue;
     // The full line; the barycentric test is closed (a layer met at a shared edge is found
     // by both triangles, and merged below).
     double sLine, u, v;

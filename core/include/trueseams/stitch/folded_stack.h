@@ -61,6 +61,9 @@ class FoldedStack {
   struct Tri {
     int mesh, triangle;
     Vec3d p[3];
+    /// Bounds of p in μ and h, padded far past the closed test's slack (1e-9 of an edge):
+    /// a line or segment outside them cannot meet the triangle.
+    double muLo, muHi, hLo, hHi;
   };
   const fold::SewnOperation& op_;
   std::vector<Tri> tris_;
