@@ -221,7 +221,7 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
                   "With --frames: the file that keeps the 2D work for later runs of the same plan, garment and options "
                   "(default OUTDIR/prepared.tscache); a stale or damaged one is rebuilt");
   sub->add_flag("--no-cache", args->noCache, "With --frames: neither read nor write the 2D work's cache")->excludes(cache);
-  sub->add_option("--threads", args->threads, "Threads for the work done per piece, for writing, and frames lifted at once (0 = every core); the output is the same")
+  sub->add_option("--threads", args->threads, "Threads for the work done per piece, the normal field's separate parts, writing, and frames lifted at once (0 = every core); the output is the same")
       ->capture_default_str();
   sub->add_option("--max-nodes", args->maxNodes, "Refuse jobs estimated above this many fabric nodes (0 = no limit)")
       ->capture_default_str();

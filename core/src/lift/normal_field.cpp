@@ -389,7 +389,8 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     opt.set_ftol_rel(1e-12);
     opt.set_xtol_rel(1e-10);
     part.rho = 10.0;
-    double previous = partWorst();
+    double previous = partWorst(), best = previous;
+    int stalledFor = 0, restarts = 0;
     for (int it = 0; it < options.maxIterations; ++it) {
       ++part.iterations;
       double fval = 0;
@@ -406,6 +407,22 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       for (int g : part.gaps) al.gapLambda[g] = std::max(0.0, al.gapLambda[g] + part.rho * al.gapConstraint(g));
       const double worst = partWorst();
       if (worst <= options.tolerance) break;
+      // At the penalty cap, facing-sheet and edge bounds can press a part into a corner
+      // where the multipliers only swing (a side of the 5 mm sweatshirt: 0.014-0.045 rad
+      // for 50 iterations). Three iterations there without a tenth of progress: the
+      // multipliers and the penalty start again from where the normals are (once). That
+      // side then converged in 13 more; the field's time 30 -> 22 s.
+      stalledFor = part.rho >= rhoMax && worst > 0.9 * best ? stalledFor + 1 : 0;
+      best = std::min(best, worst);
+      if (stalledFor >= 3 && restarts < 1) {
+        ++restarts;
+        stalledFor = 0;
+        for (int e : part.edges) al.lambda[e] = 0;
+        for (int g : part.gaps) al.gapLambda[g] = 0;
+        part.rho = 10.0;
+        previous = best = worst;
+        continue;
+      }
       if (worst > 0.25 * previous) part.rho = std::min(part.rho * 10, rhoMax);
       previous = worst;
     }

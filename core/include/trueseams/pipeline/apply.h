@@ -76,7 +76,8 @@ struct ApplyOptions {
   /// holds them. On: kept, for inspecting the folding.
   bool keepCaptures = false;
   /// Threads for the work that is independent per piece (allowance outlines, fabric
-  /// meshing, node supports) and for formatting the output files: 0 = every core, 1 = one.
+  /// meshing, node supports), for the normal field's separate parts (it overrides
+  /// `normals.threads`) and for formatting the output files: 0 = every core, 1 = one.
   /// The output does not depend on it.
   int threads = 0;
 };
