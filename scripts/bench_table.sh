@@ -70,7 +70,7 @@ for g in "${garments[@]}"; do
   done
 done
 echo
-echo "pattern optimisation (§6.2) is not built: its column is empty. Threads run the per-piece stages and the writing; the rest is sequential."
+echo "pattern optimisation (§6.2) is not built: its column is empty. Threads run the per-piece stages, the normal field's separate parts and the writing; the rest is sequential."
 
 # Animation frames: the skirt's own drape and two turned copies, 2D work once.
 mesh="$here/../shared/data/garmentcode-skirt/skirt_maya_coords_sim.obj"
