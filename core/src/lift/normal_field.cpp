@@ -410,8 +410,9 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       // At the penalty cap, facing-sheet and edge bounds can press a part into a corner
       // where the multipliers only swing (a side of the 5 mm sweatshirt: 0.014-0.045 rad
       // for 50 iterations). Three iterations there without a tenth of progress: the
-      // multipliers and the penalty start again from where the normals are (once). That
-      // side then converged in 13 more; the field's time 30 -> 22 s.
+      // multipliers and the penalty start again from where the normals are (once). There
+      // the field then converged without growing the region: 115 -> 73 outer iterations
+      // in all, 30 -> 22 s.
       stalledFor = part.rho >= rhoMax && worst > 0.9 * best ? stalledFor + 1 : 0;
       best = std::min(best, worst);
       if (stalledFor >= 3 && restarts < 1) {

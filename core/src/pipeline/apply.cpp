@@ -347,20 +347,25 @@ void fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf,
   std::string& s = out.buffer();
   char* w = nullptr;
   char* end = nullptr;
+  char* recordEnd = nullptr;  // where the record being written must end
   auto reserve = [&](size_t bytes) {  // room for one record
-    if (w && w + bytes <= end) return;
+    if (w && w + bytes <= end) {
+      recordEnd = w + bytes;
+      return;
+    }
     s.resize(w ? size_t(w - s.data()) : s.size());
     out.flushIfFull();
     const size_t used = s.size();
     s.resize(used + kBlock * bytes);
     w = s.data() + used;
     end = s.data() + s.size();
+    recordEnd = w + bytes;
   };
+  auto recordDone = [&] { TRUESEAMS_ASSERT(w == recordEnd, "a fabric.ply record does not have the size its header gives"); };
   auto write = [&w](const auto v) {
     std::memcpy(w, &v, sizeof v);
     w += sizeof v;
   };
-  size_t written = 0;
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi) {
     const FabricMesh& m = pf.fabric[pi];
     const Fabric& fab = job.plan.fabrics.at(std::clamp(pf.garment.pieces[pi].fabric, 0, int(job.plan.fabrics.size()) - 1));
@@ -368,7 +373,6 @@ void fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf,
                                     byte(fab.wrong[0]), byte(fab.wrong[1]), byte(fab.wrong[2])};
     for (size_t n = 0; n < m.positions.size(); ++n) {
       reserve(kVertex);
-      written += kVertex;
       const Vec3d& p = lf.positions[pf.nodeOffset[pi] + n];
       write(float(p[0])); write(float(p[1])); write(float(p[2]));
       write(float(m.positions[n][0])); write(float(m.positions[n][1]));
@@ -376,18 +380,18 @@ void fabricPly(const Job& job, const PreparedFabric& pf, const LiftedFabric& lf,
       write(float(m.height[n]));
       std::memcpy(w, colour, sizeof colour);
       w += sizeof colour;
+      recordDone();
     }
   }
   for (size_t pi = 0; pi < pf.fabric.size(); ++pi)
     for (const auto& t : pf.fabric[pi].triangles) {
       reserve(kFace);
-      written += kFace;
       write(std::uint8_t(3));
       for (int k = 0; k < 3; ++k) write(std::int32_t(t[k] + pf.nodeOffset[pi]));
+      recordDone();
     }
   if (w) s.resize(size_t(w - s.data()));
   out.flushIfFull();
-  TRUESEAMS_ASSERT(written == nv * kVertex + nf * kFace, "fabric.ply records do not match its header's counts");
 }
 
 /// Fixed 5 decimals (10 nm on millimetres): far below any fabric feature, and a third

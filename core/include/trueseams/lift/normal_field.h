@@ -54,7 +54,7 @@ namespace lift {
 struct NormalFieldOptions {
   double angleFactor = 0.5;   ///< c in θ_max = c·d/h_max (dimensionless, > 0); Eq. 10 uses 0.5
   double tolerance = 1e-4;    ///< allowed constraint violation, radians (> 0)
-  int maxIterations = 60;     ///< augmented Lagrangian outer iterations (>= 1)
+  int maxIterations = 60;     ///< augmented Lagrangian outer iterations per part and growth (>= 1)
   /// L-BFGS function evaluations per outer iteration: an augmented Lagrangian subproblem
   /// needs no tight solve (on a creased shirt 100 gives the same worst violation and region
   /// as 2000, 4x faster).
