@@ -193,7 +193,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     if (!options.keepCaptures)
       for (fold::SewnOperation& op : out.sewing.operations) std::vector<fold::CapturedNode>().swap(op.captured);
     // Folding's working memory (Sewing) and the captures are gone: give the pages back
-    // before the lift's arrays are made (sweatshirt peak 534 -> 503 MB).
+    // before the lift's arrays are made (15 mm sweatshirt peak 522 -> 491 MiB).
     releaseFreedMemory();
   }
 
