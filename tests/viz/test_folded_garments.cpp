@@ -8,6 +8,8 @@
 
 #include "fold/fold_test_support.h"
 #include "trueseams/fixtures/shirt.h"
+#include "trueseams/lift/lift.h"
+#include "trueseams/lift/surface.h"
 #include "trueseams/validate/triangle_soup.h"
 #include "trueseams/validate/validation.h"
 
@@ -277,7 +279,81 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
        << total[0] << ", shared normals " << underarm[1] << " / " << total[1]
        << ", shared normals without facing-sheet bounds " << underarm[2] << " / " << total[2]);
   CHECK(underarm[1] * 3 < underarm[0]);
-  CHECK(total[1] == underarm[1]);  // nothing at the shoulders (measured 11 in all, 876 pinned)
-  CHECK(total[1] * 3 < total[2]);  // measured 11 against 69
+  CHECK(total[1] == underarm[1]);  // nothing at the shoulders (measured 6 in all, 892 pinned)
+  CHECK(total[1] * 3 < total[2]);  // measured 6 against 64 (11 against 69 before the handover wedge)
+  std::filesystem::remove_all(dir);
+}
+
+namespace {
+
+/// The folded stack before the lift (§5): every node at its support's pattern place and
+/// height, (u, v, h), each support piece moved clear of the others. Triangles whose nodes
+/// rest on different pieces (folded across a seam) have no place in one pattern plane and
+/// are left out; `skipped` counts them.
+validate::TriangleSoup foldedStack(const PreparedFabric& pf, std::size_t& skipped) {
+  const lift::SeamedSurface surface = lift::buildSeamedSurface(pf.garment);
+  std::vector<double> shift(pf.garment.pieces.size(), 0.0);
+  double x = 0;
+  for (size_t p = 0; p < pf.garment.pieces.size(); ++p) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& c : surface.patternCorners)
+      if (surface.trianglePiece[&c - surface.patternCorners.data()] == static_cast<int>(p))
+        for (const Vec2d& q : c) lo = std::min(lo, q[0]), hi = std::max(hi, q[0]);
+    if (hi < lo) continue;
+    shift[p] = x - lo + 100;  // 100 mm apart: more than any allowance folds past its piece
+    x += hi - lo + 200;
+  }
+  validate::TriangleSoup soup;
+  for (const auto& n : pf.nodes) {
+    const Vec2d q = lift::supportPatternPosition(surface, n);
+    soup.points.push_back({q[0] + shift[n.piece], q[1], n.h});
+  }
+  skipped = 0;
+  for (size_t m = 0; m < pf.fabric.size(); ++m)
+    for (const auto& t : pf.fabric[m].triangles) {
+      const int o = pf.nodeOffset[m];
+      const int p0 = pf.nodes[o + t[0]].piece;
+      if (pf.nodes[o + t[1]].piece != p0 || pf.nodes[o + t[2]].piece != p0) {
+        ++skipped;
+        continue;
+      }
+      soup.faces.push_back({static_cast<std::uint32_t>(o + t[0]), static_cast<std::uint32_t>(o + t[1]),
+                            static_cast<std::uint32_t>(o + t[2])});
+      soup.facePiece.push_back(static_cast<int>(m));
+    }
+  return soup;
+}
+
+}  // namespace
+
+TEST_CASE("the shirt's folded stack has no self-intersection before the lift, at the four-piece underarms too",
+          "[fold][validate][slow]") {
+  // Past a chunk's inner end (the left armhole's sleeve side hands over from the back
+  // sleeve to the front at the underarm) lies the wedge up to the sleeve's underarm seam.
+  // Left uncaptured, its nodes kept the underarm seam's fold while their neighbours took
+  // the armhole's as well: 5 intersecting pairs in the stack, before any drape
+  // (seamline/seamline.h extendAtHandovers). Flat in (u, v, h), only the folding is tested.
+  const std::string dir = tempFolder("shirt_folded_stack");
+  REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
+  JobLoadResult jr = loadJob(dir + "/shirt.json");
+  INFO(jr.status.message);
+  REQUIRE(jr.status.ok());
+  ApplyOptions ao;
+  ao.stitch = false;
+  const PreparedFabric pf = prepareFabric(jr.job, ao);
+  INFO(pf.status.message);
+  REQUIRE(pf.status.ok());
+  std::size_t skipped = 0;
+  const validate::TriangleSoup soup = foldedStack(pf, skipped);
+  validate::ValidationOptions vo;
+  vo.thickness = jr.job.plan.fabrics.at(0).thickness;
+  vo.maxOffenders = 20;
+  const validate::ValidationResult r = validate::validateMesh(soup, vo);
+  REQUIRE(r.status.ok());
+  for (const auto& p : r.intersections)
+    UNSCOPED_INFO("pair in piece " << p.pieceA << " at (" << p.position[0] << ", " << p.position[1]
+                                   << ", " << p.position[2] << ")");
+  CHECK(r.intersectingPairs == 0);
+  CHECK(skipped * 1000 < soup.faces.size());  // the stack is tested nearly whole
   std::filesystem::remove_all(dir);
 }

@@ -181,6 +181,10 @@ class Sewing {
                             ((c->alpha > 1 && goesOn[s][c->segment] & 2) || (c->alpha < 0 && goesOn[s][c->segment] & 1)) &&
                             past <= std::abs(c->u) + res_;
       if ((beyond || past > tol) && !handover && insidePiece(state_[gid].piece, state_[gid].position)) continue;
+      // Past a chunk's inner end (SeamlineSide::extendAtHandovers) only that wedge is this
+      // chunk's: what lies further on belongs to the earlier seam's allowance.
+      const bool innerEnd = (c->alpha > 1 && side.handsOverAfter(c->segment)) || (c->alpha < 0 && side.handsOverBefore(c->segment));
+      if (past > tol && innerEnd && !handover) continue;
       if (!best || std::abs(c->u) < std::abs(best->at.u)) best = Hit{s, *c};
     }
     return best;
@@ -366,8 +370,11 @@ class Sewing {
     op.capturesAllOutside = allOut;
     const std::array<std::vector<char>, 2> goesOn = handovers(op.seamline);
     for (int attempt = 0;; ++attempt) {
-      for (int s = 0; s < sides; ++s)
+      for (int s = 0; s < sides; ++s) {
+        // The handover wedge (locate) lies within 45° of the end normal, u in [−inside, 0].
+        op.seamline.sides[s].extendAtHandovers = inside[s] + res_;
         op.locators[s] = std::make_shared<seamline::SeamlineLocator>(op.seamline.sides[s], inside[s], outside[s]);
+      }
       // §4.3: capture, from the nodes as the earlier operations left them.
       std::vector<std::pair<int, Hit>> hits;
       for (int piece : piecesOf({&op.seamline.sides[0], sides == 2 ? &op.seamline.sides[1] : nullptr})) {

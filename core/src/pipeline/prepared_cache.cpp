@@ -314,7 +314,7 @@ void serialize(A& a, lift::SupportRefinementResult& x) {
 template <class A>
 void serialize(A& a, seamline::SeamlineSide& x) {
   fields(a, x.points, x.normals, x.vertexPiece, x.vertexMesh, x.pinned, x.segmentStart, x.chunkStart, x.closed,
-         x.extendBefore, x.extendAfter, x.arcStart);
+         x.extendBefore, x.extendAfter, x.extendAtHandovers, x.arcStart);
 }
 template <class A>
 void serialize(A& a, seamline::Seamline& x) { fields(a, x.sides, x.sideCount); }

@@ -54,18 +54,32 @@ Vec2d SeamlineSide::normal(int segment, double alpha) const {
   return l > 0 ? n / l : n0;
 }
 
+bool SeamlineSide::handsOverBefore(int segment) const {
+  if (segment <= 0 || segment >= segments()) return false;
+  if (std::find(chunkStart.begin() + 1, chunkStart.end() - 1, segment) == chunkStart.end() - 1) return false;
+  const int first = segmentStart[segment], last = segmentStart[segment - 1] + 1;
+  // Two chunks on one boundary vertex run on into each other: no wedge between them.
+  return !(vertexPiece[first] == vertexPiece[last] && vertexMesh[first] >= 0 && vertexMesh[first] == vertexMesh[last]);
+}
+
 double SeamlineSide::alphaMin(int segment) const {
-  if (segment == 0 && !closed && extendBefore > 0) {
-    const double l = segmentLength(0);
-    return l > 0 ? -extendBefore / l : 0.0;
+  const double extend = segment == 0 && !closed ? extendBefore
+                        : extendAtHandovers > 0 && handsOverBefore(segment) ? extendAtHandovers
+                                                                            : 0.0;
+  if (extend > 0) {
+    const double l = segmentLength(segment);
+    return l > 0 ? -extend / l : 0.0;
   }
   return 0.0;
 }
 
 double SeamlineSide::alphaMax(int segment) const {
-  if (segment == segments() - 1 && !closed && extendAfter > 0) {
+  const double extend = segment == segments() - 1 && !closed ? extendAfter
+                        : extendAtHandovers > 0 && handsOverAfter(segment) ? extendAtHandovers
+                                                                           : 0.0;
+  if (extend > 0) {
     const double l = segmentLength(segment);
-    return l > 0 ? 1.0 + extendAfter / l : 1.0;
+    return l > 0 ? 1.0 + extend / l : 1.0;
   }
   return 1.0;
 }

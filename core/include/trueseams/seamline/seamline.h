@@ -39,6 +39,12 @@ struct SeamlineSide {
   /// end segments with the end normals: the fold of a seam runs on through the allowances
   /// of the neighbouring edges to the cut line, as the pressed crease does.
   double extendBefore = 0, extendAfter = 0;
+  /// How far (mm) the capture region goes on past a chunk's inner end, where the next chunk
+  /// starts on another piece (or another boundary vertex): straight along the end segment
+  /// with the end normal, as at an open end. There lies the wedge between the end normal
+  /// and the earlier seam that joined the two chunks' pieces, which the next chunk's region
+  /// does not reach (fold/sew.cpp takes only that wedge there). 0 = none.
+  double extendAtHandovers = 0;
   std::vector<double> arcStart;   ///< pattern arc length at each segment's start, mm; + total
 
   int segments() const { return static_cast<int>(segmentStart.size()); }
@@ -60,9 +66,14 @@ struct SeamlineSide {
     return point(segment, alpha) + u * normal(segment, alpha);
   }
   /// Smallest and largest α a point of `segment` may take: [0, 1], widened by the
-  /// extensions on the end segments of an open side.
+  /// extensions on the end segments of an open side and at its chunks' inner ends.
   double alphaMin(int segment) const;
   double alphaMax(int segment) const;
+  /// Whether `segment` starts a chunk (not the first) that takes over from the previous
+  /// one on another piece or at another vertex; `handsOverAfter`: ends a chunk (not the
+  /// last) followed by such a one.
+  bool handsOverBefore(int segment) const;
+  bool handsOverAfter(int segment) const { return segment + 1 < segments() && handsOverBefore(segment + 1); }
 
   /// Recomputes segmentStart (from chunkStart and points), arcStart; checks sizes.
   /// Precondition: points, vertexPiece and chunkStart describe the chunks.
