@@ -230,7 +230,12 @@ class Sewing {
     const Vec2d folded = sp.path.map(hit.at.u, s.h);
     c.folded = folded;
     c.moved = std::abs(folded[0] - hit.at.u) > 1e-12 || std::abs(folded[1] - s.h) > 1e-12;
-    if (c.moved) {
+    // §5.3 holds for fabric the profile leaves where it is, too: a lapped seam's under-ply
+    // runs on flat beyond its seamline, under the partner, and lies on the partner's piece
+    // (held on its own, its boundary triangles extrapolated would run straight on where the
+    // drape turns: the GarmentCode skirt's LSb side seams, 22 k intersecting pairs).
+    const bool across = !c.moved && op.seamline.sideCount == 2 && hit.at.u > 0 && !op.capturesAllOutside[hit.side];
+    if (c.moved || across) {
       seamline::SeamlineCoordinates to{hit.at.segment, hit.at.alpha, folded[0]};
       int side = hit.side;
       // §5.3: beyond the seamline lies the partner's piece.
@@ -243,7 +248,7 @@ class Sewing {
       s.piece = target.pieceOf(to.segment);
       s.position = target.position(to.segment, to.alpha, to.u);
       s.h = folded[1];
-      ++op.figures.moved[hit.side];
+      if (c.moved) ++op.figures.moved[hit.side];
     }
     op.captured.push_back(c);
     return Status::success();
