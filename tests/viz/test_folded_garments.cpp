@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 
 #include "fold/fold_test_support.h"
 #include "trueseams/fixtures/shirt.h"
@@ -167,6 +168,84 @@ TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections 
     REQUIRE(r.status.ok());
     CHECK(r.intersectingPairs == 0);
   }
+}
+
+TEST_CASE("every seam type but the binding sews the GarmentCode skirt's side seams clean, as a three-line plan names it",
+          "[fold][validate][slow]") {
+  // The new user's plan: the skirt as exported (its OBJ and pattern JSON), one default seam.
+  // Real data, not a fixture: its drape turns at the side seams, and its waist corners are
+  // 23° off square. A lapped seam's under-ply ran straight on through the partner's raised
+  // layers there (22 k intersecting pairs; fold/sew.cpp foldNode, §5.3), and the over-ply
+  // stopped short of the waist edge (28; locate's sliver). Bindings need a binding strip:
+  // see the next test.
+  const std::string data = std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt";
+  if (!std::filesystem::exists(data)) {
+    WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
+    return;
+  }
+  const std::string dir = tempFolder("skirt_seam_types");
+  int cases = 0;
+  for (const auto& t : defaultCatalog().seamTypes) {
+    if (!t.profile || t.sides != 2 || t.isoClass == 3) continue;
+    const size_t variations = t.isoClass == 1 ? 1 : t.variations.size();
+    for (size_t k = 0; k < variations; ++k) {
+      const std::string plan = dir + "/plan.json";
+      {
+        std::ofstream out(plan);
+        out << "{\"format\": \"trueseams/1\",\n \"garment\": {\"mesh\": \"" << data
+            << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data
+            << "/skirt_maya_coords.json\"},\n \"defaults\": {\"seam\": {\"type\": \"" << t.names.front()
+            << "\", \"variation\": \"" << t.variations[k] << "\"}}}\n";
+      }
+      INFO(t.names.front() << " " << t.variations[k]);
+      JobLoadResult jr = loadJob(plan);
+      INFO(jr.status.message);
+      REQUIRE(jr.status.ok());
+      ApplyOptions ao;
+      ao.stitch = false;
+      FoldedCase f{jr.job, prepareFabric(jr.job, ao), {}};
+      INFO(f.prepared.status.message);
+      REQUIRE(f.prepared.status.ok());
+      f.lifted = liftFabric(f.prepared, ao);
+      REQUIRE(f.lifted.status.ok());
+      const validate::ValidationResult r = validateOutput(f, jr.job.plan.fabrics.at(0).thickness);
+      REQUIRE(r.status.ok());
+      for (const auto& p : r.intersections)
+        UNSCOPED_INFO("pair between pieces " << p.pieceA << " and " << p.pieceB << " at (" << p.position[0] << ", "
+                                             << p.position[1] << ", " << p.position[2] << ")");
+      CHECK(r.intersectingPairs == 0);
+      ++cases;
+    }
+  }
+  CHECK(cases == 9);  // SSa 1.01; LSb, LSq, LSc 2.04.01 and 2.04.06 both ways
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a bound seam whose binding side is a whole piece is refused at once, naming the rule", "[fold]") {
+  // BSa wraps a strip round the bound ply's raw edge, the strip taken whole: on the skirt's
+  // side seams the "strip" is the 2.4 m back panel (585 s, 1.8 GB, 27 k intersecting pairs
+  // before this rule).
+  const std::string data = std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt";
+  if (!std::filesystem::exists(data)) {
+    WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
+    return;
+  }
+  const std::string dir = tempFolder("skirt_binding");
+  {
+    std::ofstream out(dir + "/plan.json");
+    out << "{\"format\": \"trueseams/1\",\n \"garment\": {\"mesh\": \"" << data
+        << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data
+        << "/skirt_maya_coords.json\"},\n \"defaults\": {\"seam\": {\"type\": \"BSa 3.01.01\"}}}\n";
+  }
+  JobLoadResult jr = loadJob(dir + "/plan.json");
+  INFO(jr.status.message);
+  REQUIRE(jr.status.ok());
+  const PreparedFabric pf = prepareFabric(jr.job);
+  INFO(pf.status.message);
+  CHECK(pf.status.code == ExitCode::BadInput);
+  CHECK(pf.status.message.find("not a binding strip") != std::string::npos);
+  CHECK(pf.status.message.find("/defaults/seam") != std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("the collar's three construction orders of Fig. 15 give three different collars, all clean",

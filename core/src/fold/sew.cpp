@@ -1,6 +1,7 @@
 #include "trueseams/fold/sew.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -158,6 +159,9 @@ class Sewing {
     return reach;
   }
 
+  /// tan 45°: how far past a side's end line `locate` still takes the piece's own fabric.
+  static constexpr double kSliverSlope = 1.0;
+
   /// `goesOn`: the op's handovers (per side, per segment, as continues_ holds them).
   std::optional<Hit> locate(const SewnOperation& op, const std::array<std::vector<char>, 2>& goesOn, int gid) const {
     std::optional<Hit> best;
@@ -180,7 +184,13 @@ class Sewing {
       const bool handover = past > tol && !beyond &&
                             ((c->alpha > 1 && goesOn[s][c->segment] & 2) || (c->alpha < 0 && goesOn[s][c->segment] & 1)) &&
                             past <= std::abs(c->u) + res_;
-      if ((beyond || past > tol) && !handover && insidePiece(state_[gid].piece, state_[gid].position)) continue;
+      // A piece's corner off square leaves a sliver of the piece past the end line: fabric
+      // the profile moves (a lapped seam raises its over-ply to the cut edge) would stop a
+      // node or two short of the edge, a wall of two layers beside flat fabric (the
+      // GarmentCode skirt's LSb side seams at its waist, 23° off square: 28 intersecting
+      // pairs; 8 with 5° of sliver taken, 4 with 15°, none with 45°).
+      const bool sliver = past > tol && !beyond && past <= kSliverSlope * std::abs(c->u) + tol;
+      if ((beyond || past > tol) && !handover && !sliver && insidePiece(state_[gid].piece, state_[gid].position)) continue;
       // Past a chunk's inner end (SeamlineSide::extendAtHandovers) only that wedge is this
       // chunk's: what lies further on belongs to the earlier seam's allowance.
       const bool innerEnd = (c->alpha > 1 && side.handsOverAfter(c->segment)) || (c->alpha < 0 && side.handsOverBefore(c->segment));
