@@ -105,7 +105,12 @@ TEST_CASE("every stitch type on every seam type of the flat two panels: puncture
         ++combinations;
         REQUIRE(sc->st().operations.size() == 1);
         const auto& fig = sc->st().operations[0];
-        if (fig.repeats == 0) continue;
+        if (fig.repeats == 0) {
+          // A stitch the seam type cannot take says so first, in one line, not only as gaps.
+          REQUIRE(!fig.warnings.empty());
+          CHECK(fig.warnings.front().find("sewn nowhere: all") != std::string::npos);
+          continue;
+        }
         const Audit a = audit(*sc, !stt.pattern->wrapsEdge);
         CHECK(a.pierces > 0);
         CHECK(a.wrongLayers == 0);

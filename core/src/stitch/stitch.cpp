@@ -587,6 +587,9 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     const int kLo = options.toCutEdges ? -static_cast<int>(std::ceil(sideA.extendBefore / repeat)) : 0;
     const int kHi = options.toCutEdges ? n + static_cast<int>(std::ceil(sideA.extendAfter / repeat)) : n;
     for (int r = 0; r < rows; ++r) {
+      const int sewnBefore = fig.repeats, skippedBefore = fig.skipped;
+      const size_t warningsBefore = fig.warnings.size();
+      std::string firstWhy;
       // Frames of every repeat; outside the seamline only those the needle reaches from it
       // without a gap (the cut edge ends a seam).
       std::vector<Frame> frames(kHi - kLo);
@@ -662,6 +665,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
         auto skip = [&](const std::string& why) {
           if (k >= 0 && k < n) {
             ++fig.skipped;
+            if (firstWhy.empty()) firstWhy = why;
             if (fig.warnings.size() < 3u)
               fig.warnings.push_back(pop.jsonPath + " (" + op.name + "): stitch " + std::to_string(st->code) + ", row " +
                                      std::to_string(r) + ": a repeat at " + mm(sigma0 + k * repeat) +
@@ -719,6 +723,13 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
         pierceRepeat.insert(pierceRepeat.end(), placedPierces, k);
       }
       for (size_t tk = 0; tk < pat.threads.size(); ++tk) flush(tk);
+      // A row sewn nowhere says so first: its repeats' warnings alone read as a few gaps.
+      if (fig.repeats == sewnBefore && fig.skipped > skippedBefore)
+        fig.warnings.insert(fig.warnings.begin() + static_cast<std::ptrdiff_t>(warningsBefore),
+                            pop.jsonPath + " (" + op.name + "): stitch " + std::to_string(st->code) + ", row " +
+                                std::to_string(r) + " sewn nowhere: all " + std::to_string(fig.skipped - skippedBefore) +
+                                " repeats along the seamline dropped (" + firstWhy +
+                                "); choose a stitch type this seam type can take");
     }
     for (size_t k = firstPierce; k < out.pierces.size(); ++k) fig.maxLayers = std::max(fig.maxLayers, out.pierces[k].layers);
     fig.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count();
