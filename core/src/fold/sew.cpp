@@ -1,7 +1,6 @@
 #include "trueseams/fold/sew.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
