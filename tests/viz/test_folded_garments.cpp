@@ -170,6 +170,22 @@ TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections 
   }
 }
 
+namespace {
+
+/// A new user's three-line plan in `dir`: the GarmentCode skirt in `data` (its OBJ and
+/// pattern JSON, in cm) and one default seam, `seam` being that JSON object's members.
+/// Returns the plan's path.
+std::string writeSkirtPlan(const std::string& dir, const std::string& data, const std::string& seam) {
+  const std::string plan = dir + "/plan.json";
+  std::ofstream out(plan);
+  out << "{\"format\": \"trueseams/1\",\n \"garment\": {\"mesh\": \"" << data
+      << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data
+      << "/skirt_maya_coords.json\"},\n \"defaults\": {\"seam\": {" << seam << "}}}\n";
+  return plan;
+}
+
+}  // namespace
+
 TEST_CASE("every seam type but the binding sews the GarmentCode skirt's side seams clean, as a three-line plan names it",
           "[fold][validate][slow]") {
   // The new user's plan: the skirt as exported (its OBJ and pattern JSON), one default seam.
@@ -189,14 +205,8 @@ TEST_CASE("every seam type but the binding sews the GarmentCode skirt's side sea
     if (!t.profile || t.sides != 2 || t.isoClass == 3) continue;
     const size_t variations = t.isoClass == 1 ? 1 : t.variations.size();
     for (size_t k = 0; k < variations; ++k) {
-      const std::string plan = dir + "/plan.json";
-      {
-        std::ofstream out(plan);
-        out << "{\"format\": \"trueseams/1\",\n \"garment\": {\"mesh\": \"" << data
-            << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data
-            << "/skirt_maya_coords.json\"},\n \"defaults\": {\"seam\": {\"type\": \"" << t.names.front()
-            << "\", \"variation\": \"" << t.variations[k] << "\"}}}\n";
-      }
+      const std::string plan =
+          writeSkirtPlan(dir, data, "\"type\": \"" + t.names.front() + "\", \"variation\": \"" + t.variations[k] + "\"");
       INFO(t.names.front() << " " << t.variations[k]);
       JobLoadResult jr = loadJob(plan);
       INFO(jr.status.message);
@@ -231,13 +241,7 @@ TEST_CASE("a bound seam whose binding side is a whole piece is refused at once, 
     return;
   }
   const std::string dir = tempFolder("skirt_binding");
-  {
-    std::ofstream out(dir + "/plan.json");
-    out << "{\"format\": \"trueseams/1\",\n \"garment\": {\"mesh\": \"" << data
-        << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data
-        << "/skirt_maya_coords.json\"},\n \"defaults\": {\"seam\": {\"type\": \"BSa 3.01.01\"}}}\n";
-  }
-  JobLoadResult jr = loadJob(dir + "/plan.json");
+  JobLoadResult jr = loadJob(writeSkirtPlan(dir, data, "\"type\": \"BSa 3.01.01\""));
   INFO(jr.status.message);
   REQUIRE(jr.status.ok());
   const PreparedFabric pf = prepareFabric(jr.job);
@@ -371,16 +375,19 @@ namespace {
 /// are left out; `skipped` counts them.
 validate::TriangleSoup foldedStack(const PreparedFabric& pf, std::size_t& skipped) {
   const lift::SeamedSurface surface = lift::buildSeamedSurface(pf.garment);
-  std::vector<double> shift(pf.garment.pieces.size(), 0.0);
+  const size_t pieces = pf.garment.pieces.size();
+  std::vector<double> lo(pieces, 1e300), hi(pieces, -1e300), shift(pieces, 0.0);
+  for (size_t t = 0; t < surface.patternCorners.size(); ++t)
+    for (const Vec2d& q : surface.patternCorners[t]) {
+      const int p = surface.trianglePiece[t];
+      lo[p] = std::min(lo[p], q[0]);
+      hi[p] = std::max(hi[p], q[0]);
+    }
   double x = 0;
-  for (size_t p = 0; p < pf.garment.pieces.size(); ++p) {
-    double lo = 1e300, hi = -1e300;
-    for (const auto& c : surface.patternCorners)
-      if (surface.trianglePiece[&c - surface.patternCorners.data()] == static_cast<int>(p))
-        for (const Vec2d& q : c) lo = std::min(lo, q[0]), hi = std::max(hi, q[0]);
-    if (hi < lo) continue;
-    shift[p] = x - lo + 100;  // 100 mm apart: more than any allowance folds past its piece
-    x += hi - lo + 200;
+  for (size_t p = 0; p < pieces; ++p) {
+    if (hi[p] < lo[p]) continue;
+    shift[p] = x - lo[p] + 100;  // 100 mm apart: more than any allowance folds past its piece
+    x += hi[p] - lo[p] + 200;
   }
   validate::TriangleSoup soup;
   for (const auto& n : pf.nodes) {

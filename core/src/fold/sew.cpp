@@ -158,9 +158,6 @@ class Sewing {
     return reach;
   }
 
-  /// tan 45°: how far past a side's end line `locate` still takes the piece's own fabric.
-  static constexpr double kSliverSlope = 1.0;
-
   /// `goesOn`: the op's handovers (per side, per segment, as continues_ holds them).
   std::optional<Hit> locate(const SewnOperation& op, const std::array<std::vector<char>, 2>& goesOn, int gid) const {
     std::optional<Hit> best;
@@ -176,24 +173,22 @@ class Sewing {
       const double past = c->alpha < 0 ? -c->alpha * side.segmentLength(c->segment)
                                        : c->alpha > 1 ? (c->alpha - 1) * side.segmentLength(c->segment) : 0.0;
       const bool beyond = c->u > tol && !op.capturesAllOutside[s];
-      // Where a chunk hands over to the next (or a cyclic side closes), past the segment's
-      // end lies no open end but the wedge between its normal and the earlier seam that
-      // joins the next chunk's piece: fabric of this piece the next chunk's region does not
-      // reach. It is captured by the segment it runs on from, within 45° of its normal.
-      const bool handover = past > tol && !beyond &&
-                            ((c->alpha > 1 && goesOn[s][c->segment] & 2) || (c->alpha < 0 && goesOn[s][c->segment] & 1)) &&
-                            past <= std::abs(c->u) + res_;
-      // A piece's corner off square leaves a sliver of the piece past the end line: fabric
-      // the profile moves (a lapped seam raises its over-ply to the cut edge) would stop a
-      // node or two short of the edge, a wall of two layers beside flat fabric (the
-      // GarmentCode skirt's LSb side seams at its waist, 23° off square: 28 intersecting
-      // pairs; 8 with 5° of sliver taken, 4 with 15°, none with 45°).
-      const bool sliver = past > tol && !beyond && past <= kSliverSlope * std::abs(c->u) + tol;
-      if ((beyond || past > tol) && !handover && !sliver && insidePiece(state_[gid].piece, state_[gid].position)) continue;
+      // Except within 45° of the end line, past any end. Where a chunk hands over to the
+      // next (or a cyclic side closes) there lies the wedge between its normal and the
+      // earlier seam that joins the next chunk's piece, which the next chunk's region does
+      // not reach (taken with a resolution's slack). At an open end, a piece's corner off
+      // square leaves a sliver of the piece there: fabric the profile moves (a lapped seam
+      // raises its over-ply to the cut edge) would stop a node or two short of the edge, a
+      // wall of two layers beside flat fabric (the GarmentCode skirt's LSb side seams at its
+      // waist, 23° off square: 28 intersecting pairs; 8 with 5° of sliver taken, 4 with 15°,
+      // none with 45°).
+      const bool handsOver = (c->alpha > 1 && goesOn[s][c->segment] & 2) || (c->alpha < 0 && goesOn[s][c->segment] & 1);
+      const bool wedge = past > tol && !beyond && past <= std::abs(c->u) + (handsOver ? res_ : tol);
+      if ((beyond || past > tol) && !wedge && insidePiece(state_[gid].piece, state_[gid].position)) continue;
       // Past a chunk's inner end (SeamlineSide::extendAtHandovers) only that wedge is this
       // chunk's: what lies further on belongs to the earlier seam's allowance.
       const bool innerEnd = (c->alpha > 1 && side.handsOverAfter(c->segment)) || (c->alpha < 0 && side.handsOverBefore(c->segment));
-      if (past > tol && innerEnd && !handover) continue;
+      if (past > tol && innerEnd && !wedge) continue;
       if (!best || std::abs(c->u) < std::abs(best->at.u)) best = Hit{s, *c};
     }
     return best;
@@ -462,7 +457,8 @@ class Sewing {
   }
 
   /// Which segment ends of each side hand over to another chunk (see continues_): the
-  /// chunks' inner ends, and the side's two ends when they meet in 3D (a cyclic side).
+  /// chunks' inner ends (SeamlineSide::handsOverBefore), and the side's two ends when they
+  /// meet in 3D (a cyclic side).
   std::array<std::vector<char>, 2> handovers(const seamline::Seamline& sl) const {
     std::array<std::vector<char>, 2> out;
     for (int s = 0; s < sl.sideCount; ++s) {
@@ -470,9 +466,9 @@ class Sewing {
       out[s].assign(side.segments(), 0);
       const int chunks = static_cast<int>(side.chunkStart.size()) - 1;
       if (chunks < 2 || side.closed) continue;
-      for (int c = 0; c < chunks; ++c) {
-        if (c > 0) out[s][side.chunkStart[c]] |= 1;
-        if (c + 1 < chunks) out[s][side.chunkStart[c + 1] - 1] |= 2;
+      for (int k = 0; k < side.segments(); ++k) {
+        if (side.handsOverBefore(k)) out[s][k] |= 1;
+        if (side.handsOverAfter(k)) out[s][k] |= 2;
       }
       auto world = [&](int i) { return g_.pieces[side.vertexPiece[i]].mesh.point(VertexHandle(side.vertexMesh[i])); };
       const int last = static_cast<int>(side.points.size()) - 1;
