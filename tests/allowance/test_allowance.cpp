@@ -233,12 +233,83 @@ TEST_CASE("random star polygons with random widths and corners are simple", "[al
       in.corner.push_back(static_cast<AllowanceCorner>(static_cast<int>(U(rng) * 3) % 3));
       in.foldsBack.push_back(U(rng) < 0.3);
       in.endsRange.push_back(U(rng) < 0.5);
+      in.order.push_back(static_cast<int>(U(rng) * 3));
     }
     const auto o = computePolygonAllowance(in);
     INFO(o.status.message);
     REQUIRE(o.status.ok());
     CHECK(isSimplePolygon(o.cut));
     CHECK(containsSeam(o, 1e-9));
+    // No antenna: a spike out and back (the crack two shapes leave when they compute their
+    // common corner a rounding apart) is simple in doubles but no cutter can follow it.
+    const size_t m = o.cut.size();
+    for (size_t i = 0; i < m; ++i) {
+      INFO("star " << k << ", cut vertex " << i << " at (" << o.cut[i][0] << ", " << o.cut[i][1] << ")");
+      CHECK((o.cut[(i + m - 1) % m] - o.cut[(i + 1) % m]).norm() > 1e-6);
+    }
+  }
+}
+
+TEST_CASE("a seam pressed open before a hem crosses it ends on the hem's cut line, at any scale", "[allowance]") {
+  // A-line panel: hem along the bottom (30 mm), sides pressed open (10 mm), both folding
+  // back. Construction order decides the corner: the allowance pressed first is mirrored
+  // about its own seam line against the other's cut line, so that pressed it lies flush.
+  for (const double s : {1e-3, 1.0, 1e3}) {
+    INFO("scale " << s);
+    const std::vector<Vec2d> p = {{0, 0}, {400 * s, 0}, {320 * s, 500 * s}, {80 * s, 500 * s}};
+    const Vec2d a(400 * s, 0), b(320 * s, 500 * s);
+    const Vec2d d = (b - a).normalized(), n(d[1], -d[0]);  // the right side's outward normal
+    PolygonAllowanceInput in;
+    in.polygon = p;
+    in.width = {30 * s, 10 * s, 10 * s, 10 * s};
+    in.foldsBack = {1, 1, 0, 1};
+    SECTION("sides sewn first") {
+      in.order = {1, 0, 2, 0};
+      const auto o = computePolygonAllowance(in);
+      REQUIRE(o.status.ok());
+      CHECK(isSimplePolygon(o.cut));
+      int pressed = 0, onHemCut = 0;
+      for (const auto& q : o.cut) {
+        if (q[0] < 200 * s || q[1] > -1e-9 * s) continue;
+        const double out = (q - a) | n;
+        if (out > 1e-6 * s) {  // the side's allowance below the hem line, pressed open
+          CHECK(reflectAcross(q, a, b)[1] == Approx(-30 * s).epsilon(1e-9));
+          CHECK(out == Approx(10 * s).epsilon(1e-9));
+          ++pressed;
+        } else if (std::abs(out) <= 1e-6 * s && q[1] == Approx(-30 * s).epsilon(1e-9)) {
+          ++onHemCut;  // the hem stops on the side's seam line
+        }
+      }
+      CHECK(pressed == 1);
+      CHECK(onHemCut == 1);
+    }
+    SECTION("hem sewn first: the hem's side is the mirror of the side's cut line") {
+      in.order = {0, 1, 2, 1};
+      const auto o = computePolygonAllowance(in);
+      REQUIRE(o.status.ok());
+      CHECK(isSimplePolygon(o.cut));
+      int mirrored = 0;
+      for (const auto& q : o.cut)
+        if (q[1] < -1e-9 * s && q[0] > 200 * s) {
+          const Vec2d r(q[0], -q[1]);  // folded up across the hem's seam line y = 0
+          if (((r - a) | n) > 1e-6 * s) {
+            CHECK(((r - a) | n) == Approx(10 * s).epsilon(1e-9));
+            ++mirrored;
+          }
+        }
+      CHECK(mirrored == 1);
+    }
+    SECTION("sewn together: mitred") {
+      in.order = {0, 0, 0, 0};
+      const auto o = computePolygonAllowance(in);
+      REQUIRE(o.status.ok());
+      // The mitre point: the hem's cut line y = -30 meets the side's cut line.
+      const double t = (-30 * s - a[1] - 10 * s * n[1]) / d[1];
+      const Vec2d M = a + n * (10 * s) + d * t;
+      bool found = false;
+      for (const auto& q : o.cut) found = found || (q - M).norm() < 1e-9 * s + 1e-12;
+      CHECK(found);
+    }
   }
 }
 

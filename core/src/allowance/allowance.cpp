@@ -36,7 +36,13 @@ struct Edge {
   AllowanceCorner corner = AllowanceCorner::Mitre;
   bool foldsBack = false;
   bool endsRange = true;
-  std::vector<std::pair<Vec2d, Vec2d>> clips;  // (point, normal)
+  int order = 0;  // construction order of the edge's seam
+  /// A half-plane {x : (x - p)·n <= 0} and the point on its line where the neighbouring
+  /// shape's edge ends: clipped vertices within a rounding of it are moved onto it exactly.
+  struct Clip {
+    Vec2d p, n, shared;
+  };
+  std::vector<Clip> clips;
   std::vector<Vec2d> via;  // boundary vertices between a and b of a merged edge, in order
 };
 
@@ -53,6 +59,15 @@ std::vector<Vec2d> clipHalfPlane(const std::vector<Vec2d>& poly, const Vec2d& p,
     if ((sc < 0 && sq > 0) || (sc > 0 && sq < 0)) out.push_back(c + (q - c) * (sc / (sc - sq)));
   }
   return out;
+}
+
+/// Rounding slack of points computed twice at a corner of allowances totalling `width`.
+double snapDistance(double width) { return 1e-6 * width; }
+
+/// Moves the vertices of `poly` within `d` of `q` onto it.
+void snapTo(std::vector<Vec2d>& poly, const Vec2d& q, double d) {
+  for (auto& p : poly)
+    if ((p - q).norm() <= d) p = q;
 }
 
 /// Adds `poly` as a counter-clockwise exact polygon if it has a non-negligible area and is
@@ -173,7 +188,7 @@ std::vector<Vec2d> cleanRounded(std::vector<Vec2d> p, double tol, const PointSet
 std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<double>& width,
                             const std::vector<AllowanceCorner>& corner,
                             const std::vector<char>& foldsBack, const std::vector<char>& endsRange,
-                            double eps, double straight) {
+                            const std::vector<int>& order, double eps, double straight) {
   std::vector<Edge> edges;
   const size_t n = poly.size();
   for (size_t i = 0; i < n; ++i) {
@@ -185,6 +200,7 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
     e.corner = i < corner.size() ? corner[i] : AllowanceCorner::Mitre;
     e.foldsBack = i < foldsBack.size() && foldsBack[i];
     e.endsRange = endsRange.empty() ? true : (i < endsRange.size() && endsRange[i]);
+    e.order = i < order.size() ? order[i] : 0;
     if (e.len <= eps) {
       if (!edges.empty() && e.endsRange) {
         edges.back().endsRange = true;
@@ -221,7 +237,7 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
       const bool quad = e.w > 0;
       const double tol = quad ? std::min(straight, 0.25 * e.w) : straight;
       // At most 256 edges per merge: each merge re-checks every vertex it dropped.
-      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && e.via.size() < 256) {
+      if (!e.endsRange && e.w == f.w && e.foldsBack == f.foldsBack && e.order == f.order && e.via.size() < 256) {
         const Vec2d chord = f.b - e.a;
         const double cl = chord.norm();
         std::vector<Vec2d> via = e.via;
@@ -267,13 +283,18 @@ void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const Allowanc
     addShape(shapes, {v, p1, p1 + e.d * wmax, p2 + e.d * wmax, p2}, minArea);
     return;
   }
-  // Fold-back (mirrored) corner: only where exactly one of the two edges folds back and the
-  // corner is a range boundary.
-  if (e.endsRange && e.foldsBack != f.foldsBack) {
-    Edge& g = e.foldsBack ? e : f;   // the edge whose allowance folds back
-    Edge& o = e.foldsBack ? f : e;   // its neighbour
+  // Fold-back (mirrored) corner, at a range boundary where one edge's allowance folds back
+  // first: the other's does not fold back, or is sewn later. A seam pressed open before a
+  // hem crosses it is cut so that its pressed allowance ends on the hem's cut line; mitred,
+  // an off-square corner's pressed allowance would overrun that line by about twice the
+  // angle off square times the allowance (1.8 mm on the GarmentCode skirt's hem).
+  const bool eFirst = e.foldsBack && (!f.foldsBack || e.order < f.order);
+  const bool fFirst = f.foldsBack && (!e.foldsBack || f.order < e.order);
+  if (e.endsRange && (eFirst || fFirst)) {
+    Edge& g = eFirst ? e : f;   // the edge whose allowance folds back first
+    Edge& o = eFirst ? f : e;   // its neighbour
     // Direction along g pointing away from the piece side of the corner (beyond v).
-    const Vec2d ahead = e.foldsBack ? e.d : Vec2d(-f.d);
+    const Vec2d ahead = eFirst ? e.d : Vec2d(-f.d);
     auto mirror = [&](const Vec2d& y) { return g.d * (2.0 * (y | g.d)) - y; };
     const Vec2d m = mirror(o.n);  // mirrored neighbour cut line: (x - v)·m <= o.w
     const double sm = m | ahead;  // = sin θ > 0
@@ -287,12 +308,20 @@ void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const Allowanc
     // On the piece side of g's seam line the neighbour's allowance runs up to the point Q
     // where its cut line crosses g's line (the triangle v, Q, neighbour's offset start).
     const double on = o.n | ahead;  // = sin θ > 0
+    // The shapes that meet along g's line from v to Q (the region, the triangle, the
+    // neighbour's clipped quad) must share Q to the last bit: each clip computes it a
+    // rounding apart, and the exact union would keep the crack between them, an antenna
+    // from Q to the corner that the mesher cannot refine.
+    Vec2d Q = v;
     if (o.w > 0 && on > 1e-12) {
-      const Vec2d Q = v + ahead * (o.w / on);
-      addShape(shapes, clipHalfPlane({v, Q, v + o.n * o.w}, v, g.n), minArea);
+      Q = v + ahead * (o.w / on);
+      if (region.size() >= 3 && (region.back() - Q).norm() <= snapDistance(g.w + o.w)) Q = region.back();
+      std::vector<Vec2d> tri = clipHalfPlane({v, Q, v + o.n * o.w}, v, g.n);
+      snapTo(tri, Q, snapDistance(g.w + o.w));
+      addShape(shapes, tri, minArea);
     }
     // The neighbour's allowance stops at g's seam line; beyond it the mirrored region rules.
-    o.clips.emplace_back(v, g.n);
+    o.clips.push_back({v, g.n, Q});
     return;
   }
   const AllowanceCorner type = e.endsRange ? e.corner : AllowanceCorner::Mitre;
@@ -307,12 +336,15 @@ void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const Allowanc
     const double tol = std::min(opt.roundTolerance, 0.25 * wmax);
     const double step = 2.0 * std::acos(std::max(-1.0, 1.0 - tol / wmax));
     const int k = std::max(1, static_cast<int>(std::ceil((a1 - a0) / std::max(step, 1e-3))));
-    std::vector<Vec2d> poly = {v};
-    for (int i = 0; i <= k; ++i) {
+    // The arc ends on the quads' own corners p1 and p2, not on cos/sin of their angles: a
+    // rounding apart, the exact union would keep a crack from there to the corner.
+    std::vector<Vec2d> poly = {v, p1};
+    for (int i = 1; i < k; ++i) {
       const double t = static_cast<double>(i) / k;
       const double a = a0 + t * (a1 - a0), r = e.w + t * (f.w - e.w);
       poly.push_back(v + Vec2d(std::cos(a), std::sin(a)) * r);
     }
+    poly.push_back(p2);
     addShape(shapes, poly, minArea);
     return;
   }
@@ -350,7 +382,10 @@ void addLoopShapes(std::vector<EPolygonWH>& shapes, std::vector<Edge>& edges,
     if (e.w <= 0) continue;
     std::vector<Vec2d> quad = {e.a, e.a + e.n * e.w, e.b + e.n * e.w, e.b};
     quad.insert(quad.end(), e.via.rbegin(), e.via.rend());
-    for (const auto& [p, n] : e.clips) quad = clipHalfPlane(quad, p, n);
+    for (const auto& c : e.clips) {
+      quad = clipHalfPlane(quad, c.p, c.n);
+      snapTo(quad, c.shared, snapDistance(e.w));
+    }
     addShape(shapes, quad, minArea);
   }
 }
@@ -453,11 +488,11 @@ AllowanceOutline computePolygonAllowance(const PolygonAllowanceInput& in, const 
     for (double x : w) wmax = std::max(wmax, x);
     return std::max(1e3 * eps, std::max(0.0, opt.simplify) * wmax);
   };
-  auto outerEdges = makeEdges(in.polygon, in.width, in.corner, in.foldsBack, in.endsRange, eps, straightFor(in.width));
+  auto outerEdges = makeEdges(in.polygon, in.width, in.corner, in.foldsBack, in.endsRange, in.order, eps, straightFor(in.width));
   addLoopShapes(shapes, outerEdges, opt, minArea);
   for (size_t h = 0; h < in.holes.size(); ++h) {
     const std::vector<double> w = h < in.holeWidth.size() ? in.holeWidth[h] : std::vector<double>();
-    auto holeEdges = makeEdges(in.holes[h], w, {}, {}, {}, eps, straightFor(w));
+    auto holeEdges = makeEdges(in.holes[h], w, {}, {}, {}, {}, eps, straightFor(w));
     addLoopShapes(shapes, holeEdges, opt, minArea);
   }
 
@@ -621,12 +656,14 @@ AllowanceOutline computeAllowanceOutline(const Piece& piece, int pieceIndex,
   std::vector<std::vector<double>> width(nl);
   std::vector<std::vector<AllowanceCorner>> corner(nl);
   std::vector<std::vector<char>> folds(nl), ends(nl);
+  std::vector<std::vector<int>> order(nl);
   for (size_t l = 0; l < nl; ++l) {
     const size_t n = piece.boundary[l].vertices.size();
     width[l].assign(n, input.defaultWidth);
     corner[l].assign(n, AllowanceCorner::Mitre);
     folds[l].assign(n, 0);
     ends[l].assign(n, 0);
+    order[l].assign(n, 0);
   }
   // Edges not covered by any spec form free runs; a corner between a spec and a free run
   // (or between two specs) is a range boundary.
@@ -661,6 +698,7 @@ AllowanceOutline computeAllowanceOutline(const Piece& piece, int pieceIndex,
       width[sp.range.loop][e] = sp.width;
       corner[sp.range.loop][e] = sp.corner;
       folds[sp.range.loop][e] = sp.foldsBack;
+      order[sp.range.loop][e] = sp.order;
       owner[sp.range.loop][e] = static_cast<int>(s);
     }
   }
@@ -721,6 +759,7 @@ AllowanceOutline computeAllowanceOutline(const Piece& piece, int pieceIndex,
   pin.width = width[outerLoop];
   pin.corner = corner[outerLoop];
   pin.foldsBack = folds[outerLoop];
+  pin.order = order[outerLoop];
   pin.endsRange = ends[outerLoop];
   for (size_t l = 0; l < nl; ++l) {
     if (static_cast<int>(l) == outerLoop) continue;

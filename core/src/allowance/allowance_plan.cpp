@@ -129,6 +129,7 @@ AllowancePlan allowanceSpecsFromPlan(const Garment& garment, const ResolvedPlan&
         sp.range = r;
         sp.width = w;
         sp.foldsBack = back;
+        sp.order = static_cast<int>(oi);
         out.pieces[r.piece].allowance.specs.push_back(sp);
         SeamBand b;
         b.operation = static_cast<int>(oi);

@@ -10,7 +10,8 @@
 //  - where a seam type folds its allowance back onto the seam line (hems, pressed
 //    allowances) the corner is the "mirrored corner": the allowance's side is the mirror,
 //    across the folding edge's seam line, of the neighbouring edge's cut line, so that the
-//    folded allowance lies flush with its neighbour;
+//    folded allowance lies flush with its neighbour; where both fold back (a seam pressed
+//    open, then a hem across it), the one sewn first is the mirrored one;
 //  - cut-on-fold pieces are mirrored across their fold line to make the full cut piece.
 // The outline is the exact (CGAL Epeck) union of the piece polygon with one quad per
 // offset edge and one wedge per convex corner, so it is a simple polygon by construction
@@ -43,6 +44,10 @@ struct AllowanceSpec {
   /// The seam type folds this allowance back onto the seam line (hem, pressed allowance):
   /// the corners at both ends of the range get the mirrored ("fold-back") shape.
   bool foldsBack = false;
+  /// Construction order of the operation sewing this run (its index in the plan, >= 0).
+  /// Where two fold-back allowances meet at a corner, the one sewn first is pressed first
+  /// and gets the mirrored corner against the other's cut line; equal orders are mitred.
+  int order = 0;
 };
 
 /// Everything the outline of one piece needs, as plain data.
@@ -104,13 +109,15 @@ AllowanceOutline computeAllowanceOutline(const Piece& piece, int pieceIndex,
 /// edge (edge i joins poly[i] and poly[i+1 mod n]), per-edge corner treatment at the edge's
 /// end vertex and fold-back flags. Used by computeAllowanceOutline and by stress tests.
 /// `endsRange[i]` says whether edge i is the last edge of a spec (else its end corner is a
-/// curve join and uses Mitre). Empty `corner`/`foldsBack`/`endsRange` mean defaults.
+/// curve join and uses Mitre). `order[i]` is the construction order of edge i's seam (see
+/// AllowanceSpec::order). Empty `corner`/`foldsBack`/`endsRange`/`order` mean defaults.
 struct PolygonAllowanceInput {
   std::vector<Vec2d> polygon;
   std::vector<double> width;
   std::vector<AllowanceCorner> corner;
   std::vector<char> foldsBack;
   std::vector<char> endsRange;
+  std::vector<int> order;
   std::vector<std::vector<Vec2d>> holes;       ///< clockwise, piece on the left
   std::vector<std::vector<double>> holeWidth;  ///< per hole edge (empty = 0)
   std::optional<std::array<Vec2d, 2>> fold;    ///< mirror line (cut on fold)
