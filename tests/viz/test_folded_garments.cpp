@@ -11,6 +11,7 @@
 #include "trueseams/fixtures/shirt.h"
 #include "trueseams/lift/lift.h"
 #include "trueseams/lift/surface.h"
+#include "trueseams/validate/thread_set.h"
 #include "trueseams/validate/triangle_soup.h"
 #include "trueseams/validate/validation.h"
 
@@ -175,12 +176,25 @@ namespace {
 /// A new user's three-line plan in `dir`: the GarmentCode skirt in `data` (its OBJ and
 /// pattern JSON, in cm) and one default seam, `seam` being that JSON object's members.
 /// Returns the plan's path.
-std::string writeSkirtPlan(const std::string& dir, const std::string& data, const std::string& seam) {
+/// The GarmentCode skirt's folder (real data beside the checkout), or "" with a warning.
+std::string skirtData() {
+  const std::string data = std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt";
+  if (std::filesystem::exists(data)) return data;
+  WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
+  return "";
+}
+
+/// The new user's plan for the skirt: its OBJ and a pattern JSON, one default seam, and the
+/// operations given (a JSON array's contents, or none).
+std::string writeSkirtPlan(const std::string& dir, const std::string& data, const std::string& seam,
+                           const std::string& operations = "", const std::string& pattern = "skirt_maya_coords.json") {
   const std::string plan = dir + "/plan.json";
   std::ofstream out(plan);
   out << "{\"format\": \"trueseams/1\",\n \"garment\": {\"mesh\": \"" << data
-      << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data
-      << "/skirt_maya_coords.json\"},\n \"defaults\": {\"seam\": {" << seam << "}}}\n";
+      << "/skirt_maya_coords_sim.obj\", \"mesh_units\": \"cm\", \"pattern\": \"" << data << "/" << pattern
+      << "\"},\n \"defaults\": {\"seam\": {" << seam << "}}";
+  if (!operations.empty()) out << ",\n \"operations\": [" << operations << "]";
+  out << "}\n";
   return plan;
 }
 
@@ -194,11 +208,8 @@ TEST_CASE("every seam type but the binding sews the GarmentCode skirt's side sea
   // layers there (22 k intersecting pairs; fold/sew.cpp foldNode, §5.3), and the over-ply
   // stopped short of the waist edge (28; locate's sliver). Bindings need a binding strip:
   // see the next test.
-  const std::string data = std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt";
-  if (!std::filesystem::exists(data)) {
-    WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
-    return;
-  }
+  const std::string data = skirtData();
+  if (data.empty()) return;
   const std::string dir = tempFolder("skirt_seam_types");
   int cases = 0;
   for (const auto& t : defaultCatalog().seamTypes) {
@@ -231,15 +242,65 @@ TEST_CASE("every seam type but the binding sews the GarmentCode skirt's side sea
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("the GarmentCode skirt hemmed by its panels' bottom edges: the hems are sewn across the side seams",
+          "[fold][stitch][validate][slow]") {
+  // The hem is one cyclic side of two chunks (front edge 2, back edge 2) whose closing
+  // point lies on a side seam. That seam's threads, folded by the hem, have points either
+  // side of the closing point (σ ≈ 0 and σ ≈ 5.3 m): joined, one segment spanned the whole
+  // hem and every repeat "touched an earlier seam's thread" (EFb sewed none of its 2,138).
+  const std::string data = skirtData();
+  if (data.empty()) return;
+  const std::string dir = tempFolder("skirt_hems");
+  for (const std::string hem : {"EFa 6.02.01", "EFb 6.03.01"}) {
+    INFO(hem);
+    // Panel edges need the pattern the OBJ was simulated from.
+    const std::string plan = writeSkirtPlan(dir, data, "\"type\": \"SSa 1.01\"",
+                                            "{\"op\": \"hem\", \"type\": \"" + hem +
+                                                "\", \"side\": [{\"panel\": \"front\", \"edge\": 2}, "
+                                                "{\"panel\": \"back\", \"edge\": 2}]}",
+                                            "skirt_maya_coords_43c729a.json");
+    JobLoadResult jr = loadJob(plan);
+    INFO(jr.status.message);
+    REQUIRE(jr.status.ok());
+    ApplyOptions ao;
+    FoldedCase f{jr.job, prepareFabric(jr.job, ao), {}};
+    INFO(f.prepared.status.message);
+    REQUIRE(f.prepared.status.ok());
+    const stitch::OperationStitching* sewn = nullptr;
+    for (const auto& o : f.prepared.stitching.operations)
+      if (f.prepared.resolved.operations.at(f.prepared.sewing.operations.at(o.operation).operation).op.kind ==
+          OperationKind::EdgeFinish)
+        sewn = &o;
+    REQUIRE(sewn);
+    for (const auto& w : sewn->warnings) UNSCOPED_INFO(w);
+    CHECK(sewn->repeats > 2100);  // of 2,138 along the 5.35 m hem at 2.5 mm
+    if (hem != "EFa 6.02.01") continue;
+    // The raw edge hem validates clean, threads included.
+    f.lifted = liftFabric(f.prepared, ao);
+    REQUIRE(f.lifted.status.ok());
+    const std::string out = dir + "/out";
+    REQUIRE(writeApplyOutputs(out, f.job, f.prepared, f.lifted).ok());
+    validate::TriangleSoup soup;
+    REQUIRE(validate::readTriangleSoup(out + "/fabric.ply", soup).ok());
+    validate::ThreadSet threads;
+    REQUIRE(validate::readThreadSet(out + "/threads.obj", threads).ok());
+    validate::ValidationOptions vo;
+    vo.thickness = jr.job.plan.fabrics.at(0).thickness;
+    const validate::ValidationResult r = validate::validateMesh(soup, vo, &threads);
+    REQUIRE(r.status.ok());
+    CHECK(r.intersectingPairs == 0);
+    CHECK(r.threadFabricCrossings == 0);
+    CHECK(r.threadThreadCrossings == 0);
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("a bound seam whose binding side is a whole piece is refused at once, naming the rule", "[fold]") {
   // BSa wraps a strip round the bound ply's raw edge, the strip taken whole: on the skirt's
   // side seams the "strip" is the 2.4 m back panel (585 s, 1.8 GB, 27 k intersecting pairs
   // before this rule).
-  const std::string data = std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt";
-  if (!std::filesystem::exists(data)) {
-    WARN("../shared/data/garmentcode-skirt is not beside the checkout: skipped");
-    return;
-  }
+  const std::string data = skirtData();
+  if (data.empty()) return;
   const std::string dir = tempFolder("skirt_binding");
   JobLoadResult jr = loadJob(writeSkirtPlan(dir, data, "\"type\": \"BSa 3.01.01\""));
   INFO(jr.status.message);
