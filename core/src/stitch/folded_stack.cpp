@@ -56,7 +56,7 @@ FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperatio
         a = std::min(a, tri.p[k][0]);
         b = std::max(b, tri.p[k][0]);
       }
-      if (b - a > 0.5 * (hi_ - lo_)) continue;
+      if (spansJoin(a, b)) continue;
       for (int axis : {1, 2}) {
         double l = tri.p[0][axis], h = l;
         for (int k = 1; k < 3; ++k) {

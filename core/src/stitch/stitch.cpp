@@ -463,11 +463,9 @@ class OperationStitcher {
         }
         // The seamline frame is mirrored: the right side is −rightNormal (folded_stack.h).
         const Vec3d x = p.anchor.bary[0] * a + p.anchor.bary[1] * b + p.anchor.bary[2] * c - p.anchor.offset * rightNormal(a, b, c);
-        // On a cyclic side, two points either side of its closing point come at σ ≈ 0 and
-        // σ ≈ its length: the segment between them would span the whole seam and touch
-        // every repeat (the stack drops such triangles for the same reason).
-        const bool spansJoin = havePrev && std::abs(x[0] - prev[0]) > 0.5 * (stack_.sigmaMax() - stack_.sigmaMin());
-        if (havePrev && !spansJoin) out.push_back({-1 - static_cast<int>(t), prev, x, 0, 0, false, false});
+        // Joined across a cyclic side's closing point, the segment would span the whole
+        // seam and touch every repeat.
+        if (havePrev && !stack_.spansJoin(prev[0], x[0])) out.push_back({-1 - static_cast<int>(t), prev, x, 0, 0, false, false});
         prev = x;
         havePrev = true;
       }

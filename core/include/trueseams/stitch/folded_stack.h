@@ -6,6 +6,7 @@
 // line through the stack; `cast` returns every layer it crosses, with the fabric point there.
 // This is the paper's ray casting "around the puncturing coordinates": the folded geometry
 // of both sides is one continuum in seamline space, so no layer bookkeeping is needed.
+#include <cmath>
 #include <vector>
 
 #include "trueseams/fabric/fabric_mesh.h"
@@ -56,6 +57,11 @@ class FoldedStack {
   int triangleCount() const { return static_cast<int>(tris_.size()); }
   double sigmaMin() const { return lo_; }
   double sigmaMax() const { return hi_; }
+
+  /// σ from `a` to `b` crosses a cyclic side's closing point, where its fabric comes at
+  /// σ ≈ 0 and σ ≈ its length: they are more than half the stack's σ range apart. Nothing
+  /// of the stack (a triangle, a thread segment) runs straight between such points.
+  bool spansJoin(double a, double b) const { return std::abs(b - a) > 0.5 * (hi_ - lo_); }
 
  private:
   struct Tri {
