@@ -173,9 +173,6 @@ TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections 
 
 namespace {
 
-/// A new user's three-line plan in `dir`: the GarmentCode skirt in `data` (its OBJ and
-/// pattern JSON, in cm) and one default seam, `seam` being that JSON object's members.
-/// Returns the plan's path.
 /// The GarmentCode skirt's folder (real data beside the checkout), or "" with a warning.
 std::string skirtData() {
   const std::string data = std::string(TRUESEAMS_SOURCE_DIR) + "/../shared/data/garmentcode-skirt";
@@ -184,8 +181,10 @@ std::string skirtData() {
   return "";
 }
 
-/// The new user's plan for the skirt: its OBJ and a pattern JSON, one default seam, and the
-/// operations given (a JSON array's contents, or none).
+/// A new user's three-line plan in `dir`: the GarmentCode skirt in `data` (its OBJ and
+/// `pattern` JSON, in cm) and one default seam, `seam` being that JSON object's members;
+/// `operations`, when given, is the contents of the plan's operations array.
+/// Returns the plan's path.
 std::string writeSkirtPlan(const std::string& dir, const std::string& data, const std::string& seam,
                            const std::string& operations = "", const std::string& pattern = "skirt_maya_coords.json") {
   const std::string plan = dir + "/plan.json";
