@@ -349,6 +349,38 @@ TEST_CASE("fold-back corner: the hem's side is the mirror of the neighbour's cut
   CHECK(orect.area == Approx(220.0 * 140.0).epsilon(1e-12));
 }
 
+TEST_CASE("a mirrored corner copies its neighbour's cut line only as far as the neighbour runs straight",
+          "[allowance]") {
+  // A shoulder (10 mm, pressed open, sewn first) and a neckline turning 43° on from it
+  // (10 mm, a hem sewn later). The mirrored end of the shoulder's allowance reaches 25.4 mm
+  // along it: along a 100 mm straight neckline it is cut mirrored, along a 10 mm first
+  // segment of a curve it is mitred (the mirror of a line the curve leaves at once).
+  for (const double s : {1e-3, 1.0, 1e3}) {
+    for (const double len : {100.0, 10.0}) {
+      INFO("scale " << s << ", neighbour " << len << " mm");
+      const double a = 43 * M_PI / 180, c = std::cos(a), sn = std::sin(a);
+      const Vec2d v(100 * s, 0), p2 = v + Vec2d(c, sn) * (len * s);
+      PolygonAllowanceInput in;
+      in.polygon = {{0, 0}, v, p2, {p2[0], 80 * s}, {0, 80 * s}};
+      in.width = {10 * s, 10 * s, 0, 0, 0};
+      in.foldsBack = {1, 1, 0, 0, 0};
+      in.order = {0, 1, 0, 0, 0};
+      const auto o = computePolygonAllowance(in);
+      REQUIRE(o.status.ok());
+      CHECK(isSimplePolygon(o.cut));
+      // On the shoulder's cut line y = -10: the mitre point, or the mirrored end.
+      const Vec2d mitre(v[0] + 10 * s * (1 - c) / sn, -10 * s), mirrored(v[0] + 10 * s * (1 + c) / sn, -10 * s);
+      bool hasMitre = false, hasMirror = false;
+      for (const auto& q : o.cut) {
+        hasMitre = hasMitre || (q - mitre).norm() < 1e-9 * s;
+        hasMirror = hasMirror || (q - mirrored).norm() < 1e-9 * s;
+      }
+      CHECK(hasMirror == (len == 100.0));
+      CHECK(hasMitre == (len == 10.0));
+    }
+  }
+}
+
 TEST_CASE("cut on fold mirrors the half piece", "[allowance]") {
   // Half front: fold along x = 0 (the left edge, edge 3 from (0,100) to (0,0)).
   PolygonAllowanceInput in;

@@ -290,14 +290,18 @@ void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const Allowanc
   // angle off square times the allowance (1.8 mm on the GarmentCode skirt's hem).
   const bool eFirst = e.foldsBack && (!f.foldsBack || e.order < f.order);
   const bool fFirst = f.foldsBack && (!e.foldsBack || f.order < e.order);
-  if (e.endsRange && (eFirst || fFirst)) {
-    Edge& g = eFirst ? e : f;   // the edge whose allowance folds back first
-    Edge& o = eFirst ? f : e;   // its neighbour
-    // Direction along g pointing away from the piece side of the corner (beyond v).
-    const Vec2d ahead = eFirst ? e.d : Vec2d(-f.d);
-    auto mirror = [&](const Vec2d& y) { return g.d * (2.0 * (y | g.d)) - y; };
-    const Vec2d m = mirror(o.n);  // mirrored neighbour cut line: (x - v)·m <= o.w
-    const double sm = m | ahead;  // = sin θ > 0
+  Edge& g = eFirst ? e : f;  // the edge whose allowance folds back first
+  Edge& o = eFirst ? f : e;  // its neighbour
+  // Direction along g pointing away from the piece side of the corner (beyond v).
+  const Vec2d ahead = eFirst ? e.d : Vec2d(-f.d);
+  const Vec2d m = g.d * (2.0 * (o.n | g.d)) - o.n;  // mirrored neighbour cut line: (x - v)·m <= o.w
+  const double sm = m | ahead;                       // = sin θ > 0
+  // The mirror copies the neighbour's cut line as a straight line: it holds as far as the
+  // neighbour runs straight. A corner whose mirrored end would reach further along g than
+  // that (a neckline curving on from a shoulder seam at 137°: a 22 mm spur along a 15 mm
+  // first segment) is mitred instead.
+  const double spur = sm > 1e-12 ? std::max(o.w, o.w - g.w * (g.n | m)) / sm : std::numeric_limits<double>::infinity();
+  if (e.endsRange && (eFirst || fFirst) && spur <= o.len) {
     // Beyond the mitre limit the mirrored corner is cut square like a mitre: a neighbour
     // leaving almost straight on would mirror into a long thin spur.
     const double limit = std::max(1.0, opt.mitreLimit) * std::max(g.w, o.w);
