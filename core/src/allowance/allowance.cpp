@@ -267,9 +267,29 @@ std::vector<Edge> makeEdges(const std::vector<Vec2d>& poly, const std::vector<do
   return merged;
 }
 
-/// The corner shape between edge e (arriving at v) and edge f (leaving v), convex corners only.
-void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const AllowanceOptions& opt,
-               double minArea) {
+/// How far the loop runs straight from the corner at the end of edges[i] (back: along
+/// edges i, i−1, …) or at its start (on: along i, i+1, …), within `tol` of that edge's
+/// line, mm.
+double straightRun(const std::vector<Edge>& edges, size_t i, bool on, double tol) {
+  const size_t m = edges.size();
+  const Edge& first = edges[i];
+  const Vec2d v = on ? first.a : first.b;
+  const Vec2d d = on ? first.d : Vec2d(-first.d);
+  double run = 0;
+  for (size_t k = 0; k < m; ++k) {
+    const Edge& x = edges[on ? (i + k) % m : (i + m - k) % m];
+    const Vec2d r = (on ? x.b : x.a) - v;
+    if (std::abs(cross(d, r)) > tol || (r | d) <= run) break;  // leaves the line, or turns back
+    run = r | d;
+  }
+  return run;
+}
+
+/// The corner shape between edge e (arriving at v) and edge f (leaving v), convex corners
+/// only. `straightBack` and `straightOn`: how far the loop runs straight from v along e
+/// and along f (straightRun), mm.
+void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, double straightBack, double straightOn,
+               const AllowanceOptions& opt, double minArea) {
   const Vec2d v = e.b;
   const double s = cross(e.d, f.d);  // sin of the turning angle, > 0 at convex corners
   const double c = e.d | f.d;
@@ -298,10 +318,10 @@ void addCorner(std::vector<EPolygonWH>& shapes, Edge& e, Edge& f, const Allowanc
   const double sm = m | ahead;                       // = sin θ > 0
   // The mirror copies the neighbour's cut line as a straight line: it holds as far as the
   // neighbour runs straight. A corner whose mirrored end would reach further along g than
-  // that (a neckline curving on from a shoulder seam at 137°: a 22 mm spur along a 15 mm
-  // first segment) is mitred instead.
+  // that (a neckline curving on from a pressed shoulder at 137°: a 25 mm spur where the
+  // curve leaves its first 15 mm segment's line) is mitred instead.
   const double spur = sm > 1e-12 ? std::max(o.w, o.w - g.w * (g.n | m)) / sm : std::numeric_limits<double>::infinity();
-  if (e.endsRange && (eFirst || fFirst) && spur <= o.len) {
+  if (e.endsRange && (eFirst || fFirst) && spur <= (eFirst ? straightOn : straightBack)) {
     // Beyond the mitre limit the mirrored corner is cut square like a mitre: a neighbour
     // leaving almost straight on would mirror into a long thin spur.
     const double limit = std::max(1.0, opt.mitreLimit) * std::max(g.w, o.w);
@@ -381,7 +401,15 @@ void addLoopShapes(std::vector<EPolygonWH>& shapes, std::vector<Edge>& edges,
                    const AllowanceOptions& opt, double minArea) {
   const size_t m = edges.size();
   if (m < 2) return;
-  for (size_t i = 0; i < m; ++i) addCorner(shapes, edges[i], edges[(i + 1) % m], opt, minArea);
+  double wmax = 0;
+  for (const auto& e : edges) wmax = std::max(wmax, e.w);
+  // A hundredth of the allowances off the line (0.2 mm at 10 + 10 mm): still flush when pressed.
+  const double tol = 0.01 * 2 * wmax;
+  for (size_t i = 0; i < m; ++i) {
+    const size_t j = (i + 1) % m;
+    addCorner(shapes, edges[i], edges[j], straightRun(edges, i, false, tol), straightRun(edges, j, true, tol), opt,
+              minArea);
+  }
   for (const auto& e : edges) {
     if (e.w <= 0) continue;
     std::vector<Vec2d> quad = {e.a, e.a + e.n * e.w, e.b + e.n * e.w, e.b};
