@@ -4,10 +4,10 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
-#include <nlopt.hpp>
 #include <unordered_map>
 
 #include "trueseams/util/error.h"
+#include "trueseams/util/lbfgs.h"
 #include "trueseams/util/parallel.h"
 
 namespace trueseams {
@@ -33,7 +33,6 @@ struct Field {
   std::vector<Vec3d> gapDir;
   std::vector<double> gapBound;
   std::vector<Vec3d> unit;       // current unit normal per unknown
-  std::vector<Vec3d> gradN;      // scratch: gradient wrt N per unknown
   std::vector<double> lambda;    // multiplier per edge
   std::vector<double> gapLambda; // multiplier per facing-sheet constraint
 
@@ -49,7 +48,10 @@ struct Field {
 
 /// One connected part of the region (unknowns joined by constrained edges with both ends
 /// in the region) and the augmented Lagrangian of its current outer iteration, the data
-/// of the nlopt callback. Its edges include those to fixed normals outside the region.
+/// of the L-BFGS objective. Its edges include those to fixed normals outside the region.
+/// The objective reads a compact copy of the part's data (local indices, the fixed normals
+/// beside it, the multipliers of the iteration): on the Field's arrays, indexed by unknown,
+/// a part's entries lie scattered among the whole problem's.
 struct Part {
   Field* field = nullptr;
   std::vector<int> vars;         // unknowns optimised, ascending
@@ -60,61 +62,121 @@ struct Part {
   int evaluations = 0;
   int iterations = 0;
 
-  void normalise(const double* x) {
-    Field& f = *field;
+  /// Edge j of `edges`, locally: a is an entry of vars; b one too, or ~b indexes `fixed`.
+  struct LocalEdge {
+    int a, b;
+    double chord2, scale;
+  };
+  std::vector<LocalEdge> local;
+  std::vector<Vec3d> fixed;      // normals outside the region at the far end of an edge
+  std::vector<Vec3d> reference, unit, gradN;  // per entry of vars
+  std::vector<double> lambda;    // per entry of edges, this iteration
+  std::vector<int> gapVar;       // per entry of gaps: entry of vars, direction, bound, multiplier
+  std::vector<Vec3d> gapDir;
+  std::vector<double> gapBound, gapLambda;
+
+  /// Builds the compact copy from the Field (after vars, edges and gaps are set, and
+  /// whenever the normals outside the part may have changed).
+  void localise() {
+    const Field& f = *field;
+    std::unordered_map<int, int> entry;  // unknown -> entry of vars
+    entry.reserve(2 * vars.size());
+    for (size_t k = 0; k < vars.size(); ++k) entry.emplace(vars[k], static_cast<int>(k));
+    local.clear();
+    fixed.clear();
+    for (int e : edges) {
+      int u = f.problem->edges[e][0], v = f.problem->edges[e][1];
+      if (!entry.count(u)) std::swap(u, v);  // the squared chord is symmetric
+      int b;
+      if (auto it = entry.find(v); it != entry.end()) {
+        b = it->second;
+      } else {
+        b = ~static_cast<int>(fixed.size());
+        fixed.push_back(f.unit[v]);
+      }
+      local.push_back({entry.at(u), b, f.chord[e] * f.chord[e], f.scale[e]});
+    }
+    reference.resize(vars.size());
+    unit.resize(vars.size());
+    gradN.resize(vars.size());
     for (size_t k = 0; k < vars.size(); ++k) {
-      const int i = vars[k];
+      reference[k] = f.reference[vars[k]];
+      unit[k] = f.unit[vars[k]];
+    }
+    gapVar.clear();
+    gapDir.clear();
+    gapBound.clear();
+    for (int g : gaps) {
+      gapVar.push_back(entry.at(f.gapVar[g]));
+      gapDir.push_back(f.gapDir[g]);
+      gapBound.push_back(f.gapBound[g]);
+    }
+    copyMultipliers();
+  }
+
+  /// The Field's multipliers of this part's constraints into the compact copy.
+  void copyMultipliers() {
+    const Field& f = *field;
+    lambda.resize(edges.size());
+    for (size_t j = 0; j < edges.size(); ++j) lambda[j] = f.lambda[edges[j]];
+    gapLambda.resize(gaps.size());
+    for (size_t j = 0; j < gaps.size(); ++j) gapLambda[j] = f.gapLambda[gaps[j]];
+  }
+
+  /// Unit normals of x into the compact copy (and ‖x‖ into norm).
+  void normaliseLocal(const double* x) {
+    for (size_t k = 0; k < vars.size(); ++k) {
       Vec3d v(x[3 * k], x[3 * k + 1], x[3 * k + 2]);
       double l = v.norm();
-      if (!(l > 1e-300)) { v = f.reference[i]; l = 1; }
+      if (!(l > 1e-300)) { v = reference[k]; l = 1; }
       norm[k] = l;
-      f.unit[i] = v / l;
+      unit[k] = v / l;
     }
   }
 
+  /// Unit normals of x into the Field.
+  void normalise(const double* x) {
+    normaliseLocal(x);
+    for (size_t k = 0; k < vars.size(); ++k) field->unit[vars[k]] = unit[k];
+  }
+
+  /// The subproblem's augmented Lagrangian at x, and its gradient into grad (never null).
   double value(const double* x, double* grad) {
-    Field& fd = *field;
     ++evaluations;
-    normalise(x);
+    normaliseLocal(x);
     double f = 0;
-    for (int i : vars) {
-      const Vec3d d = fd.unit[i] - fd.reference[i];
+    for (size_t k = 0; k < vars.size(); ++k) {
+      const Vec3d d = unit[k] - reference[k];
       f += d.sqrnorm();
-      fd.gradN[i] = 2.0 * d;
+      gradN[k] = 2.0 * d;
     }
-    for (int e : edges) {
-      const double s = fd.lambda[e] + rho * fd.constraint(e);
+    for (size_t j = 0; j < local.size(); ++j) {
+      const LocalEdge& le = local[j];
+      const Vec3d diff = unit[le.a] - (le.b >= 0 ? unit[le.b] : fixed[~le.b]);
+      const double s = lambda[j] + rho * ((diff.sqrnorm() - le.chord2) * le.scale);
       if (s <= 0) continue;
       // (ρ/2)·max(0, g + λ/ρ)²: value s²/(2ρ), gradient s·∇g.
       f += 0.5 * s * s / rho;
-      const auto& ed = fd.problem->edges[e];
-      const Vec3d dg = (2.0 * fd.scale[e] * s) * (fd.unit[ed[0]] - fd.unit[ed[1]]);
-      if (fd.inRegion[ed[0]]) fd.gradN[ed[0]] += dg;
-      if (fd.inRegion[ed[1]]) fd.gradN[ed[1]] -= dg;
+      const Vec3d dg = (2.0 * le.scale * s) * diff;
+      gradN[le.a] += dg;
+      if (le.b >= 0) gradN[le.b] -= dg;
     }
-    for (int g : gaps) {
-      const double s = fd.gapLambda[g] + rho * fd.gapConstraint(g);
+    for (size_t j = 0; j < gapVar.size(); ++j) {
+      const double s = gapLambda[j] + rho * ((unit[gapVar[j]] | gapDir[j]) - gapBound[j]);
       if (s <= 0) continue;
       f += 0.5 * s * s / rho;
-      fd.gradN[fd.gapVar[g]] += s * fd.gapDir[g];
+      gradN[gapVar[j]] += s * gapDir[j];
     }
-    if (grad) {
-      // Chain rule through N = x/‖x‖: project out the radial part, divide by ‖x‖.
-      for (size_t k = 0; k < vars.size(); ++k) {
-        const int i = vars[k];
-        const Vec3d g = (fd.gradN[i] - OpenMesh::dot(fd.gradN[i], fd.unit[i]) * fd.unit[i]) / norm[k];
-        grad[3 * k] = g[0];
-        grad[3 * k + 1] = g[1];
-        grad[3 * k + 2] = g[2];
-      }
+    // Chain rule through N = x/‖x‖: project out the radial part, divide by ‖x‖.
+    for (size_t k = 0; k < vars.size(); ++k) {
+      const Vec3d g = (gradN[k] - OpenMesh::dot(gradN[k], unit[k]) * unit[k]) / norm[k];
+      grad[3 * k] = g[0];
+      grad[3 * k + 1] = g[1];
+      grad[3 * k + 2] = g[2];
     }
     return f;
   }
 };
-
-double nloptCallback(unsigned n, const double* x, double* grad, void* data) {
-  return static_cast<Part*>(data)->value(x, grad);
-}
 
 }  // namespace
 
@@ -254,7 +316,6 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     al.scale[e] = 1.0 / (2 * std::max(al.chord[e], 1e-3));
   }
   al.unit.resize(n);
-  al.gradN.resize(n);
   al.inRegion.assign(n, 0);
   al.lambda.assign(m, 0.0);
 
@@ -369,6 +430,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     for (int e : part.edges) al.lambda[e] = 0;
     for (int g : part.gaps) al.gapLambda[g] = 0;
     part.norm.assign(part.vars.size(), 1.0);
+    part.localise();
     std::vector<double> x(3 * part.vars.size());
     for (size_t k = 0; k < part.vars.size(); ++k)
       for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[part.vars[k]][c];
@@ -379,27 +441,18 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       for (int g : part.gaps) w = std::max(w, gapWeight * gapViolation(al.unit, g));
       return w;
     };
-    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
-    opt.set_min_objective(nloptCallback, &part);
-    opt.set_maxeval(options.maxInnerEvaluations);
-    // nlopt sizes the L-BFGS history from a memory budget (hundreds of vectors at this
-    // size), which makes each iteration cost O(history · unknowns); a short history is the
-    // usual choice and measured several times faster here.
-    opt.set_vector_storage(static_cast<unsigned>(options.lbfgsHistory));
-    opt.set_ftol_rel(1e-12);
-    opt.set_xtol_rel(1e-10);
+    LbfgsOptions lbfgs;
+    lbfgs.history = options.lbfgsHistory;
+    lbfgs.maxEvaluations = options.maxInnerEvaluations;
     part.rho = 10.0;
     double previous = partWorst(), best = previous;
     int stalledFor = 0, restarts = 0;
     for (int it = 0; it < options.maxIterations; ++it) {
       ++part.iterations;
-      double fval = 0;
-      try {
-        opt.optimize(x, fval);
-      } catch (const nlopt::roundoff_limited&) {
-        // x holds the best point found; the outer loop decides whether it is good enough.
-      } catch (const std::runtime_error&) {
-      }
+      part.copyMultipliers();
+      // x holds the best point found; the outer loop decides whether it is good enough.
+      minimizeLbfgs(static_cast<int>(x.size()), x.data(),
+                    [&](const double* xs, double* grad) { return part.value(xs, grad); }, lbfgs);
       part.normalise(x.data());
       for (size_t k = 0; k < part.vars.size(); ++k)
         for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[part.vars[k]][c];  // keep ‖x‖ = 1

@@ -26,7 +26,8 @@
 // constraint a dense gradient of all unknowns (O(constraints × unknowns) per evaluation),
 // so neither scales to tens of thousands of normals. We run the augmented Lagrangian
 // (Powell–Hestenes–Rockafellar, for inequalities) ourselves, with sparse constraint
-// gradients, and minimise each subproblem with nlopt's L-BFGS (NLOPT_LD_LBFGS). Unknowns
+// gradients, and minimise each subproblem with L-BFGS (util/lbfgs.h: nlopt's own spent 2.5x
+// the objective's time in its vector algebra here; ours halves the sweatshirt's solve). Unknowns
 // are unconstrained 3-vectors x_i, N_i = x_i / ‖x_i‖ (no pole, no chart switching).
 // Constraints are evaluated in the chord form ‖N_v − N_w‖ ≤ 2 sin(θ_max/2), which is the
 // same set as the angle form and smooth where the normals agree.

@@ -1,0 +1,80 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "trueseams/util/lbfgs.h"
+
+using namespace trueseams;
+
+namespace {
+
+/// The extended Rosenbrock function (pairs (x_{2i}, x_{2i+1})), minimum 0 at all ones,
+/// scaled by `s` (the minimiser does not move with s).
+double rosenbrock(int n, const double* x, double* g, double s) {
+  double f = 0;
+  for (int i = 0; i + 1 < n; i += 2) {
+    const double a = 1 - x[i], b = x[i + 1] - x[i] * x[i];
+    f += s * (a * a + 100 * b * b);
+    g[i] = s * (-2 * a - 400 * x[i] * b);
+    g[i + 1] = s * 200 * b;
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("L-BFGS finds the minimum of the extended Rosenbrock function, whatever the objective's scale", "[util]") {
+  const int n = 100;
+  for (double s : {1e-3, 1.0, 1e3}) {
+    INFO("objective scaled by " << s);
+    std::vector<double> x(n);
+    for (int i = 0; i < n; ++i) x[i] = i % 2 ? 1.0 : -1.2;  // the classic start
+    LbfgsOptions o;
+    o.maxEvaluations = 2000;
+    o.ftolRel = 0;
+    o.xtolRel = 0;
+    const LbfgsResult r = minimizeLbfgs(n, x.data(), [&](const double* p, double* g) { return rosenbrock(n, p, g, s); }, o);
+    CHECK(r.evaluations <= o.maxEvaluations);
+    CHECK(r.value <= 1e-16 * s * n);
+    for (double v : x) CHECK(std::abs(v - 1) < 1e-6);
+  }
+}
+
+TEST_CASE("L-BFGS within its budget: never more evaluations than allowed, never a worse point than the start", "[util]") {
+  // An ill-conditioned quadratic (condition number 1e6) that a few evaluations cannot solve.
+  const int n = 50;
+  auto f = [&](const double* x, double* g) {
+    double v = 0;
+    for (int i = 0; i < n; ++i) {
+      const double w = std::pow(1e6, double(i) / (n - 1));
+      v += 0.5 * w * (x[i] - 1) * (x[i] - 1);
+      g[i] = w * (x[i] - 1);
+    }
+    return v;
+  };
+  std::vector<double> g(n);
+  for (int budget : {1, 2, 5, 17, 60}) {
+    INFO("budget " << budget);
+    std::vector<double> x(n, 0.0);
+    const double start = f(x.data(), g.data());
+    LbfgsOptions o;
+    o.maxEvaluations = budget;
+    int calls = 0;
+    const LbfgsResult r = minimizeLbfgs(n, x.data(), [&](const double* p, double* gr) { ++calls; return f(p, gr); }, o);
+    CHECK(calls == r.evaluations);
+    CHECK(r.evaluations <= budget);
+    CHECK(r.value <= start);
+    CHECK(f(x.data(), g.data()) == Approx(r.value));  // x is the point whose value is returned
+    if (budget > 1) CHECK(r.value < start);
+  }
+}
+
+TEST_CASE("L-BFGS stops at once on a zero gradient and leaves x alone", "[util]") {
+  std::vector<double> x{2.0, -3.0};
+  const LbfgsResult r = minimizeLbfgs(2, x.data(), [](const double*, double* g) { g[0] = g[1] = 0; return 5.0; });
+  CHECK(r.stop == LbfgsResult::Stop::ZeroGradient);
+  CHECK(r.evaluations == 1);
+  CHECK(x[0] == 2.0);
+  CHECK(x[1] == -3.0);
+}
