@@ -27,7 +27,8 @@
 // so neither scales to tens of thousands of normals. We run the augmented Lagrangian
 // (Powell–Hestenes–Rockafellar, for inequalities) ourselves, with sparse constraint
 // gradients, and minimise each subproblem with L-BFGS (util/lbfgs.h: nlopt's own spent 2.5x
-// the objective's time in its vector algebra here; ours halves the sweatshirt's solve). Unknowns
+// the objective's time in its vector algebra here; ours takes the sweatshirt's solve from
+// 21.5 to 6.5 s). Unknowns
 // are unconstrained 3-vectors x_i, N_i = x_i / ‖x_i‖ (no pole, no chart switching).
 // Constraints are evaluated in the chord form ‖N_v − N_w‖ ≤ 2 sin(θ_max/2), which is the
 // same set as the angle form and smooth where the normals agree.
