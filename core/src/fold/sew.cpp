@@ -840,6 +840,10 @@ class Sewing {
   }
 
   void refine(SewResult& out) {
+    // An edge asked about and left unmarked is never marked later: its nodes' folds and its
+    // rest length do not change. Every edge a split creates has a new node at one end, so
+    // after the first round only edges with a node added in the round before are asked.
+    std::vector<int> firstNew(meshes_.size(), 0);  // per mesh: local nodes from here on are new
     for (int round = 0; round < opt_.refinementRounds; ++round) {
       int splits = 0;
       // Nodes added below are midpoints of this round's marked edges, in the mesh being
@@ -848,10 +852,13 @@ class Sewing {
       for (size_t m = 0; m < meshes_.size(); ++m) {
         FabricMesh& mesh = meshes_[m];
         const auto& l2g = localToGlobal_[m];
+        const int oldNodes = firstNew[m];
+        firstNew[m] = static_cast<int>(mesh.positions.size());
         std::unordered_map<long long, int> mid;  // marked edge -> new local node
         for (const auto& t : mesh.triangles)
           for (int e = 0; e < 3; ++e) {
             const int a = t[e], b = t[(e + 1) % 3];
+            if (a < oldNodes && b < oldNodes) continue;  // asked in an earlier round
             const int ga = l2g[a];
             if (capturedStart_[ga] == capturedStart_[ga + 1]) continue;  // no fold moved it
             const long long key = edgeKey(a, b);
