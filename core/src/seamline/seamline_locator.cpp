@@ -14,9 +14,6 @@ SeamlineLocator::SeamlineLocator(const SeamlineSide& side, double inside, double
   TRUESEAMS_ASSERT(std::isfinite(inside) && std::isfinite(outside) && inside >= 0 && outside >= 0,
                    "capture widths must be finite and >= 0");
   TRUESEAMS_ASSERT(side.normals.size() == side.points.size(), "seamline normals must be set before capture");
-  struct Box {
-    Vec2d lo, hi;
-  };
   // The region of a segment is the quadrilateral between its two capture lines (the lines
   // along the normals do not cross within the widths, §4.2); with extensions, its bounding
   // box covers the extended segment too.
@@ -30,6 +27,18 @@ SeamlineLocator::SeamlineLocator(const SeamlineSide& side, double inside, double
         b.hi.maximize(p);
       }
     boxes[k] = b;
+  }
+  // Between the corners, the region's long sides are arcs: u·N(α) with N the normalised
+  // blend of the end normals (at angle φ) bulges up to |u|(1 − cos(φ/2)) past the chord.
+  boxes_ = boxes;
+  for (int k = 0; k < side.segments(); ++k) {
+    const Vec2d& n0 = side.normals[side.segmentStart[k]];
+    const Vec2d& n1 = side.normals[side.segmentStart[k] + 1];
+    const double phi = std::atan2(std::abs(n0[0] * n1[1] - n0[1] * n1[0]), n0 | n1);
+    const Vec2d ext = boxes[k].hi - boxes[k].lo;
+    const double margin = std::max(inside, outside) * (1 - std::cos(0.5 * phi)) + 1e-6 * (ext[0] + ext[1] + 1);
+    boxes_[k].lo -= Vec2d(margin, margin);
+    boxes_[k].hi += Vec2d(margin, margin);
   }
   std::vector<int> pieces(side.vertexPiece.begin(), side.vertexPiece.end());
   std::sort(pieces.begin(), pieces.end());
@@ -80,6 +89,8 @@ std::optional<SeamlineCoordinates> SeamlineLocator::locate(int piece, const Vec2
   if (cx < 0 || cy < 0 || cx >= g->nx || cy >= g->ny) return std::nullopt;
   std::optional<SeamlineCoordinates> best;
   for (int k : g->cells[static_cast<size_t>(cy) * g->nx + cx]) {
+    const Box& b = boxes_[k];
+    if (p[0] < b.lo[0] || p[0] > b.hi[0] || p[1] < b.lo[1] || p[1] > b.hi[1]) continue;
     auto c = segmentCoordinates(side_, k, p);
     if (!c || c->u < -inside_ || c->u > outside_) continue;
     if (!best || std::abs(c->u) < std::abs(best->u)) best = c;

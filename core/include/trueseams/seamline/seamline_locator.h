@@ -33,9 +33,15 @@ class SeamlineLocator {
     int nx = 0, ny = 0;
     std::vector<std::vector<int>> cells;  // segment indices
   };
+  struct Box {
+    Vec2d lo, hi;
+  };
   SeamlineSide side_;
   double inside_, outside_;
   std::vector<PieceGrid> grids_;
+  /// Per segment, a box around its region: locate() solves Eq. 5 only for segments whose
+  /// box holds the point (a cell holds many more, most of them far from it).
+  std::vector<Box> boxes_;
 };
 
 }  // namespace seamline
