@@ -793,11 +793,17 @@ class Sewing {
     return (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
   }
 
-  /// Per global node, the operations that captured it and where (CSR over nodes, ops
-  /// ascending; entries are (operation, index into its captured)): most nodes were captured
-  /// by none, and the refinement asks this of every mesh edge.
+  /// Per global node, the operations that captured it, with what the refinement asks of
+  /// each capture (CSR over nodes, ops ascending): most nodes were captured by none, and
+  /// the refinement asks this of every mesh edge. The side and turning are copied here so
+  /// that the question reads this index alone, not the captures themselves (80 bytes
+  /// each, scattered over the operations).
+  struct CaptureRef {
+    int op, side;
+    double turning;
+  };
   std::vector<int> capturedStart_;
-  std::vector<std::array<int, 2>> capturedBy_;
+  std::vector<CaptureRef> capturedBy_;
 
   void indexCaptures() {
     const size_t nodes = state_.size();
@@ -808,33 +814,24 @@ class Sewing {
     capturedBy_.resize(capturedStart_[nodes]);
     std::vector<int> fill(capturedStart_.begin(), capturedStart_.end() - 1);
     for (size_t k = 0; k < ops_.size(); ++k)
-      for (size_t i = 0; i < ops_[k].captured.size(); ++i)
-        capturedBy_[fill[ops_[k].captured[i].node]++] = {static_cast<int>(k), static_cast<int>(i)};
-  }
-
-  /// Where operation k captured node g, or -1. Precondition: indexCaptures() since g was added.
-  int capturedIndex(int k, int g) const {
-    for (int c = capturedStart_[g]; c < capturedStart_[g + 1]; ++c)
-      if (capturedBy_[c][0] == k) return capturedBy_[c][1];
-    return -1;
+      for (const CapturedNode& c : ops_[k].captured) capturedBy_[fill[c.node]++] = {static_cast<int>(k), c.side, c.turning};
   }
 
   /// Precondition: indexCaptures() since the last node was added.
   bool turnsTooMuch(int ga, int gb, double restLength) const {
     for (int c = capturedStart_[ga]; c < capturedStart_[ga + 1]; ++c) {
-      const int k = capturedBy_[c][0];
-      const int ra = capturedBy_[c][1], rb = capturedIndex(k, gb);
-      if (rb < 0) continue;
-      const CapturedNode& a = ops_[k].captured[ra];
-      const CapturedNode& b = ops_[k].captured[rb];
-      if (a.side != b.side) continue;
+      const CaptureRef& a = capturedBy_[c];
+      const CaptureRef* b = nullptr;
+      for (int d = capturedStart_[gb]; d < capturedStart_[gb + 1] && !b; ++d)
+        if (capturedBy_[d].op == a.op) b = &capturedBy_[d];
+      if (!b || a.side != b->side) continue;
       // A turn of the thinnest layer spans about π t / 2: edges a quarter of t long resolve
       // it at 45° a step. Shorter ones would only chase a place where the fold is not
       // continuous (two captures meeting), where splitting never ends.
-      if (restLength < 0.25 * ops_[k].base.thickness) continue;
+      if (restLength < 0.25 * ops_[a.op].base.thickness) continue;
       // Total turning between them, not just their headings: an S-bend between two flat
       // nodes turns twice.
-      if (std::abs(a.turning - b.turning) > opt_.maxTurn) return true;
+      if (std::abs(a.turning - b->turning) > opt_.maxTurn) return true;
     }
     return false;
   }
