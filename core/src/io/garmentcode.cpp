@@ -1,6 +1,7 @@
 #include "trueseams/io/garmentcode.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -346,19 +347,50 @@ PanelPlacement makePlacement(double angle, bool reflected, const Vec2d& t) {
   return p;
 }
 
-// Nearest point on a closed polyline, and the unit normal of the boundary there.
-Vec2d nearestOnClosed(const Vec2d& x, const std::vector<Vec2d>& poly, double* dist2, Vec2d* normal = nullptr) {
+// A closed polyline with the boxes of runs of its segments, for nearest-point queries:
+// the fits ask it for every panel sample in every iteration, and a run whose box lies
+// farther than the best point so far cannot hold a nearer one.
+struct ClosedPolyline {
+  static constexpr size_t kRun = 16;
+  const std::vector<Vec2d>* points = nullptr;
+  std::vector<std::array<double, 4>> runBoxes;  // lo x, lo y, hi x, hi y of segments [kRun r, kRun (r + 1))
+
+  explicit ClosedPolyline(const std::vector<Vec2d>& poly) : points(&poly) {
+    for (size_t r = 0; r * kRun < poly.size(); ++r) {
+      const double inf = std::numeric_limits<double>::infinity();
+      std::array<double, 4> b{{inf, inf, -inf, -inf}};
+      for (size_t s = r * kRun; s < std::min(poly.size(), (r + 1) * kRun); ++s)
+        for (const Vec2d& p : {poly[s], poly[(s + 1) % poly.size()]}) {
+          b[0] = std::min(b[0], p[0]);
+          b[1] = std::min(b[1], p[1]);
+          b[2] = std::max(b[2], p[0]);
+          b[3] = std::max(b[3], p[1]);
+        }
+      runBoxes.push_back(b);
+    }
+  }
+};
+
+// Nearest point on a closed polyline, and the unit normal of the boundary there (the first
+// nearest segment, in order, as a scan of every segment finds it).
+Vec2d nearestOnClosed(const Vec2d& x, const ClosedPolyline& line, double* dist2, Vec2d* normal = nullptr) {
+  const std::vector<Vec2d>& poly = *line.points;
   double best = std::numeric_limits<double>::infinity();
   Vec2d bestPt = x;
   size_t bestSeg = 0;
-  for (size_t s = 0; s < poly.size(); ++s) {
-    const Vec2d& a = poly[s];
-    const Vec2d ab = poly[(s + 1) % poly.size()] - a;
-    const double l2 = ab.sqrnorm();
-    const double t = l2 > 0 ? std::clamp(((x - a) | ab) / l2, 0.0, 1.0) : 0.0;
-    const Vec2d y = a + ab * t;
-    const double d2 = (y - x).sqrnorm();
-    if (d2 < best) { best = d2; bestPt = y; bestSeg = s; }
+  for (size_t r = 0; r < line.runBoxes.size(); ++r) {
+    const auto& b = line.runBoxes[r];
+    const double dx = std::max({0.0, b[0] - x[0], x[0] - b[2]}), dy = std::max({0.0, b[1] - x[1], x[1] - b[3]});
+    if (dx * dx + dy * dy >= best) continue;  // no segment of the run is nearer
+    for (size_t s = r * ClosedPolyline::kRun; s < std::min(poly.size(), (r + 1) * ClosedPolyline::kRun); ++s) {
+      const Vec2d& a = poly[s];
+      const Vec2d ab = poly[(s + 1) % poly.size()] - a;
+      const double l2 = ab.sqrnorm();
+      const double t = l2 > 0 ? std::clamp(((x - a) | ab) / l2, 0.0, 1.0) : 0.0;
+      const Vec2d y = a + ab * t;
+      const double d2 = (y - x).sqrnorm();
+      if (d2 < best) { best = d2; bestPt = y; bestSeg = s; }
+    }
   }
   if (dist2) *dist2 = best;
   if (normal) {
@@ -386,12 +418,13 @@ void rigidIcp(const std::vector<Vec2d>& q, const std::vector<Vec2d>& target, int
   std::vector<std::pair<double, size_t>> order(q.size());
   std::vector<Vec2d> x(q.size()), y(q.size()), nrm(q.size());
   if (q.size() < 3 || target.size() < 2) return;
+  const ClosedPolyline line(target);
   const size_t keep = std::max<size_t>(3, q.size() * 7 / 10);
   for (int it = 0; it < iterations; ++it) {
     for (size_t k = 0; k < q.size(); ++k) {
       double d2;
       x[k] = pl.apply(q[k]);
-      y[k] = nearestOnClosed(x[k], target, &d2, &nrm[k]);
+      y[k] = nearestOnClosed(x[k], line, &d2, &nrm[k]);
       order[k] = {d2, k};
     }
     std::nth_element(order.begin(), order.begin() + (keep - 1), order.end());
@@ -543,12 +576,13 @@ GarmentCodeMatch matchGarmentCode(const Garment& garment, const GarmentCodePatte
             rigidIcp(panelSamples[i], pieceDense[j], 20, true, diag, pl);
           } else {
             // Translation only: trimmed mean shift.
+            const ClosedPolyline line(pieceDense[j]);
             for (int it = 0; it < 15; ++it) {
               std::vector<std::pair<double, Vec2d>> corr;
               for (const Vec2d& q : panelSamples[i]) {
                 double d2;
                 const Vec2d x = pl.apply(q);
-                corr.push_back({0, nearestOnClosed(x, pieceDense[j], &d2) - x});
+                corr.push_back({0, nearestOnClosed(x, line, &d2) - x});
                 corr.back().first = d2;
               }
               const size_t keep = std::max<size_t>(1, corr.size() * 7 / 10);
