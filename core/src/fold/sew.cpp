@@ -16,6 +16,7 @@
 #include "trueseams/garment/piece.h"
 #include "trueseams/seamline/build_seamline.h"
 #include "trueseams/util/error.h"
+#include "trueseams/util/parallel.h"
 
 namespace trueseams {
 namespace fold {
@@ -194,11 +195,14 @@ class Sewing {
     return best;
   }
 
-  bool insidePiece(int piece, const Vec2d& p) const {
+  /// Made on first use. Not thread-safe then: made before work on several threads asks it.
+  const SupportLocator& pieceLocator(int piece) const {
     auto& loc = pieceLocators_[piece];
     if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[piece], piece);
-    return !loc->locate(p).outside;
+    return *loc;
   }
+
+  bool insidePiece(int piece, const Vec2d& p) const { return !pieceLocator(piece).locate(p).outside; }
 
   /// The profile inputs at one point of the seam: plates from the heightmaps there.
   ProfileInputs inputsAt(const SewnOperation& op, int side, const seamline::SeamlineCoordinates& at) const {
@@ -385,12 +389,21 @@ class Sewing {
         op.locators[s] = std::make_shared<seamline::SeamlineLocator>(op.seamline.sides[s], inside[s], outside[s]);
       }
       // §4.3: capture, from the nodes as the earlier operations left them.
-      std::vector<std::pair<int, Hit>> hits;
+      // Each node is located on its own: in blocks side by side, gathered in node order.
+      std::vector<int> candidates;
       for (int piece : piecesOf({&op.seamline.sides[0], sides == 2 ? &op.seamline.sides[1] : nullptr})) {
         if (piece < 0 || piece >= static_cast<int>(nodesOnPiece_.size())) continue;
-        for (int gid : nodesOnPiece_[piece])
-          if (auto h = locate(op, goesOn, gid)) hits.push_back({gid, *h});
+        candidates.insert(candidates.end(), nodesOnPiece_[piece].begin(), nodesOnPiece_[piece].end());
+        pieceLocator(piece);  // made here, not on the workers
       }
+      constexpr size_t kBlock = 4096;
+      std::vector<std::vector<std::pair<int, Hit>>> blockHits((candidates.size() + kBlock - 1) / kBlock);
+      parallelFor(blockHits.size(), opt_.threads, [&](size_t b) {
+        for (size_t i = b * kBlock; i < std::min(candidates.size(), (b + 1) * kBlock); ++i)
+          if (auto h = locate(op, goesOn, candidates[i])) blockHits[b].push_back({candidates[i], *h});
+      });
+      std::vector<std::pair<int, Hit>> hits;
+      for (const auto& bh : blockHits) hits.insert(hits.end(), bh.begin(), bh.end());
       // Reach of everything-capturing sides (piece folds, bindings).
       for (int s = 0; s < sides; ++s) {
         op.base.span[s] = allOut[s] ? 0.0 : outside[s];
@@ -846,26 +859,33 @@ class Sewing {
       // Nodes added below are midpoints of this round's marked edges, in the mesh being
       // split; the edges asked about afterwards belong to other meshes.
       indexCaptures();
-      for (size_t m = 0; m < meshes_.size(); ++m) {
-        FabricMesh& mesh = meshes_[m];
+      // The edges to split, per mesh (side by side: the question reads the index only, and
+      // the splits below touch nodes of their own mesh).
+      std::vector<std::vector<long long>> marked(meshes_.size());
+      parallelFor(meshes_.size(), opt_.threads, [&](size_t m) {
+        const FabricMesh& mesh = meshes_[m];
         const auto& l2g = localToGlobal_[m];
         const int oldNodes = firstNew[m];
-        firstNew[m] = static_cast<int>(mesh.positions.size());
-        std::unordered_map<long long, int> mid;  // marked edge -> new local node
+        auto& keys = marked[m];
         for (const auto& t : mesh.triangles)
           for (int e = 0; e < 3; ++e) {
             const int a = t[e], b = t[(e + 1) % 3];
             if (a < oldNodes && b < oldNodes) continue;  // asked in an earlier round
             const int ga = l2g[a];
             if (capturedStart_[ga] == capturedStart_[ga + 1]) continue;  // no fold moved it
-            const long long key = edgeKey(a, b);
-            if (mid.count(key)) continue;
-            if (turnsTooMuch(l2g[a], l2g[b], (mesh.positions[a] - mesh.positions[b]).norm())) mid.emplace(key, -1);
+            if (turnsTooMuch(ga, l2g[b], (mesh.positions[a] - mesh.positions[b]).norm())) keys.push_back(edgeKey(a, b));
           }
-        if (mid.empty()) continue;
+        std::sort(keys.begin(), keys.end());
+        keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      });
+      for (size_t m = 0; m < meshes_.size(); ++m) {
+        FabricMesh& mesh = meshes_[m];
+        firstNew[m] = static_cast<int>(mesh.positions.size());
+        if (marked[m].empty()) continue;
         // New nodes at the rest midpoints, then the same operations on them.
-        std::vector<std::pair<long long, int>> order(mid.begin(), mid.end());
-        std::sort(order.begin(), order.end());
+        std::unordered_map<long long, int> mid;  // marked edge -> new local node
+        std::vector<std::pair<long long, int>> order;
+        for (long long key : marked[m]) order.push_back({key, -1});
         for (auto& [key, local] : order) {
           const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffff);
           local = static_cast<int>(mesh.positions.size());

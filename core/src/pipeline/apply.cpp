@@ -171,6 +171,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   if (options.fold) {
     Stopwatch sw;
     fold::SewOptions sew = options.sew;
+    sew.threads = options.threads;
     if (options.onProgress) sew.onProgress = options.onProgress;
     out.sewing = fold::sewGarment(out.garment, out.resolved, job.plan.fabrics, resolution, out.fabric, sew);
     if (!out.sewing.status.ok()) {

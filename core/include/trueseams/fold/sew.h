@@ -72,6 +72,10 @@ struct SewOptions {
   /// why). false: every chunk end on an earlier seam is only pinned along it.
   bool shareTransitionNormals = true;
   const Catalog* catalog = nullptr;  ///< null: defaultCatalog()
+  /// Threads for the work per node within an operation (capture, §4.3) and per mesh in the
+  /// refinement's search for edges to split: 0 = every core, 1 = one. Operations still
+  /// run one after another, in plan order; the result does not depend on it.
+  int threads = 1;
   /// Stage "folding": one unit per operation sewn, one for the refinement after them.
   ProgressCallback onProgress;
 };
