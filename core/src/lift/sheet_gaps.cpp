@@ -190,6 +190,18 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
             if (tri[0] == int(v) || tri[1] == int(v) || tri[2] == int(v)) continue;
             const Vec3d& nt3 = normal[t];
             if (!((nt3 | nref) < options.facingDot)) continue;  // v's own sheet, or not facing
+            // A triangle whose box lies farther than both sides' best cannot beat either
+            // (nor tie: ties need the same distance).
+            {
+              const auto& [blo, bhi] = box[t];
+              double d2 = 0;
+              for (int c = 0; c < 3; ++c) {
+                const double e = std::max({0.0, blo[c] - x[c], x[c] - bhi[c]});
+                d2 += e * e;
+              }
+              const double worst = std::max(best[0], best[1]);
+              if (d2 > worst * worst) continue;
+            }
             const Vec3d q = closestPointOnTriangle(x, surface.points[tri[0]], surface.points[tri[1]],
                                                    surface.points[tri[2]]);
             const Vec3d d = q - x;
