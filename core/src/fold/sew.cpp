@@ -856,11 +856,11 @@ class Sewing {
     std::vector<int> firstNew(meshes_.size(), 0);  // per mesh: local nodes from here on are new
     for (int round = 0; round < opt_.refinementRounds; ++round) {
       int splits = 0;
-      // Nodes added below are midpoints of this round's marked edges, in the mesh being
-      // split; the edges asked about afterwards belong to other meshes.
       indexCaptures();
-      // The edges to split, per mesh (side by side: the question reads the index only, and
-      // the splits below touch nodes of their own mesh).
+      // The edges to split, every mesh asked before any is split (side by side: the
+      // question reads the index only). The nodes a split adds, and their captures, are
+      // not in the index until the next round; they belong to their own mesh, whose
+      // edges were asked already.
       std::vector<std::vector<long long>> marked(meshes_.size());
       parallelFor(meshes_.size(), opt_.threads, [&](size_t m) {
         const FabricMesh& mesh = meshes_[m];
