@@ -70,6 +70,26 @@ TEST_CASE("L-BFGS within its budget: never more evaluations than allowed, never 
   }
 }
 
+TEST_CASE("L-BFGS descends a steep objective as it descends a shallow one", "[util]") {
+  // f = s·(x − 1)² with s = 1e30: the first trial step is 1/|f'| (2e-37 from x = 1e6, where
+  // that step is too short; 2e-30 from x = 1.3, where it overshoots and is bisected), and
+  // every correction pair has sᵀy / yᵀy = 1 / (2s), far below any absolute tolerance.
+  auto f = [](const double* x, double* g) {
+    g[0] = 2e30 * (x[0] - 1);
+    return 1e30 * (x[0] - 1) * (x[0] - 1);
+  };
+  for (double start : {1e6, 1.3}) {
+    INFO("from " << start);
+    std::vector<double> x{start};
+    LbfgsOptions o;
+    o.maxEvaluations = 200;
+    const LbfgsResult r = minimizeLbfgs(1, x.data(), f, o);
+    CHECK(r.stop != LbfgsResult::Stop::LineSearchFailed);
+    CHECK(r.evaluations < 60);
+    CHECK(std::abs(x[0] - 1) < 1e-9);
+  }
+}
+
 TEST_CASE("L-BFGS stops at once on a zero gradient and leaves x alone", "[util]") {
   std::vector<double> x{2.0, -3.0};
   const LbfgsResult r = minimizeLbfgs(2, x.data(), [](const double*, double* g) { g[0] = g[1] = 0; return 5.0; });

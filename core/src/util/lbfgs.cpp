@@ -98,6 +98,7 @@ LbfgsResult minimizeLbfgs(int n, double* xData, const std::function<double(const
       }
     }
     double t = stored > 0 ? 1.0 : 1.0 / std::sqrt(gg);
+    const double t0 = t;
 
     // Weak Wolfe line search: bracket [lo, hi], double while the curvature condition fails
     // without an upper end, bisect once there is one.
@@ -124,7 +125,9 @@ LbfgsResult minimizeLbfgs(int n, double* xData, const std::function<double(const
         break;
       }
       t = std::isinf(hi) ? 2 * t : 0.5 * (lo + hi);
-      if (!std::isinf(hi) && hi - lo <= 1e-16 * std::max(1.0, hi)) break;
+      // Relative to the first trial: a start whose first step is 1/‖g‖ long (a steep one)
+      // bisects as far below it as any other.
+      if (!std::isinf(hi) && hi - lo <= 1e-16 * std::max(t0, hi)) break;
     }
     if (!accepted) {
       r.stop = budget ? LbfgsResult::Stop::MaxEvaluations : LbfgsResult::Stop::LineSearchFailed;
@@ -147,7 +150,9 @@ LbfgsResult minimizeLbfgs(int n, double* xData, const std::function<double(const
         xx += xt[i] * xt[i];
       }
     }
-    if (sy > 1e-16 * yy && yy > 0) {
+    // Positive curvature, as a cosine (sᵀy against ‖s‖‖y‖): a test against yᵀy alone would
+    // reject every pair of a steep objective, whose sᵀy / yᵀy = 1 / curvature is tiny.
+    if (sy > 1e-16 * std::sqrt(ss * yy) && yy > 0) {
       rho[next] = 1.0 / sy;
       gamma = sy / yy;
       newest = next;
