@@ -8,6 +8,7 @@
 
 #include "trueseams/garment/seam_detection.h"
 #include "trueseams/util/error.h"
+#include "trueseams/util/segment_grid.h"
 
 namespace trueseams {
 namespace lift {
@@ -43,104 +44,43 @@ double boxDistance(const Vec2d& lo1, const Vec2d& hi1, const Vec2d& lo2, const V
   return std::sqrt(dx * dx + dy * dy);
 }
 
-/// One piece's band segments filed in a uniform grid by their boxes: an edge asks only the
-/// segments near it (a piece with many seams has thousands, most of them far away).
-class BandGrid {
- public:
-  explicit BandGrid(const std::vector<BandSegment>& segs) : segs_(&segs) {
-    if (segs.empty()) return;
-    lo_ = segs[0].lo;
-    Vec2d hi = segs[0].hi;
-    double meanLength = 0;
-    for (const auto& s : segs) {
-      lo_.minimize(s.lo);
-      hi.maximize(s.hi);
-      maxDistance_ = std::max(maxDistance_, s.distance);
-      meanLength += (s.b - s.a).norm();
-    }
-    meanLength /= static_cast<double>(segs.size());
-    const Vec2d ext = hi - lo_;
-    cell_ = std::max({2 * meanLength, ext[0] / 256, ext[1] / 256, 1e-9});
-    nx_ = static_cast<int>(ext[0] / cell_) + 1;
-    ny_ = static_cast<int>(ext[1] / cell_) + 1;
-    start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
-    for (int pass = 0; pass < 2; ++pass) {  // count, then fill (CSR)
-      std::vector<int> fill(start_.begin(), start_.end() - 1);
-      if (pass == 1) items_.resize(start_.back());
-      for (size_t k = 0; k < segs.size(); ++k) {
-        int x0, x1, y0, y1;
-        cells(segs[k].lo, segs[k].hi, x0, x1, y0, y1);
-        for (int y = y0; y <= y1; ++y)
-          for (int x = x0; x <= x1; ++x) {
-            const size_t c = static_cast<size_t>(y) * nx_ + x;
-            if (pass == 0) ++start_[c + 1];
-            else items_[fill[c]++] = static_cast<int>(k);
-          }
-      }
-      if (pass == 0)
-        for (size_t c = 0; c + 1 < start_.size(); ++c) start_[c + 1] += start_[c];
-    }
-    stamp_.assign(segs.size(), 0);
-  }
-
-  double maxDistance() const { return maxDistance_; }
-
-  /// Calls f(segment) once for every segment whose box comes within r of box [lo, hi] (and
-  /// maybe for others), until f returns true; returns whether it did.
-  template <class F>
-  bool any(const Vec2d& lo, const Vec2d& hi, double r, F&& f) const {
-    if (segs_->empty()) return false;
-    if (++tick_ == 0) {  // wrapped: no stale stamp may equal a new tick
-      std::fill(stamp_.begin(), stamp_.end(), 0);
-      tick_ = 1;
-    }
-    int x0, x1, y0, y1;
-    cells(lo - Vec2d(r, r), hi + Vec2d(r, r), x0, x1, y0, y1);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) {
-        const size_t c = static_cast<size_t>(y) * nx_ + x;
-        for (int i = start_[c]; i < start_[c + 1]; ++i) {
-          const int k = items_[i];
-          if (stamp_[k] == tick_) continue;
-          stamp_[k] = tick_;
-          if (f((*segs_)[k])) return true;
-        }
-      }
-    return false;
-  }
-
- private:
-  void cells(const Vec2d& a, const Vec2d& b, int& x0, int& x1, int& y0, int& y1) const {
-    // Clamped: a box beyond the grid meets its border cells, which hold every segment there.
-    auto at = [&](double v, double o, int n) {
-      return static_cast<int>(std::clamp(std::floor((v - o) / cell_), 0.0, double(n - 1)));
-    };
-    x0 = at(a[0], lo_[0], nx_);
-    x1 = at(b[0], lo_[0], nx_);
-    y0 = at(a[1], lo_[1], ny_);
-    y1 = at(b[1], lo_[1], ny_);
-  }
-
-  const std::vector<BandSegment>* segs_;
-  Vec2d lo_{0, 0};
-  double cell_ = 1, maxDistance_ = 0;
-  int nx_ = 1, ny_ = 1;
-  std::vector<int> start_, items_;
-  mutable std::vector<unsigned> stamp_;
-  mutable unsigned tick_ = 0;
+/// One piece's band segments in a grid (owner: index into `segs`), and the largest band
+/// distance among them: an edge asks only the segments near it (a piece with many seams
+/// has thousands, most of them far away).
+struct BandGrid {
+  const std::vector<BandSegment>* segs = nullptr;
+  SegmentGrid grid;
+  double maxDistance = 0;
 };
 
+BandGrid bandGrid(const std::vector<BandSegment>& segs) {
+  BandGrid g;
+  g.segs = &segs;
+  std::vector<SegmentGrid::Seg> filed;
+  double meanLength = 0;
+  for (size_t k = 0; k < segs.size(); ++k) {
+    filed.push_back({segs[k].a, segs[k].b, static_cast<int>(k)});
+    g.maxDistance = std::max(g.maxDistance, segs[k].distance);
+    meanLength += (segs[k].b - segs[k].a).norm();
+  }
+  if (!segs.empty()) g.grid.build(std::move(filed), std::max(2 * meanLength / segs.size(), 1e-9));
+  return g;
+}
+
 /// True when some band makes an edge of length `len` (pattern p–q) too long.
-bool tooLongForBands(const BandGrid& grid, const Vec2d& p, const Vec2d& q, double len,
+bool tooLongForBands(const BandGrid& bands, const Vec2d& p, const Vec2d& q, double len,
                      const SupportRefinementOptions& o) {
   if (len <= o.targetEdgeLength) return false;
   const Vec2d lo(std::min(p[0], q[0]), std::min(p[1], q[1]));
   const Vec2d hi(std::max(p[0], q[0]), std::max(p[1], q[1]));
   // Allowed length grows with distance beyond the band: a segment farther than its
-  // distance + (len − target) / grading allows this edge, so only those nearer are asked.
-  const double reach =
-      grid.maxDistance() + (o.grading > 0 ? (len - o.targetEdgeLength) / o.grading : 0.0);
-  return grid.any(lo, hi, reach, [&](const BandSegment& s) {
+  // distance + (len − target) / grading allows this edge, so only those nearer are asked
+  // (within that reach of the edge, so within reach + |pq| / 2 of its midpoint).
+  const double reach = bands.maxDistance + (o.grading > 0 ? (len - o.targetEdgeLength) / o.grading : 0.0);
+  bool tooLong = false;
+  bands.grid.visit(0.5 * (p + q), reach + 0.5 * (q - p).norm(), [&](const SegmentGrid::Seg& sg, double, double) {
+    if (tooLong) return;
+    const BandSegment& s = (*bands.segs)[sg.owner];
     auto allowed = [&](double dist) {
       if (dist <= s.distance) return o.targetEdgeLength;
       if (o.grading <= 0) return std::numeric_limits<double>::infinity();
@@ -148,9 +88,10 @@ bool tooLongForBands(const BandGrid& grid, const Vec2d& p, const Vec2d& q, doubl
     };
     // A lower bound on the distance gives a lower bound on the allowed length, enough to
     // skip most segments.
-    if (allowed(boxDistance(lo, hi, s.lo, s.hi)) >= len) return false;
-    return allowed(segmentSegmentDistance(p, q, s.a, s.b)) < len;
+    if (allowed(boxDistance(lo, hi, s.lo, s.hi)) >= len) return;
+    tooLong = allowed(segmentSegmentDistance(p, q, s.a, s.b)) < len;
   });
+  return tooLong;
 }
 
 /// True when segment p–q comes within some band's distance of its polyline.
@@ -314,7 +255,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
     return m.from_vertex_handle(h).idx() >= freshFrom[p] || m.to_vertex_handle(h).idx() >= freshFrom[p];
   };
   std::vector<BandGrid> grids;
-  for (int p = 0; p < np; ++p) grids.emplace_back(segs[p]);
+  for (int p = 0; p < np; ++p) grids.push_back(bandGrid(segs[p]));
   bool converged = false;
   for (int round = 0; round < o.maxRounds; ++round) {
     // Surface edges by world id pair: the copies of one seam edge on every piece.
