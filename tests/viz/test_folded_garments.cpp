@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "fold/fold_test_support.h"
 #include "trueseams/fixtures/shirt.h"
 #include "trueseams/lift/lift.h"
@@ -273,8 +275,9 @@ TEST_CASE("the GarmentCode skirt hemmed by its panels' bottom edges: the hems ar
     REQUIRE(sewn);
     for (const auto& w : sewn->warnings) UNSCOPED_INFO(w);
     CHECK(sewn->repeats > 2100);  // of 2,138 along the 5.35 m hem at 2.5 mm
-    if (hem != "EFa 6.02.01") continue;
-    // The raw edge hem validates clean, threads included.
+    // Both validate clean, threads included. EFb's double turn did not (44 intersecting
+    // pairs at the back hem's ends, where its normals run 22° askew along the side seams)
+    // until Eq. 6 was read at the distance from the seamline there (fold/sew.cpp).
     f.lifted = liftFabric(f.prepared, ao);
     REQUIRE(f.lifted.status.ok());
     const std::string out = dir + "/out";
@@ -470,6 +473,22 @@ validate::TriangleSoup foldedStack(const PreparedFabric& pf, std::size_t& skippe
   return soup;
 }
 
+/// The job's 2D work, unstitched, and the validator on its folded stack.
+validate::ValidationResult validateStack(const Job& job, ApplyOptions ao, std::size_t& skipped, std::size_t& faces) {
+  ao.stitch = false;
+  const PreparedFabric pf = prepareFabric(job, ao);
+  INFO(pf.status.message);
+  REQUIRE(pf.status.ok());
+  const validate::TriangleSoup soup = foldedStack(pf, skipped);
+  faces = soup.faces.size();
+  validate::ValidationOptions vo;
+  vo.thickness = job.plan.fabrics.at(0).thickness;
+  vo.maxOffenders = 20;
+  const validate::ValidationResult r = validate::validateMesh(soup, vo);
+  REQUIRE(r.status.ok());
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("the shirt's folded stack has no self-intersection before the lift, at the four-piece underarms too",
@@ -484,22 +503,52 @@ TEST_CASE("the shirt's folded stack has no self-intersection before the lift, at
   JobLoadResult jr = loadJob(dir + "/shirt.json");
   INFO(jr.status.message);
   REQUIRE(jr.status.ok());
-  ApplyOptions ao;
-  ao.stitch = false;
-  const PreparedFabric pf = prepareFabric(jr.job, ao);
-  INFO(pf.status.message);
-  REQUIRE(pf.status.ok());
-  std::size_t skipped = 0;
-  const validate::TriangleSoup soup = foldedStack(pf, skipped);
-  validate::ValidationOptions vo;
-  vo.thickness = jr.job.plan.fabrics.at(0).thickness;
-  vo.maxOffenders = 20;
-  const validate::ValidationResult r = validate::validateMesh(soup, vo);
-  REQUIRE(r.status.ok());
+  std::size_t skipped = 0, faces = 0;
+  const validate::ValidationResult r = validateStack(jr.job, {}, skipped, faces);
   for (const auto& p : r.intersections)
     UNSCOPED_INFO("pair in piece " << p.pieceA << " at (" << p.position[0] << ", " << p.position[1]
                                    << ", " << p.position[2] << ")");
   CHECK(r.intersectingPairs == 0);
-  CHECK(skipped * 1000 < soup.faces.size());  // the stack is tested nearly whole
+  CHECK(skipped * 1000 < faces);  // the stack is tested nearly whole
+  std::filesystem::remove_all(dir);
+}
+
+
+TEST_CASE("a double-turned neckline hem across the shirt's shoulder seams folds clean: Eq. 6 read at the distance "
+          "from the seamline where the normals run askew along the shoulder seams",
+          "[fold][validate][slow]") {
+  // The neckline's chunk ends share a normal that runs along the shoulder seam, 45° off the
+  // back neckline's own normal there: its allowance's cut edge lies at u = 10 mm / cos 45°.
+  // Read at u, EFb's last turn (heading back to the crease) ran on into the crease.
+  const std::string dir = tempFolder("shirt_neck_efb");
+  ShirtOptions so;
+  so.hems = true;
+  REQUIRE(writeExportedGarment(makeShirt(so), dir).ok());
+  {
+    std::ifstream in(dir + "/shirt.json");
+    nlohmann::json plan = nlohmann::json::parse(in);
+    int hems = 0;
+    for (auto& op : plan["operations"])
+      if (op.value("name", "") == "neckline") {
+        op["type"] = "EFb 6.03.01";
+        ++hems;
+      }
+    REQUIRE(hems == 1);
+    REQUIRE(writeFileAtomic(dir + "/shirt.json", plan.dump(1)).ok());
+  }
+  JobLoadResult jr = loadJob(dir + "/shirt.json");
+  INFO(jr.status.message);
+  REQUIRE(jr.status.ok());
+  std::array<std::size_t, 2> pairs{{0, 0}};
+  for (int skewed = 0; skewed < 2; ++skewed) {
+    ApplyOptions ao;
+    ao.sew.skewedFold = skewed == 1;
+    std::size_t skipped = 0, faces = 0;
+    pairs[skewed] = validateStack(jr.job, ao, skipped, faces).intersectingPairs;
+  }
+  WARN("back neck, EFb: " << pairs[0] << " intersecting pairs in the folded stack read at u, " << pairs[1]
+                          << " read at the distance");
+  CHECK(pairs[1] == 0);
+  CHECK(pairs[0] > 50);  // the fixture shows the fault: measured 591 (613 at 5 mm triangles)
   std::filesystem::remove_all(dir);
 }

@@ -31,6 +31,19 @@ std::string mm(double x) {
   return buf;
 }
 
+/// How much of a normal's skew (its cosine against the seamline's own normal, in (0, 1])
+/// Eq. 6 takes out: none below 15° (the normal optimisation's own bends, §4.2, follow the
+/// smooth seamline's normals, and a profile read at u overruns the cut by under 3.5 %),
+/// all of it past 40°, continuous between; at most to cos 60°. Taken out in full from 10°,
+/// the fold's shear along the seam where the skew grows within one segment (the skirt's
+/// back hem ends, 22°) put a kink in a side seam's bobbin thread.
+double skewFactor(double cosine) {
+  const double c0 = std::cos(15 * M_PI / 180), c1 = std::cos(40 * M_PI / 180);
+  if (cosine >= c0) return 1.0;
+  if (cosine <= c1) return std::max(cosine, 0.5);
+  return 1.0 + (cosine - c0) * (c1 - 1.0) / (c1 - c0);
+}
+
 /// A located node: which side of the operation and where.
 struct Hit {
   int side = -1;
@@ -233,9 +246,16 @@ class Sewing {
     c.side = hit.side;
     c.at = hit.at;
     c.h = s.h;
-    c.heading = sp.path.heading(hit.at.u);
-    c.turning = sp.path.turning(hit.at.u);
-    const Vec2d folded = sp.path.map(hit.at.u, s.h);
+    // Eq. 6 reads u as the distance from the seamline; where N(α) runs askew along an
+    // earlier seam (a pinned or shared normal, §6.1) the fabric at distance d lies at
+    // u = d / cos: the profile is read at d and stretched back along N, so that its creases
+    // stay parallel to the seamline and the cut edge ends where the profile does (a
+    // double-turned hem's last turn ran on into its own crease at a shirt's back neck).
+    const double k = opt_.skewedFold ? skewFactor(op.seamline.sides[hit.side].normalCosine(hit.at.segment, hit.at.alpha)) : 1.0;
+    c.heading = sp.path.heading(hit.at.u * k);
+    c.turning = sp.path.turning(hit.at.u * k);
+    Vec2d folded = sp.path.map(hit.at.u * k, s.h);
+    if (k != 1.0) folded[0] /= k;
     c.folded = folded;
     c.moved = std::abs(folded[0] - hit.at.u) > 1e-12 || std::abs(folded[1] - s.h) > 1e-12;
     // §5.3 holds for fabric the profile leaves where it is, too: a lapped seam's under-ply

@@ -472,6 +472,7 @@ std::string preparedOptionsTag(const ApplyOptions& o) {
   put("sew.refinement_rounds", sw.refinementRounds);
   put("sew.extension", sw.extension);
   put("sew.share_transition_normals", sw.shareTransitionNormals);
+  put("sew.skewed_fold", sw.skewedFold);
   put("stitch", o.stitch);
   put("stitch.sample_spacing", o.stitching.sampleSpacing);
   put("stitch.to_cut_edges", o.stitching.toCutEdges);

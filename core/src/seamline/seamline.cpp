@@ -54,6 +54,42 @@ Vec2d SeamlineSide::normal(int segment, double alpha) const {
   return l > 0 ? n / l : n0;
 }
 
+double SeamlineSide::normalCosine(int segment, double alpha) const {
+  const int n = segments();
+  auto perp = [&](int s) {
+    const Vec2d d = points[segmentStart[s] + 1] - points[segmentStart[s]];
+    const double l = d.norm();
+    if (!(l > 0)) return Vec2d(0, 0);
+    Vec2d q(d[1] / l, -d[0] / l);
+    const Vec2d& ref = normals[segmentStart[s]];
+    return (q | (ref + normals[segmentStart[s] + 1])) < 0 ? Vec2d(-q) : q;
+  };
+  auto chunkOf = [&](int s) {
+    return static_cast<int>(std::upper_bound(chunkStart.begin(), chunkStart.end(), s) - chunkStart.begin()) - 1;
+  };
+  // The neighbour across the segment's start (-1 = none) and end, within its chunk.
+  const int c = chunkOf(segment);
+  int before = segment > chunkStart[c] ? segment - 1 : -1;
+  int after = segment + 1 < chunkStart[c + 1] ? segment + 1 : -1;
+  if (closed && chunkStart.size() == 2) {
+    if (before < 0) before = n - 1;
+    if (after < 0) after = 0;
+  }
+  const Vec2d own = perp(segment);
+  auto bisector = [&](int other) {
+    if (other < 0 || other == segment) return own;
+    const Vec2d b = own + perp(other);
+    const double l = b.norm();
+    return l > 1e-12 ? Vec2d(b / l) : own;
+  };
+  const Vec2d g0 = bisector(before), g1 = bisector(after);
+  const double a = std::clamp(alpha, 0.0, 1.0);
+  Vec2d g = (1 - a) * g0 + a * g1;
+  const double l = g.norm();
+  if (!(l > 1e-12)) return 1.0;
+  return std::clamp(normal(segment, alpha) | (g / l), 1e-3, 1.0);
+}
+
 bool SeamlineSide::handsOverBefore(int segment) const {
   if (segment <= 0 || segment >= segments()) return false;
   if (std::find(chunkStart.begin() + 1, chunkStart.end() - 1, segment) == chunkStart.end() - 1) return false;

@@ -53,6 +53,9 @@ struct CapturedNode {
 };
 
 struct SewOptions {
+  /// Read Eq. 6 at the distance from the seamline where N(α) runs askew along an earlier
+  /// seam (fold/sew.cpp skewFactor); false: at u, as the paper writes it.
+  bool skewedFold = true;
   /// Heightmap sampling and smoothing (§5.2); spacing 0 = the plan's resolution.
   HeightmapOptions heightmap{0.0, 0.3};
   /// Clearance c between layers, as a fraction of the operation's thinnest fabric.

@@ -74,6 +74,12 @@ struct SeamlineSide {
   /// last) followed by such a one.
   bool handsOverBefore(int segment) const;
   bool handsOverAfter(int segment) const { return segment + 1 < segments() && handsOverBefore(segment + 1); }
+  /// cos of the angle between N(α) and the seamline's own normal at α (the interpolated
+  /// bisectors of its segments; at a chunk's ends, the end segment's perpendicular), in
+  /// (0, 1]. Below 1 where a pinned normal runs along an earlier seam that the seamline
+  /// meets askew: there the offset u to a line parallel to the seamline is its distance
+  /// divided by this.
+  double normalCosine(int segment, double alpha) const;
 
   /// Recomputes segmentStart (from chunkStart and points), arcStart; checks sizes.
   /// Precondition: points, vertexPiece and chunkStart describe the chunks.
