@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -68,5 +69,36 @@ TEST_CASE("trueseams-validate --threads: the GarmentCode skirt's threads cross n
   const auto r = applyAndValidate(src + "/tests/data/plans/garmentcode-skirt.json", dir);
   checkThreads(r);
   CHECK(r["checks"]["threads"]["declared_punctures"].get<int>() > 10000);  // two side seams, two hems
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("trueseams-validate --threads: a two-row stitch on the CAD skirt's darts keeps its rows apart",
+          "[validate][stitch]") {
+  // LSq sews two rows. At a dart's wide end both rows' first repeats landed on the same
+  // fabric, thread on thread (80 crossings on the four darts), since a row was checked
+  // against earlier seams' threads only, not against the rows sewn before it.
+  const std::string dir = tempFolder("threads_cad_lsq");
+  REQUIRE(runCli("fixture cad_skirt -o " + dir).exitCode == 0);
+  {
+    std::ifstream in(dir + "/cad_skirt.json");
+    nlohmann::json plan = nlohmann::json::parse(in);
+    REQUIRE(plan["defaults"]["seam"]["type"] == "SSa 1.01");
+    plan["defaults"]["seam"]["type"] = "LSq 2.02.03";
+    std::ofstream(dir + "/cad_skirt.json") << plan.dump(1);
+  }
+  const auto r = applyAndValidate(dir + "/cad_skirt.json", dir);
+  checkThreads(r);
+  std::ifstream rep(dir + "/out/report.json");
+  const nlohmann::json report = nlohmann::json::parse(rep);
+  int darts = 0;
+  for (const auto& op : report["operations"]) {
+    const std::string name = op["name"];
+    const auto slash = name.find('/');
+    if (name.substr(name.rfind(' ', slash) + 1, slash - name.rfind(' ', slash) - 1) != name.substr(slash + 1)) continue;
+    ++darts;  // "default seam piece_0/piece_0": a piece sewn to itself
+    CHECK(op["stitching"]["rows"].size() == 2);
+    CHECK(op["stitching"]["repeats"].get<int>() > 40);
+  }
+  CHECK(darts == 4);
   std::filesystem::remove_all(dir);
 }

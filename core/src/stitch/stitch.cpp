@@ -51,6 +51,31 @@ struct Segment {
   bool pPuncture = false, qPuncture = false;
 };
 
+/// Thread segments sewn before, in order of their lowest x, to visit only those whose x
+/// range meets a given one (a repeat's segments ask every earlier row's and seam's).
+class SegmentsByX {
+ public:
+  void add(std::vector<Segment> more) {
+    for (const Segment& s : more) widest_ = std::max(widest_, std::abs(s.q[0] - s.p[0]));
+    segs_.insert(segs_.end(), more.begin(), more.end());
+    std::stable_sort(segs_.begin(), segs_.end(), [](const Segment& a, const Segment& b) { return low(a) < low(b); });
+  }
+  /// Calls f on every segment whose x range meets [lo, hi] until f returns true.
+  template <class F>
+  bool any(double lo, double hi, F&& f) const {
+    auto it = std::lower_bound(segs_.begin(), segs_.end(), lo - widest_,
+                               [](const Segment& s, double x) { return low(s) < x; });
+    for (; it != segs_.end() && low(*it) <= hi; ++it)
+      if (std::max(it->p[0], it->q[0]) >= lo && f(*it)) return true;
+    return false;
+  }
+
+ private:
+  static double low(const Segment& s) { return std::min(s.p[0], s.q[0]); }
+  std::vector<Segment> segs_;
+  double widest_ = 0;
+};
+
 /// Distance between segments a0–a1 and b0–b1.
 double segmentDistance(const Vec3d& a0, const Vec3d& a1, const Vec3d& b0, const Vec3d& b1) {
   const Vec3d d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
@@ -416,7 +441,7 @@ class OperationStitcher {
   /// The same, also against `earlier`: the threads of earlier operations where this
   /// operation's fold put them (earlierThreads).
   std::string conflict(const std::vector<Segment>& segs, const std::vector<Segment>& before,
-                       const std::vector<Segment>& earlier) const {
+                       const SegmentsByX& earlier) const {
     const double tol = 1e-3;
     for (const auto& sg : segs) {
       const double len = (sg.q - sg.p).norm();
@@ -440,9 +465,8 @@ class OperationStitcher {
       for (const auto& b : before)
         if (touch(segs[i], b)) return "it would touch the repeat before near (" + mm(segs[i].p[0]) + ", " + mm(segs[i].p[1]) + ")";
       const double lo = std::min(segs[i].p[0], segs[i].q[0]) - d_, hi = std::max(segs[i].p[0], segs[i].q[0]) + d_;
-      for (const auto& b : earlier)
-        if (std::max(b.p[0], b.q[0]) >= lo && std::min(b.p[0], b.q[0]) <= hi && touch(segs[i], b))
-          return "it would touch an earlier seam's thread near (" + mm(segs[i].p[0]) + ", " + mm(segs[i].p[1]) + ")";
+      if (earlier.any(lo, hi, [&](const Segment& b) { return touch(segs[i], b); }))
+        return "it would touch an earlier seam's or row's thread near (" + mm(segs[i].p[0]) + ", " + mm(segs[i].p[1]) + ")";
     }
     return "";
   }
@@ -567,7 +591,8 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     FoldedStack stack(sewing, op, fabric, thickness, std::max(resolution, repeat));
     const size_t firstPierce = out.pierces.size();
     OperationStitcher sewer(op, stack, fabric, op.base.thickness, d, spacing, resolution);
-    const std::vector<Segment> earlier = sewer.earlierThreads(out.threads);
+    SegmentsByX earlier;
+    earlier.add(sewer.earlierThreads(out.threads));
     const auto& sideA = op.seamline.sides[0];
     const double length = sideA.length();
     // Repeats centred on the seamline, half a repeat or more from its ends (the anchors of a
@@ -589,6 +614,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     const int kLo = options.toCutEdges ? -static_cast<int>(std::ceil(sideA.extendBefore / repeat)) : 0;
     const int kHi = options.toCutEdges ? n + static_cast<int>(std::ceil(sideA.extendAfter / repeat)) : n;
     for (int r = 0; r < rows; ++r) {
+      const size_t rowFirstThread = out.threads.size();
       const int sewnBefore = fig.repeats, skippedBefore = fig.skipped;
       const size_t warningsBefore = fig.warnings.size();
       std::string firstWhy;
@@ -725,6 +751,12 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
         pierceRepeat.insert(pierceRepeat.end(), placedPierces, k);
       }
       for (size_t tk = 0; tk < pat.threads.size(); ++tk) flush(tk);
+      // The next rows keep clear of this one's threads as of an earlier seam's: where a
+      // seam's rows meet (a dart's two rows at its wide end) their repeats coincided.
+      if (r + 1 < rows) {
+        const std::vector<Thread> sewnRow(out.threads.begin() + static_cast<std::ptrdiff_t>(rowFirstThread), out.threads.end());
+        earlier.add(sewer.earlierThreads(sewnRow));
+      }
       // A row sewn nowhere says so first: its repeats' warnings alone read as a few gaps.
       if (fig.repeats == sewnBefore && fig.skipped > skippedBefore)
         fig.warnings.insert(fig.warnings.begin() + static_cast<std::ptrdiff_t>(warningsBefore),
