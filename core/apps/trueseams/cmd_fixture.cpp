@@ -30,6 +30,7 @@ struct FixtureArgs {
   bool namedGroups = false;
   bool noMirror = false;
   bool hems = false;
+  bool laterSeam = false;
 };
 
 std::string joined(const std::vector<std::string>& names) {
@@ -65,6 +66,7 @@ int run(const FixtureArgs& a) {
   fo.edgeLength = a.edgeLength > 0 ? a.edgeLength : 10.0;
   fo.scale = a.scale;
   fo.radius = a.radius;
+  fo.laterSeam = a.laterSeam;
   if (!(a.edgeLength >= 0) || !(a.edgeLength < 1e6) || !(fo.scale > 0) || !(fo.radius >= 0))
     return fail(2, "--edge-length must be >= 0 (0: the fixture's default), --scale > 0, --radius >= 0");
   const auto exported = exportedGarmentNames();
@@ -74,6 +76,7 @@ int run(const FixtureArgs& a) {
     return fail(2, "unknown fixture \"" + a.name + "\" (expected one of: " + joined(fixtureNames()) + ", " +
                        joined(exported) + ")");
   if (a.hems && a.name != "shirt") return fail(2, "--hems is for the shirt (the sweatshirt comes hemmed)");
+  if (a.laterSeam && a.name != "asymmetric_curved") return fail(2, "--later-seam is for asymmetric_curved");
   if (!isExported && (a.namedGroups || a.noMirror))
     return fail(2, "--named-groups and --no-mirror are for the exported garments (" + joined(exported) + ")");
   io::GarmentLayout layout;
@@ -129,6 +132,8 @@ CommandRegistration reg("fixture", [](CLI::App& app, int& exitCode) {
   sub->add_flag("--named-groups", args->namedGroups, "cad_skirt: name its groups (default: empty names, as CLO3D writes them)");
   sub->add_flag("--no-mirror", args->noMirror, "cad_skirt, shirt, sweatshirt: write no mirrored pieces / vt islands");
   sub->add_flag("--hems", args->hems, "shirt: the plan also hems the body, the cuffs and the neckline (by GarmentCode panel edge)");
+  sub->add_flag("--later-seam", args->laterSeam,
+                "asymmetric_curved: also a band sewn after the curved seam across its end (seam 2 of Fig. 12)");
   sub->callback([args, &exitCode] { exitCode = run(*args); });
 });
 
