@@ -54,7 +54,7 @@ inputs = sum(1 for line in open(mesh, "rb") if line.startswith(b"v ")) if mesh.l
 lift = sum(t.get(k, 0) for k in ("seamed surface", "normal field", "lift", "threads", "rest angles"))
 fmt = lambda k: f"{t[k]:.2f}" if k in t else "—"
 n = c["fabric_nodes"]
-print(f"| {label} | {threads} | {inputs:,} | {n:,} | — | {fmt('folding')} | {fmt('stitching')} | {lift:.2f} | {wall:.2f} | "
+print(f"| {label} | {threads} | {inputs:,} | {n:,} | {fmt('pattern optimisation')} | {fmt('folding')} | {fmt('stitching')} | {lift:.2f} | {wall:.2f} | "
       f"{kb / 1024:,.0f} MiB ({kb * 1024 / n:,.0f} B/vertex) | {n / wall:,.0f} | {n / wall / threads:,.0f} |")
 PY
 }
@@ -70,7 +70,7 @@ for g in "${garments[@]}"; do
   done
 done
 echo
-echo "pattern optimisation (§6.2) is not built: its column is empty. Threads run the per-piece stages, the normal field's separate parts and the writing; the rest is sequential."
+echo "Threads run the per-piece stages, the normal field's separate parts and the writing; the rest is sequential."
 
 # Animation frames: the skirt's own drape and two turned copies, 2D work once.
 mesh="$here/../shared/data/garmentcode-skirt/skirt_maya_coords_sim.obj"

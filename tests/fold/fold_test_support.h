@@ -32,6 +32,8 @@ struct FoldCase {
   /// the two-panel fixture's panel A left edge (hem) or panel B's vertical mid line (fold).
   std::string hemType, hemVariation;
   std::string foldVariation;
+  bool laterSeam = false;        ///< asymmetric_curved: the band sewn across the curved seam (§6.2)
+  bool optimizePattern = true;   ///< ApplyOptions::optimizePattern
 };
 
 /// The job of `c`, written to files and loaded as `trueseams apply` loads it.
@@ -40,6 +42,7 @@ inline Job foldCaseJob(const FoldCase& c) {
   fo.shape = c.shape;
   fo.scale = c.scale;
   fo.edgeLength = c.edgeLength;
+  fo.laterSeam = c.laterSeam;
   auto fx = buildFixture(c.fixture, fo);
   REQUIRE(fx);
   const std::string dir = tempFolder("fold_case");
@@ -76,6 +79,7 @@ inline FoldedCase sewCase(const FoldCase& c) {
   FoldedCase f{foldCaseJob(c), {}, {}};
   ApplyOptions o;
   o.keepCaptures = true;  // the tests read the folded nodes
+  o.optimizePattern = c.optimizePattern;
   f.prepared = prepareFabric(f.job, o);
   INFO(f.prepared.status.message);
   REQUIRE(f.prepared.status.ok());

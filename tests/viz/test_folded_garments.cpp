@@ -131,6 +131,33 @@ TEST_CASE("the paper's fixtures fold without self-intersections on every shape",
       }
 }
 
+TEST_CASE("the asymmetric curved seam crossed by a later band folds clean on every shape at 0.3, 1 and 2 mm, its "
+          "pattern matched (§6.2) or not",
+          "[fold][validate][pattern][slow]") {
+  for (FixtureShape shape : {FixtureShape::Flat, FixtureShape::Cylinder, FixtureShape::SphereCap})
+    for (double t : {0.3, 1.0, 2.0})
+      for (bool optimize : {true, false}) {
+        if (!optimize && shape != FixtureShape::Flat) continue;
+        FoldCase c;
+        c.fixture = "asymmetric_curved";
+        c.laterSeam = true;
+        c.optimizePattern = optimize;
+        c.shape = shape;
+        c.thickness = t;
+        c.allowance = t >= 2 ? 25.0 : 10.0;
+        INFO("shape " << static_cast<int>(shape) << " at " << t << " mm, pattern optimisation " << optimize);
+        const FoldedCase f = sewCase(c);
+        const auto& po = f.prepared.patternOptimization;
+        REQUIRE(po.status.ok());
+        CHECK(po.changed == optimize);
+        if (optimize) CHECK(po.lengthMismatchAfter <= 1e-4);
+        const validate::ValidationResult r = validateOutput(f, t);
+        REQUIRE(r.status.ok());
+        CHECK(r.intersectingPairs == 0);
+        CHECK(r.degenerateFaces == 0);
+      }
+}
+
 TEST_CASE("the round bag (base on a cyclic two-chunk seam, eased 3%; top hemmed all round) folds clean at 0.3, 1 and 2 mm",
           "[fold][validate][slow]") {
   for (double t : {0.3, 1.0, 2.0}) {

@@ -22,6 +22,7 @@ struct ApplyArgs {
   std::string plan;
   std::string outDir;
   bool noRefine = false;
+  bool noPatternOptimization = false;
   bool noStitch = false;
   bool threadTubes = false;
   double supportEdge = 0;
@@ -100,6 +101,7 @@ int run(const ApplyArgs& a) {
   const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ApplyOptions opt;
   opt.refineSupports = !a.noRefine;
+  opt.optimizePattern = !a.noPatternOptimization;
   opt.stitch = !a.noStitch;
   opt.supportEdgeLength = a.supportEdge;
   opt.allowance.freeEdgeWidth = a.freeEdge;
@@ -207,6 +209,8 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_option("plan", args->plan, "A trueseams/1 construction plan")->required();
   sub->add_option("-o,--output", args->outDir, "Output folder (created if missing)")->required();
   sub->add_flag("--no-refine", args->noRefine, "Do not refine the garment's triangles near seams (§9.3)");
+  sub->add_flag("--no-pattern-optimisation", args->noPatternOptimization,
+                "Sew on the pattern as given: no pattern-space optimisation (§6.2) of seams that later seams cross");
   sub->add_flag("--no-stitch", args->noStitch, "Fold the seams but lay no threads (§8): no threads.obj");
   sub->add_flag("--thread-tubes", args->threadTubes, "Also write threads_tubes.ply: the threads as tubes of their thickness");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");

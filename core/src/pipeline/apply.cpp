@@ -18,6 +18,7 @@
 #include "trueseams/allowance/band_budget.h"
 #include "trueseams/fabric/support.h"
 #include "trueseams/fold/capture_widths.h"
+#include "trueseams/seamline/build_seamline.h"
 #include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
 #include "trueseams/util/memory.h"
@@ -122,6 +123,42 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     record(out.timings, options, {"support refinement", sw.seconds()});
   }
 
+  // §6.2: the pattern the cut, the meshing and the sewing work on; the input's is kept to
+  // give back once they are done.
+  std::vector<std::vector<Vec2d>> inputPattern;
+  if (options.optimizePattern && options.fold) {
+    Stopwatch sw;
+    std::vector<pattern::OperationSeamline> seamlines(out.resolved.operations.size());
+    for (size_t oi = 0; oi < seamlines.size(); ++oi) {
+      const auto& ro = out.resolved.operations[oi];
+      seamline::SeamlineBuildResult br = seamline::buildSeamline(out.garment, ro, 0.0, {{0.0, 0.0}});
+      if (!br.status.ok()) continue;  // the sewing names it
+      pattern::OperationSeamline& os = seamlines[oi];
+      os.seamline = std::move(br.seamline);
+      for (int s = 0; s < 2; ++s) {
+        double c = options.allowance.minCapture;
+        if (oi < allowanceOptions.capture.size())
+          c = std::max({c, allowanceOptions.capture[oi].inside[s], allowanceOptions.capture[oi].outside[s]});
+        os.capture[s] = c;
+      }
+      os.constrainable = ro.op.kind == OperationKind::Seam && os.seamline.sideCount == 2 &&
+                         os.seamline.sides[0].segments() == os.seamline.sides[1].segments();
+    }
+    out.patternOptimization = pattern::optimizePattern(out.garment, seamlines, options.pattern);
+    if (out.patternOptimization.changed) {
+      inputPattern.resize(out.garment.pieces.size());
+      for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi) {
+        Piece& p = out.garment.pieces[pi];
+        for (auto v : p.mesh.vertices()) {
+          inputPattern[pi].push_back(p.pattern(v));
+          p.pattern(v) = out.patternOptimization.pattern[pi][v.idx()];
+        }
+      }
+    }
+    std::vector<std::vector<Vec2d>>().swap(out.patternOptimization.pattern);
+    record(out.timings, options, {"pattern optimisation", sw.seconds()});
+  }
+
   {
     Stopwatch sw;
     std::vector<AllowanceOutline> outlines(out.garment.pieces.size());
@@ -222,6 +259,23 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.restNodes[o + n] = lift::FabricNodeSupport{cut.piece, cut.triangle, cut.bary, 0.0};
     }
   });
+  if (!inputPattern.empty()) {
+    // The input pattern back: each node's cut position is its cut support's barycentric
+    // point on it (the supports, and so the lift, do not change).
+    for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
+      FabricMesh& fm = out.fabric[pi];
+      for (size_t n = 0; n < fm.positions.size(); ++n) {
+        const lift::FabricNodeSupport& r = out.restNodes[out.nodeOffset[pi] + n];
+        const Piece& p = out.garment.pieces[r.piece];
+        Vec2d q(0, 0);
+        int k = 0;
+        for (auto v : p.mesh.fv_range(FaceHandle(r.face))) q += r.bary[k++] * inputPattern[r.piece][v.idx()];
+        fm.positions[n] = q;
+      }
+    }
+    for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi)
+      for (auto v : out.garment.pieces[pi].mesh.vertices()) out.garment.pieces[pi].pattern(v) = inputPattern[pi][v.idx()];
+  }
   measurePrepared(out);
   return out;
 }
@@ -647,6 +701,21 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                    {"refinement_rounds", sw.refinementRounds},
                    {"split_edges", sw.splitEdges}};
   }
+  {
+    const pattern::PatternResult& po = pf.patternOptimization;
+    r["pattern_optimization"] = {{"status", po.status.ok() ? "ok" : po.status.message},
+                                 {"flagged_pairs", po.flaggedPairs},
+                                 {"angle_constraints", po.angleConstraints},
+                                 {"free_vertices", po.freeVertices},
+                                 {"length_mismatch_before", po.lengthMismatchBefore},
+                                 {"length_mismatch_after", po.lengthMismatchAfter},
+                                 {"angle_mismatch_before_rad", po.angleMismatchBefore},
+                                 {"angle_mismatch_after_rad", po.angleMismatchAfter},
+                                 {"max_deformation_mm", po.maxDeformation},
+                                 {"mean_deformation_mm", po.meanDeformation},
+                                 {"energy", po.energy},
+                                 {"iterations", po.iterations}};
+  }
   const auto& nf = lf.normals;
   r["normal_field"] = {{"status", nf.status.ok() ? "ok" : nf.status.message},
                        {"constraints", nf.constraints},
@@ -682,6 +751,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
     auto warnings = job.warnings;
     for (const auto& op : pf.sewing.operations) warnings.insert(warnings.end(), op.warnings.begin(), op.warnings.end());
     for (const auto& so : pf.stitching.operations) warnings.insert(warnings.end(), so.warnings.begin(), so.warnings.end());
+    if (!pf.patternOptimization.status.ok()) warnings.push_back(pf.patternOptimization.status.message);
     r["warnings"] = warnings;
   }
 

@@ -355,11 +355,18 @@ void serialize(A& a, stitch::OperationStitching& x) {
 template <class A>
 void serialize(A& a, stitch::StitchResult& x) { fields(a, x.threads, x.pierces, x.operations, x.seconds, x.status); }
 
+template <class A>
+void serialize(A& a, pattern::PatternResult& x) {
+  fields(a, x.status, x.pattern, x.changed, x.flaggedPairs, x.angleConstraints, x.freeVertices, x.lengthMismatchBefore,
+         x.lengthMismatchAfter, x.angleMismatchBefore, x.angleMismatchAfter, x.maxDeformation, x.meanDeformation,
+         x.energy, x.iterations);
+}
+
 /// The payload. `variations`: per sewing operation the name of its profile variation,
 /// which is a pointer into the catalogue and so is stored by name.
 template <class A>
 void payload(A& a, PreparedFabric& x, std::vector<std::string>& variations) {
-  fields(a, x.garment, x.resolved, x.outlines, x.fabric, x.nodes, x.restNodes, x.nodeOffset, x.refinement, x.sewing,
+  fields(a, x.garment, x.resolved, x.outlines, x.fabric, x.nodes, x.restNodes, x.nodeOffset, x.refinement, x.patternOptimization, x.sewing,
          variations, x.stitching, x.timings);
 }
 
@@ -477,6 +484,11 @@ std::string preparedOptionsTag(const ApplyOptions& o) {
   put("stitch.sample_spacing", o.stitching.sampleSpacing);
   put("stitch.to_cut_edges", o.stitching.toCutEdges);
   put("band_layers", o.bandLayers);
+  put("pattern", o.optimizePattern);
+  put("pattern.free_radius", o.pattern.freeRadius);
+  put("pattern.length_tolerance", o.pattern.lengthTolerance);
+  put("pattern.angle_tolerance", o.pattern.angleTolerance);
+  put("pattern.iterations", o.pattern.maxIterations);
   return s;
 }
 

@@ -21,6 +21,7 @@
 #include "trueseams/lift/rest_angles.h"
 #include "trueseams/lift/support_refinement.h"
 #include "trueseams/lift/surface.h"
+#include "trueseams/pattern/pattern_optimization.h"
 #include "trueseams/plan/load_job.h"
 #include "trueseams/stitch/stitch.h"
 #include "trueseams/util/progress.h"
@@ -53,6 +54,13 @@ struct ApplyOptions {
   /// near 10 GiB; a plan that asks for more (a resolution of 0.05 mm on the GarmentCode
   /// skirt: ~72 M) is refused with BadInput instead of running the machine out of memory.
   double maxFabricNodes = 8e6;
+  /// Pattern-space optimisation (§6.2, Eq. 7) after support refinement, before the cut:
+  /// where a later operation's capture reaches across an earlier seam, that seam's two
+  /// sides are made congruent on a working copy of the pattern (only with `fold`). The
+  /// outputs keep the input pattern: PreparedFabric::garment and the fabric nodes' cut
+  /// positions are given back in it once the 2D work is done.
+  bool optimizePattern = true;
+  pattern::PatternOptions pattern;
   AllowancePlanOptions allowance;   ///< free-edge width, capture widths
   AllowanceOptions outline;         ///< mitre limit, notch length
   FabricMeshOptions mesh;           ///< its resolution is replaced by the plan's
@@ -87,7 +95,9 @@ struct ApplyOptions {
 struct PreparedFabric {
   Garment garment;                    ///< the job's garment after support refinement
   ResolvedPlan resolved;              ///< the job's operations on the refined garment
-  std::vector<AllowanceOutline> outlines;  ///< one per garment piece
+  /// One per garment piece, cut on the working pattern of the pattern optimisation (the
+  /// input pattern where it moved nothing).
+  std::vector<AllowanceOutline> outlines;
   std::vector<FabricMesh> fabric;          ///< one per garment piece
   std::vector<lift::FabricNodeSupport> nodes;  ///< every fabric node, piece after piece
   /// The same nodes where they were cut, unfolded (height 0): the reference of the
@@ -95,6 +105,8 @@ struct PreparedFabric {
   std::vector<lift::FabricNodeSupport> restNodes;
   std::vector<int> nodeOffset;             ///< index of each piece's first node in `nodes`
   lift::SupportRefinementResult refinement;
+  /// §6.2's figures (its working pattern itself is not kept: `pattern` is empty).
+  pattern::PatternResult patternOptimization;
   fold::SewResult sewing;                  ///< the construction (§4-5): operations, figures
   stitch::StitchResult stitching;          ///< the threads (§8), attached to `fabric`
   /// report.json's per-piece figures, one per piece, made once by prepareFabric (and on
