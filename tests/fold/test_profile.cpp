@@ -124,3 +124,38 @@ TEST_CASE("every shipped seam profile keeps its plates disjoint in profile space
   CHECK(infeasibleWide.empty());
   WARN("profiles checked: " << checked << ", infeasible (allowance too short for the plates): " << infeasible);
 }
+
+TEST_CASE("a requirement that fails names the least allowance that meets it, at any scale", "[fold][profile]") {
+  // Each shipped path's failed requirement says how wide the allowance must be with the
+  // plates given; at that width (rounded up to 4 digits) the same side builds past it, and
+  // 0.2 % narrower it still fails there. Thick plates on narrow allowances make them fail.
+  const Catalog& cat = defaultCatalog();
+  int hinted = 0;
+  for (double scale : {1e-3, 1.0, 1e3})
+    for (const auto& t : cat.seamTypes) {
+      if (!t.profile) continue;
+      for (const auto& v : t.profile->variations)
+        for (double ta : {1.0, 2.0, 4.0}) {
+          const Sample s{ta * scale, ta * scale, 0.5, 5.0 * scale, 5.0 * scale};
+          ProfileInputs in = inputsFor(s, t.sides == 2 ? 2 : 1);
+          SideProfile sp;
+          std::string why;
+          if (buildSide(*t.profile, v, 0, in, sp, why)) continue;
+          const std::string key = "it needs an allowance of at least ";
+          const auto at = why.find(key);
+          if (at == std::string::npos) continue;  // not a requirement, or one the allowance cannot meet
+          INFO(describe(t, v, s) << ": " << why);
+          const std::string reason = why.substr(0, why.find(" ("));
+          const double least = std::stod(why.substr(at + key.size()));
+          CHECK(least > in.width[0]);
+          ++hinted;
+          in.width[0] = least;
+          std::string again;
+          if (!buildSide(*t.profile, v, 0, in, sp, again)) CHECK(again.substr(0, again.find(" (")) != reason);
+          in.width[0] = least * (1 - 2e-3);
+          CHECK_FALSE(buildSide(*t.profile, v, 0, in, sp, again));
+          CHECK(again.substr(0, again.find(" (")) == reason);
+        }
+    }
+  CHECK(hinted >= 6);
+}

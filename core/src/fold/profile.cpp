@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <vector>
 
 #include "trueseams/util/error.h"
 
@@ -46,6 +48,37 @@ std::string number(double x) {
   return buf;
 }
 
+/// x > 0 rounded up to the 4 significant digits `number` prints.
+double roundedUp(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 3);
+  return std::ceil(x / unit * (1 - 1e-12)) * unit;
+}
+
+/// The least allowance wA (mm) at which `r` holds, everything else as in `v`: what the error
+/// of a failed requirement tells the user to give instead. Requirements grow with the
+/// allowance (a longer allowance has room for its turns); NaN where this one does not reach
+/// 0 by 4096 times the allowance (it does not depend on it).
+double leastWidth(const SeamProfile& profile, const ProfileRequirement& r, const double* v) {
+  std::vector<double> w(v, v + profile.variables.size());
+  auto holds = [&](double width) {
+    w[kWA] = width;
+    for (size_t k = 0; k < profile.definitions.size(); ++k)
+      w[kBuiltinVariables + k] = profile.definitions[k].evaluate(w.data());
+    return r.value.evaluate(w.data()) >= 0;
+  };
+  double lo = std::max(v[kWA], 0.0), hi = std::max(2 * lo, 1.0);
+  for (int k = 0; !holds(hi); ++k) {
+    if (k == 12) return std::numeric_limits<double>::quiet_NaN();
+    lo = hi;
+    hi *= 2;
+  }
+  for (int k = 0; k < 60 && hi - lo > 1e-9 * hi; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (holds(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 }  // namespace
 
 bool buildSidePath(const SeamProfile& profile, const ProfilePath& path, const double* v, bool flip, SidePath& out,
@@ -63,7 +96,11 @@ bool buildSidePath(const SeamProfile& profile, const ProfilePath& path, const do
   for (const auto& r : path.requires) {
     const double x = r.value.evaluate(v);
     if (!(x >= 0)) {
-      error = "path " + path.name + ": " + r.message + " (" + r.value.text() + " = " + number(x) + " mm)";
+      error = "path " + path.name + ": " + r.message + " (" + r.value.text() + " = " + number(x) + " mm";
+      const double least = leastWidth(profile, r, v);
+      if (std::isfinite(least))
+        error += "; with the layers here it needs an allowance of at least " + number(roundedUp(least)) + " mm";
+      error += ")";
       return false;
     }
   }
