@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <thread>
 
@@ -278,4 +279,37 @@ TEST_CASE("the folded nodes are let go after stitching unless kept; the lift doe
   REQUIRE(b.status.ok());
   CHECK(a.positions == b.positions);
   CHECK(a.threads == b.threads);
+}
+
+TEST_CASE("a mesh read in the wrong unit is named: a warning at load, and the budget's refusal says it", "[pipeline][cli]") {
+  // The CAD skirt is in mm and says nothing of its unit: read in m it is 750 m across and
+  // its seam bands need 168 M nodes; read in cm, 7.5 m, a size some clothing has. Read in
+  // mm with its resolution in mm, no note.
+  const std::string dir = test::tempFolder("apply_units");
+  REQUIRE(test::runCli("fixture cad_skirt -o " + dir).exitCode == 0);
+  std::ifstream in(dir + "/cad_skirt.json");
+  nlohmann::json plan = nlohmann::json::parse(in);
+  const auto note = [](const std::vector<std::string>& warnings) {
+    for (const auto& w : warnings)
+      if (w.find("/garment/mesh_units: the garment is") != std::string::npos) return w;
+    return std::string();
+  };
+  for (const std::string unit : {"mm", "cm", "m"}) {
+    plan["garment"]["mesh_units"] = unit;
+    REQUIRE(writeFileAtomic(dir + "/" + unit + ".json", plan.dump(1)).ok());
+    JobLoadResult jr = loadJob(dir + "/" + unit + ".json");
+    INFO(unit << ": " << jr.status.message);
+    REQUIRE(jr.status.ok());
+    const std::string w = note(jr.job.warnings);
+    INFO(w);
+    CHECK(w.empty() == (unit != "m"));
+    if (unit != "m") continue;
+    CHECK(w.find("750.7 m across, its mesh read in m") != std::string::npos);
+    const auto cli = test::runCli("apply " + dir + "/m.json -o " + dir + "/out");
+    CHECK(cli.exitCode == 2);
+    CHECK(cli.err.find("over the budget") != std::string::npos);
+    CHECK(cli.err.find("750.7 m across") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir + "/out"));
+  }
+  std::filesystem::remove_all(dir);
 }

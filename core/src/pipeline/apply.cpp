@@ -82,7 +82,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     // resolution (allowance/band_budget.h).
     const BandBudget budget = estimateBandBudget(cutPlan, out.resolved, resolution, options.maxFabricNodes);
     if (budget.overBudget) {
-      out.status = fail(job, budget.where, budget.message);
+      // A garment in the wrong unit is the likeliest cause of a budget a thousand times over.
+      const std::string size = garmentSizeNote(job.garment);
+      out.status = fail(job, budget.where, budget.message + (size.empty() ? "" : "; " + size));
       return out;
     }
   }

@@ -1,12 +1,28 @@
 #include "trueseams/plan/load_job.h"
 
 #include <cstdlib>
+#include <limits>
 
 #include "trueseams/io/garment_reader.h"
 #include "trueseams/io/garmentcode.h"
 #include "trueseams/plan/plan_reader.h"
 
 namespace trueseams {
+
+std::string garmentSizeNote(const Garment& garment) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec3d lo(inf, inf, inf), hi(-inf, -inf, -inf);
+  for (const Piece& p : garment.pieces)
+    for (auto v : p.mesh.vertices()) {
+      lo.minimize(p.mesh.point(v));
+      hi.maximize(p.mesh.point(v));
+    }
+  if (!(hi[0] >= lo[0])) return "";
+  const double across = (hi - lo).norm();
+  if (across <= 1e4 && across >= 50) return "";
+  return "the garment is " + shortLength(across / 1000) + " m across, its mesh read in " + unitName(garment.sourceUnit) +
+         " (garments are 0.1 to 3 m): is that the mesh's unit?";
+}
 
 JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options) {
   JobLoadResult out;
@@ -34,6 +50,8 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
   }
   job.garment = std::move(gr.garment);
   job.warnings = job.garment.warnings;
+  if (const std::string note = garmentSizeNote(job.garment); !note.empty())
+    job.warnings.push_back(formatLocated(job.plan.path, "/garment/mesh_units", note));
 
   const PatternStitchRanges* stitches = nullptr;
   if (!job.plan.patternPath.empty()) {

@@ -47,6 +47,12 @@ struct JobLoadResult {
   Status status;  ///< the first error met, "file: where: what", BadInput
 };
 
+/// A note for a garment whose 3D bounding box is no size clothing comes in (over 10 m or
+/// under 5 cm across, as read): its mesh was most likely read in the wrong unit, and a plan
+/// on it fails later naming its resolution or the memory budget. Empty for any other size.
+/// loadJob adds it to the job's warnings at /garment/mesh_units.
+std::string garmentSizeNote(const Garment& garment);
+
 /// Reads `planPath`, the garment mesh it names (units, layout, weld tolerance as the plan
 /// says), the GarmentCode pattern if any, and resolves the plan. Pieces named in the
 /// plan's /pieces must exist. Then, unless options.resample is off, resamples every seam's
