@@ -288,3 +288,30 @@ TEST_CASE("ironing rest angles: each 180 degree turn bends the fabric by pi alon
   }
   CHECK(lift::signedDihedral(Vec3d(0, 0, 0), Vec3d(1, 0, 0), Vec3d(0.5, 1, 0), Vec3d(0.5, -1, 0.5)) > 0);
 }
+
+TEST_CASE("a lapped seam's nodes on its seamline stay on their own piece", "[fold][sew]") {
+  // A node the profile leaves where it is moves to the partner's piece only from beyond the
+  // seamline (§5.3). One on the seamline, within rounding, is its own piece's (locate takes
+  // it so): sent across, a later hem folded it with the partner's hem, its neighbours with
+  // their own (the GarmentCode skirt's LSb side seams under EFa hems: 62 intersecting pairs
+  // at the back hem's corners, 39 once kept).
+  for (const std::string fixture : {"asymmetric_curved", "two_panels"}) {
+    FoldCase c;
+    c.fixture = fixture;
+    c.seamType = "LSb 2.02.01";
+    c.variation = "a-over-b";
+    const FoldedCase f = sewCase(c);
+    const auto& pf = f.prepared;
+    const auto& op = pf.sewing.operations.at(0);
+    int onLine = 0, kept = 0;
+    for (const auto& cn : op.captured) {
+      if (cn.moved || std::abs(cn.at.u) > 1e-4) continue;
+      ++onLine;
+      const int n = pf.nodeOffset[pf.sewing.nodeMesh[cn.node]] + pf.sewing.nodeLocal[cn.node];
+      if (pf.nodes[n].piece == op.seamline.sides[cn.side].pieceOf(cn.at.segment)) ++kept;
+    }
+    INFO(fixture << ": " << kept << " of " << onLine << " unmoved nodes on the seamline kept on their piece");
+    CHECK(onLine > 50);
+    CHECK(kept == onLine);
+  }
+}

@@ -262,7 +262,8 @@ class Sewing {
     // runs on flat beyond its seamline, under the partner, and lies on the partner's piece
     // (held on its own, its boundary triangles extrapolated would run straight on where the
     // drape turns: the GarmentCode skirt's LSb side seams, 22 k intersecting pairs).
-    const bool across = !c.moved && op.seamline.sideCount == 2 && hit.at.u > 0 && !op.capturesAllOutside[hit.side];
+    const double onLine = 1e-3 * res_;  // a node on the seamline is its own piece's (locate)
+    const bool across = !c.moved && op.seamline.sideCount == 2 && hit.at.u > onLine && !op.capturesAllOutside[hit.side];
     if (c.moved || across) {
       seamline::SeamlineCoordinates to{hit.at.segment, hit.at.alpha, folded[0]};
       int side = hit.side;
