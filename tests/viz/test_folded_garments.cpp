@@ -324,6 +324,56 @@ TEST_CASE("the GarmentCode skirt hemmed by its panels' bottom edges: the hems ar
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("a double-turned hem too short for the side seams it crosses is refused naming the allowance that does; "
+          "at that allowance the GarmentCode skirt folds clean",
+          "[fold][validate][slow]") {
+  // Side seams pressed to one side put three layers under the hem where it crosses them: a
+  // 10 mm EFb allowance cannot turn them under twice. The refusal names the least allowance
+  // with those layers (fold/profile.cpp leastWidth), and that allowance folds.
+  const std::string data = skirtData();
+  if (data.empty()) return;
+  const std::string dir = tempFolder("skirt_efb_allowance");
+  auto plan = [&](const std::string& allowance) {
+    return writeSkirtPlan(dir, data, "\"type\": \"SSa 1.01\", \"variation\": \"side-a/inside\"",
+                          "{\"op\": \"hem\", \"type\": \"EFb 6.03.01\", \"allowance\": " + allowance +
+                              ", \"side\": [{\"panel\": \"front\", \"edge\": 2}, {\"panel\": \"back\", \"edge\": 2}]}",
+                          "skirt_maya_coords_43c729a.json");
+  };
+  ApplyOptions ao;
+  ao.stitch = false;
+  JobLoadResult jr = loadJob(plan("10"));
+  REQUIRE(jr.status.ok());
+  const PreparedFabric refused = prepareFabric(jr.job, ao);
+  INFO(refused.status.message);
+  REQUIRE_FALSE(refused.status.ok());
+  CHECK(refused.status.code == ExitCode::BadInput);
+  const std::string key = "it needs an allowance of at least ";
+  const auto at = refused.status.message.find(key);
+  REQUIRE(at != std::string::npos);
+  const std::string least = refused.status.message.substr(at + key.size(), refused.status.message.find(" mm", at + key.size()) - at - key.size());
+  CHECK(std::stod(least) > 10);
+  CHECK(std::stod(least) < 20);
+  JobLoadResult again = loadJob(plan(least));
+  REQUIRE(again.status.ok());
+  const PreparedFabric pf = prepareFabric(again.job, ao);
+  INFO(pf.status.message);
+  REQUIRE(pf.status.ok());
+  const LiftedFabric lf = liftFabric(pf, ao);
+  REQUIRE(lf.status.ok());
+  const std::string out = dir + "/out";
+  REQUIRE(writeApplyOutputs(out, again.job, pf, lf).ok());
+  validate::TriangleSoup soup;
+  REQUIRE(validate::readTriangleSoup(out + "/fabric.ply", soup).ok());
+  validate::ValidationOptions vo;
+  vo.thickness = again.job.plan.fabrics.at(0).thickness;
+  const validate::ValidationResult r = validate::validateMesh(soup, vo);
+  REQUIRE(r.status.ok());
+  WARN("EFb across side-a seams: refused at 10 mm, folded at " << least << " mm with " << r.intersectingPairs
+                                                              << " intersecting pairs");
+  CHECK(r.intersectingPairs == 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("a bound seam whose binding side is a whole piece is refused at once, naming the rule", "[fold]") {
   // BSa wraps a strip round the bound ply's raw edge, the strip taken whole: on the skirt's
   // side seams the "strip" is the 2.4 m back panel (585 s, 1.8 GB, 27 k intersecting pairs
