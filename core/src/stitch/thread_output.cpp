@@ -77,6 +77,34 @@ std::pair<Cell, Cell> cellBox(const Cell& a, const Cell& b, long long by = 0) {
   return {lo, hi};
 }
 
+/// Sorts (cell, segment) entries as std::sort would, through 64-bit keys (21 bits a
+/// coordinate, order kept) when every cell fits: a frame's round 0 sorts ~5·10^5 of them.
+void sortEntries(std::vector<std::pair<Cell, int>>& entries) {
+  constexpr long long kBias = 1LL << 20;
+  bool fits = true;
+  for (const auto& e : entries)
+    for (int k = 0; k < 3; ++k) fits = fits && e.first[k] >= -kBias && e.first[k] < kBias;
+  if (!fits) {
+    std::sort(entries.begin(), entries.end());
+    return;
+  }
+  std::vector<std::pair<std::uint64_t, int>> packed(entries.size());
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const Cell& c = entries[i].first;
+    packed[i] = {static_cast<std::uint64_t>(c[0] + kBias) << 42 | static_cast<std::uint64_t>(c[1] + kBias) << 21 |
+                     static_cast<std::uint64_t>(c[2] + kBias),
+                 entries[i].second};
+  }
+  std::sort(packed.begin(), packed.end());
+  const std::uint64_t mask = (1ULL << 21) - 1;
+  for (size_t i = 0; i < packed.size(); ++i) {
+    const std::uint64_t k = packed[i].first;
+    entries[i] = {Cell{static_cast<long long>(k >> 42) - kBias, static_cast<long long>((k >> 21) & mask) - kBias,
+                       static_cast<long long>(k & mask) - kBias},
+                  packed[i].second};
+  }
+}
+
 /// Calls f(cell) for every cell of the box until it returns true; whether it did.
 template <class F>
 bool anyCell(const std::pair<Cell, Cell>& box, F&& f) {
@@ -338,7 +366,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     if (round == 0) {
       for (size_t k = 0; k < segs.size(); ++k)
         forCells(boxLo[k], boxHi[k], [&](const Cell& c) { entries.push_back({c, static_cast<int>(k)}); });
-      std::sort(entries.begin(), entries.end());
+      sortEntries(entries);
       for (const auto& [c, k] : entries) cellSegs[c].push_back(k);
     } else {
       std::unordered_set<Cell, CellHash> activeCells;
@@ -347,7 +375,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       if (activeCells.empty()) break;
       for (const Cell& c : activeCells)
         for (int k : cellSegs[c]) entries.push_back({c, k});
-      std::sort(entries.begin(), entries.end());
+      sortEntries(entries);
     }
     std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
     std::vector<char> pushed(segs.size(), 0);
