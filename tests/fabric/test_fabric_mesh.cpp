@@ -254,3 +254,38 @@ TEST_CASE("fixtures: outlines are simple and fabric meshes valid", "[fabric][all
     }
   }
 }
+
+TEST_CASE("fabric nodes are numbered for locality: a triangle's nodes lie close in the node order, at any scale",
+          "[fabric]") {
+  // Every pass over the triangles (sewing, stitching, each frame's lift) reads their nodes:
+  // numbered in CGAL's face order they lay a quarter of the nodes apart (a median 10^5 on
+  // the GarmentCode skirt). Along a Z-order curve, and the triangles by their lowest node.
+  for (double s : {1e-3, 1.0, 1e3}) {
+    const auto o = rectOutline(s, 10);
+    REQUIRE(o.status.ok());
+    SeamBand b;
+    b.operation = 0;
+    b.seamLine = {{300 * s, 0}, {300 * s, 200 * s}};
+    b.captureInside = 10 * s;
+    b.captureOutside = 10 * s;
+    FabricMeshOptions opt;
+    opt.resolution = 1 * s;
+    opt.coarseSize = 20 * s;
+    const auto m = meshFabricOutline(o, {b}, opt);
+    checkMesh(m, o.area);
+    std::vector<int> spread;
+    int lowestBefore = -1;
+    bool sorted = true;
+    for (const auto& t : m.triangles) {
+      const int lo = std::min({t[0], t[1], t[2]}), hi = std::max({t[0], t[1], t[2]});
+      spread.push_back(hi - lo);
+      sorted = sorted && lo >= lowestBefore;
+      lowestBefore = lo;
+    }
+    std::nth_element(spread.begin(), spread.begin() + spread.size() / 2, spread.end());
+    const int median = spread[spread.size() / 2];
+    INFO("scale " << s << ": " << m.positions.size() << " nodes, median index spread in a triangle " << median);
+    CHECK(sorted);
+    CHECK(median * 100 < static_cast<int>(m.positions.size()));
+  }
+}
