@@ -58,6 +58,19 @@ Piece gridPiece(double w, double h, int nx, int ny) {
   return p;
 }
 
+/// The rectangle `o` (at scale s) meshed with a band of operation 3 along x = 300 s, 10 s
+/// wide either side, at resolution s and coarse size 20 s (set in `opt`).
+FabricMesh straightBandMesh(const AllowanceOutline& o, double s, FabricMeshOptions& opt) {
+  SeamBand b;
+  b.operation = 3;
+  b.seamLine = {{300 * s, 0}, {300 * s, 200 * s}};
+  b.captureInside = 10 * s;
+  b.captureOutside = 10 * s;
+  opt.resolution = 1 * s;
+  opt.coarseSize = 20 * s;
+  return meshFabricOutline(o, {b}, opt);
+}
+
 }  // namespace
 
 TEST_CASE("straight seam band: edges <= resolution in the band, graded outside, node count near reference",
@@ -65,15 +78,8 @@ TEST_CASE("straight seam band: edges <= resolution in the band, graded outside, 
   for (double s : {1e-3, 1.0, 1e3}) {
     const auto o = rectOutline(s, 10);
     REQUIRE(o.status.ok());
-    SeamBand b;
-    b.operation = 3;
-    b.seamLine = {{300 * s, 0}, {300 * s, 200 * s}};
-    b.captureInside = 10 * s;
-    b.captureOutside = 10 * s;
     FabricMeshOptions opt;
-    opt.resolution = 1 * s;
-    opt.coarseSize = 20 * s;
-    const auto m = meshFabricOutline(o, {b}, opt);
+    const auto m = straightBandMesh(o, s, opt);
     checkMesh(m, o.area);
     const auto st = fabricMeshStats(m);
     CHECK(st.maxBandEdge <= opt.resolution * (1 + 1e-9));
@@ -263,15 +269,8 @@ TEST_CASE("fabric nodes are numbered for locality: a triangle's nodes lie close 
   for (double s : {1e-3, 1.0, 1e3}) {
     const auto o = rectOutline(s, 10);
     REQUIRE(o.status.ok());
-    SeamBand b;
-    b.operation = 0;
-    b.seamLine = {{300 * s, 0}, {300 * s, 200 * s}};
-    b.captureInside = 10 * s;
-    b.captureOutside = 10 * s;
     FabricMeshOptions opt;
-    opt.resolution = 1 * s;
-    opt.coarseSize = 20 * s;
-    const auto m = meshFabricOutline(o, {b}, opt);
+    const auto m = straightBandMesh(o, s, opt);
     checkMesh(m, o.area);
     std::vector<int> spread;
     int lowestBefore = -1;
