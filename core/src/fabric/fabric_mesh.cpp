@@ -393,54 +393,6 @@ std::string runawayMessage(const CDT& cdt, const std::vector<std::vector<Vec2d>>
   return msg + "; the outline is degenerate there (a sliver, hook or near-duplicate vertices)";
 }
 
-/// Renumbers the nodes along a Z-order curve of their pattern positions and sorts the
-/// triangles by their lowest node. CGAL hands the nodes over in its face order, which put a
-/// triangle's three nodes a median 10^5 indices apart on the GarmentCode skirt: every later
-/// pass over the triangles (sewing, stitching, the lift of each frame) missed the cache
-/// three times a triangle. Deterministic: ties keep the extraction order.
-void orderForLocality(FabricMesh& m) {
-  const size_t n = m.positions.size();
-  if (n < 2) return;
-  Vec2d lo = m.positions[0], hi = lo;
-  for (const Vec2d& q : m.positions) {
-    lo.minimize(q);
-    hi.maximize(q);
-  }
-  const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
-  const double scale = span > 0 ? 65535.0 / span : 0.0;
-  auto spread = [](std::uint32_t x) {  // the 16 bits of x to the even bits of the result
-    std::uint64_t v = x & 0xffff;
-    v = (v | (v << 8)) & 0x00ff00ffULL;
-    v = (v | (v << 4)) & 0x0f0f0f0fULL;
-    v = (v | (v << 2)) & 0x33333333ULL;
-    v = (v | (v << 1)) & 0x55555555ULL;
-    return v;
-  };
-  std::vector<std::pair<std::uint64_t, int>> key(n);
-  for (size_t i = 0; i < n; ++i) {
-    const auto x = static_cast<std::uint32_t>((m.positions[i][0] - lo[0]) * scale);
-    const auto y = static_cast<std::uint32_t>((m.positions[i][1] - lo[1]) * scale);
-    key[i] = {spread(x) | spread(y) << 1, static_cast<int>(i)};
-  }
-  std::sort(key.begin(), key.end());
-  std::vector<int> to(n);
-  std::vector<Vec2d> positions(n);
-  std::vector<char> onSeamLine(n);
-  for (size_t k = 0; k < n; ++k) {
-    const int i = key[k].second;
-    to[i] = static_cast<int>(k);
-    positions[k] = m.positions[i];
-    onSeamLine[k] = m.onSeamLine[i];
-  }
-  m.positions = std::move(positions);
-  m.onSeamLine = std::move(onSeamLine);
-  for (auto& t : m.triangles)
-    for (int& v : t) v = to[v];
-  auto lowest = [](const std::array<int, 3>& t) { return std::min({t[0], t[1], t[2]}); };
-  std::stable_sort(m.triangles.begin(), m.triangles.end(),
-                   [&](const std::array<int, 3>& a, const std::array<int, 3>& b) { return lowest(a) < lowest(b); });
-}
-
 FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
                     const FabricMeshOptions& opt) {
   FabricMesh out;
@@ -886,7 +838,9 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
         return out;
       }
   }
-  orderForLocality(out);
+  // CGAL hands the nodes over in its face order: a triangle's nodes lay a median 10^5
+  // indices apart on the GarmentCode skirt.
+  renumberForLocality(out);
   clock.lap("extraction");
   const size_t nv = out.positions.size();
   out.height.assign(nv, 0.0);
@@ -912,6 +866,53 @@ FabricMesh meshFabric(const Piece& piece, const AllowanceOutline& outline, const
 FabricMesh meshFabricOutline(const AllowanceOutline& outline, const std::vector<SeamBand>& bands,
                              const FabricMeshOptions& options) {
   return meshImpl(nullptr, outline, bands, options);
+}
+
+std::vector<int> renumberForLocality(FabricMesh& m) {
+  const size_t n = m.positions.size();
+  std::vector<int> to(n);
+  for (size_t i = 0; i < n; ++i) to[i] = static_cast<int>(i);
+  if (n < 2) return to;
+  Vec2d lo = m.positions[0], hi = lo;
+  for (const Vec2d& q : m.positions) {
+    lo.minimize(q);
+    hi.maximize(q);
+  }
+  const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  const double scale = span > 0 ? 65535.0 / span : 0.0;
+  auto spread = [](std::uint32_t x) {  // the 16 bits of x to the even bits of the result
+    std::uint64_t v = x & 0xffff;
+    v = (v | (v << 8)) & 0x00ff00ffULL;
+    v = (v | (v << 4)) & 0x0f0f0f0fULL;
+    v = (v | (v << 2)) & 0x33333333ULL;
+    v = (v | (v << 1)) & 0x55555555ULL;
+    return v;
+  };
+  std::vector<std::pair<std::uint64_t, int>> key(n);
+  for (size_t i = 0; i < n; ++i) {
+    const auto x = static_cast<std::uint32_t>((m.positions[i][0] - lo[0]) * scale);
+    const auto y = static_cast<std::uint32_t>((m.positions[i][1] - lo[1]) * scale);
+    key[i] = {spread(x) | spread(y) << 1, static_cast<int>(i)};
+  }
+  std::sort(key.begin(), key.end());
+  for (size_t k = 0; k < n; ++k) to[key[k].second] = static_cast<int>(k);
+  auto permute = [&](auto& values) {
+    if (values.size() != n) return;  // not filled (yet)
+    std::remove_reference_t<decltype(values)> out(n);
+    for (size_t k = 0; k < n; ++k) out[k] = values[key[k].second];
+    values = std::move(out);
+  };
+  permute(m.positions);
+  permute(m.support);
+  permute(m.height);
+  permute(m.band);
+  permute(m.onSeamLine);
+  for (auto& t : m.triangles)
+    for (int& v : t) v = to[v];
+  auto lowest = [](const std::array<int, 3>& t) { return std::min({t[0], t[1], t[2]}); };
+  std::stable_sort(m.triangles.begin(), m.triangles.end(),
+                   [&](const std::array<int, 3>& a, const std::array<int, 3>& b) { return lowest(a) < lowest(b); });
+  return to;
 }
 
 FabricMeshStats fabricMeshStats(const FabricMesh& m) {

@@ -59,10 +59,9 @@ class Sewing {
     if (opt_.heightmap.spacing <= 0) opt_.heightmap.spacing = resolution;
     pieceLocators_.resize(g.pieces.size());
     localToGlobal_.resize(meshes_.size());
-    for (size_t m = 0; m < meshes_.size(); ++m) {
+    for (size_t m = 0; m < meshes_.size(); ++m)
       for (size_t n = 0; n < meshes_[m].positions.size(); ++n) addNode(static_cast<int>(m), static_cast<int>(n));
-      originalSize_.push_back(meshes_[m].positions.size());
-    }
+    originalNodes_ = state_.size();
     double widest = 0;
     for (const auto& ro : plan_.operations) widest = std::max({widest, ro.op.allowance[0], ro.op.allowance[1]});
     // An acute corner puts the neighbouring allowance further along the seam than its width.
@@ -94,7 +93,7 @@ class Sewing {
       const NodeState& s = state_[gid];
       m.height[local] = s.h;
       const bool unmoved = s.piece == rest_[gid].piece && s.position == rest_[gid].position;
-      if (unmoved && local < static_cast<int>(originalSize_[nodeMesh_[gid]])) continue;  // meshing's support holds
+      if (unmoved && gid < originalNodes_) continue;  // meshing's support holds
       auto& loc = locators[s.piece];
       if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[s.piece], s.piece);
       m.support[local] = loc->locate(s.position);
@@ -116,7 +115,7 @@ class Sewing {
   const Catalog& cat_;
   double extension_ = 0;
   double widest_ = 0;  // the plan's widest allowance, mm
-  std::vector<size_t> originalSize_;
+  size_t originalNodes_ = 0;  // nodes from meshing: global ids below this
 
   std::vector<std::vector<int>> localToGlobal_;
   std::vector<int> nodeMesh_, nodeLocal_;
@@ -928,6 +927,19 @@ class Sewing {
       if (splits == 0) break;
       ++out.refinementRounds;
       out.splitEdges += splits;
+    }
+    // The splits' nodes come last in their meshes, far in memory from their triangles'
+    // other nodes (27 % of the GarmentCode skirt's triangles had nodes over 1,000 apart):
+    // every mesh numbered for locality again, the nodes' global ids kept.
+    for (size_t m = 0; m < meshes_.size(); ++m) {
+      const std::vector<int> to = renumberForLocality(meshes_[m]);
+      std::vector<int> l2g(to.size());
+      for (size_t local = 0; local < to.size(); ++local) {
+        const int gid = localToGlobal_[m][local];
+        nodeLocal_[gid] = to[local];
+        l2g[to[local]] = gid;
+      }
+      localToGlobal_[m] = std::move(l2g);
     }
   }
 

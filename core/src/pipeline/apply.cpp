@@ -244,6 +244,23 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   }
   out.nodes.resize(total);
   out.restNodes.resize(total);
+  // Per mesh, per node, its index as meshed (-1 for the sewing's splits): the sewing
+  // renumbers each mesh for locality, and global node ids below nodesBefore are the meshed
+  // nodes, mesh after mesh, in meshing order.
+  std::vector<std::vector<int>> meshedIndex(out.fabric.size());
+  for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
+    meshedIndex[pi].assign(out.fabric[pi].positions.size(), -1);
+    if (!options.fold)
+      for (size_t n = 0; n < meshed[pi]; ++n) meshedIndex[pi][n] = static_cast<int>(n);
+  }
+  if (options.fold) {
+    std::vector<size_t> first(out.fabric.size() + 1, 0);
+    for (size_t pi = 0; pi < out.fabric.size(); ++pi) first[pi + 1] = first[pi] + meshed[pi];
+    for (int g = 0; g < out.sewing.nodesBefore; ++g) {
+      const int m = out.sewing.nodeMesh[g];
+      meshedIndex[m][out.sewing.nodeLocal[g]] = static_cast<int>(g - first[m]);
+    }
+  }
   parallelFor(out.fabric.size(), options.threads, [&](size_t pi) {
     const FabricMesh& fm = out.fabric[pi];
     const size_t o = static_cast<size_t>(out.nodeOffset[pi]);
@@ -252,8 +269,8 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       const NodeSupport& s = fm.support[n];
       out.nodes[o + n] = lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]};
       NodeSupport cut;
-      if (n < meshed[pi]) {
-        cut = cutSupports[pi][n];
+      if (meshedIndex[pi][n] >= 0) {
+        cut = cutSupports[pi][meshedIndex[pi][n]];
       } else {
         if (!locator) locator = std::make_unique<SupportLocator>(out.garment.pieces[pi], static_cast<int>(pi), out.outlines[pi].foldLine);
         cut = locator->locate(fm.positions[n]);

@@ -81,6 +81,13 @@ struct FabricMesh {
   Status status;
 };
 
+/// Renumbers `m`'s nodes along a Z-order curve of their pattern positions and sorts its
+/// triangles by their lowest node (orientation kept), so that a triangle's nodes lie close
+/// in memory for every later pass over the triangles; each per-node array that is filled
+/// (positions, support, height, band, onSeamLine) is permuted alike. Deterministic (ties
+/// keep the old order). Returns, per old node index, its new one.
+std::vector<int> renumberForLocality(FabricMesh& m);
+
 /// Measured facts about a fabric mesh.
 struct FabricMeshStats {
   size_t nodes = 0, triangles = 0, bandNodes = 0;
