@@ -315,3 +315,36 @@ TEST_CASE("a lapped seam's nodes on its seamline stay on their own piece", "[fol
     CHECK(kept == onLine);
   }
 }
+
+TEST_CASE("after folding's refinement each fabric mesh is numbered for locality, its cut supports kept", "[fold][sew]") {
+  // The refinement's split nodes are renumbered among the meshed ones (fabric_mesh.h
+  // renumberForLocality): triangles sorted by their lowest node, a triangle's nodes close in
+  // the order, and every node's rest support still at its cut position.
+  FoldCase c;
+  c.fixture = "t_shape";
+  c.variation = "side-a/inside";
+  const FoldedCase f = sewCase(c);
+  const auto& pf = f.prepared;
+  REQUIRE(pf.sewing.splitEdges > 100);
+  const lift::SeamedSurface surface = lift::buildSeamedSurface(pf.garment);
+  for (size_t m = 0; m < pf.fabric.size(); ++m) {
+    const FabricMesh& fm = pf.fabric[m];
+    std::vector<int> spread;
+    int lowestBefore = -1;
+    bool sorted = true;
+    for (const auto& t : fm.triangles) {
+      const int lo = std::min({t[0], t[1], t[2]});
+      spread.push_back(std::max({t[0], t[1], t[2]}) - lo);
+      sorted = sorted && lo >= lowestBefore;
+      lowestBefore = lo;
+    }
+    std::nth_element(spread.begin(), spread.begin() + spread.size() / 2, spread.end());
+    INFO("mesh " << m << ": " << fm.positions.size() << " nodes, median spread " << spread[spread.size() / 2]);
+    CHECK(sorted);
+    CHECK(spread[spread.size() / 2] * 100 < static_cast<int>(fm.positions.size()));
+    double worst = 0;
+    for (size_t n = 0; n < fm.positions.size(); ++n)
+      worst = std::max(worst, (lift::supportPatternPosition(surface, pf.restNodes[pf.nodeOffset[m] + n]) - fm.positions[n]).norm());
+    CHECK(worst < 1e-6);
+  }
+}
