@@ -109,31 +109,46 @@ dump() {
 # click ID DX DY: a left click at (DX, DY) inside window ID.
 click() { xdotool mousemove --window "$1" "$2" "$3" click 1; sleep 0.3; }
 
-# The log line MeshLab prints for each of our filter's log entries ("LOG: <level> <text>").
+# The log line MeshLab prints for each of our filter's log entries ("LOG: <level> <text>"),
+# looked for after line `from` of the log (0: all of it): an earlier step's line must not
+# answer for a later one (under load the GUI's Apply outlasted the click, and the missing
+# plan's error of step 2 was read as its result).
+since() { tail -n +$(($1 + 1)) "$log"; }
 wait_log() {
-  local pattern=$1 limit=${2:-120} t
+  local pattern=$1 limit=${2:-120} from=${3:-0} t
   for ((t = 0; t < limit * 4; t++)); do
-    grep -qE -- "$pattern" "$log" && return 0
+    since "$from" | grep -qE -- "$pattern" && return 0
     kill -0 "$ml_pid" 2>/dev/null || fail "MeshLab exited while waiting for /$pattern/"
     sleep 0.25
   done
   return 1
 }
 
-# open_filter "KEYS" TITLE: Alt+L (Fi&lters), then the keys, then Return; the filter's dialog.
+# open_filter "KEYS" TITLE [SHOT]: Alt+L (Fi&lters), then the keys, then Return; the
+# filter's dialog. Keys sent before a menu has opened under load go astray: up to three
+# tries, each slower, menus closed with Escape between them.
 open_filter() {
-  local keys=$1 title=$2 id
-  xdotool mousemove 5 790 windowfocus "$main"
-  sleep 0.3
-  xdotool key alt+l
-  sleep 0.6
-  # shellcheck disable=SC2086
-  xdotool key --delay 150 $keys
-  sleep 0.6
-  [ -n "${3:-}" ] && dump "$3"
-  xdotool key Return
-  id=$(wait_window "$title") || fail "the Filters menu did not open '$title' (keys: $keys)"
-  echo "$id"
+  local keys=$1 title=$2 id attempt
+  for attempt in 1 2 3; do
+    xdotool mousemove 5 790 windowfocus "$main"
+    sleep 0.3
+    xdotool key alt+l
+    sleep "0.$((attempt * 3))"
+    sleep 0.3
+    # shellcheck disable=SC2086
+    xdotool key --delay $((100 + attempt * 50)) $keys
+    sleep "0.$((attempt * 3))"
+    sleep 0.3
+    [ -n "${3:-}" ] && [ "$attempt" = 1 ] && dump "$3"
+    xdotool key Return
+    id=$(wait_window "$title" 20) && { echo "$id"; return 0; }
+    echo "note: the Filters menu did not open '$title' on try $attempt (keys: $keys)" >&2
+    xdotool key Escape
+    sleep 0.5
+    xdotool key Escape
+    sleep 1
+  done
+  fail "the Filters menu did not open '$title' (keys: $keys), three tries"
 }
 
 # --- The same plan through the CLI: what the GUI must reproduce.
@@ -190,11 +205,12 @@ visible | grep -qF '"Open"' && fail "the file dialog did not take $plan"
 click "$dlg" 268 299
 xdotool key ctrl+a
 xdotool type --delay 20 "$work/gui"
+before=$(wc -l <"$log")
 click "$dlg" $((dw * 3 / 4 - 4)) $((dh - 23))   # Apply
-wait_log "Applied filter TrueSeams: Apply construction plan|Failure|TrueSeams: .*(error|not|no )" 180 ||
+wait_log "Applied filter TrueSeams: Apply construction plan|Failure|TrueSeams: .*(error|not|no )" 180 "$before" ||
   fail "Apply did not finish within 180 s"
-grep -q "Applied filter TrueSeams: Apply construction plan" "$log" ||
-  fail "Apply failed: $(grep -E 'LOG: 0 TrueSeams' "$log" | tail -n 1)"
+since "$before" | grep -q "Applied filter TrueSeams: Apply construction plan" ||
+  fail "Apply failed: $(since "$before" | grep -E 'LOG: 0 TrueSeams' | tail -n 1)"
 gui_vertices=$(sed -nE "s/.*added layer 't_shape fabric': ([0-9]+) vertices.*/\1/p" "$log" | tail -n 1)
 [ "$gui_vertices" = "$cli_vertices" ] ||
   fail "the GUI's fabric layer has '${gui_vertices:-no}' vertices, the CLI's fabric.ply $cli_vertices"
