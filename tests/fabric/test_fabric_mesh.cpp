@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "fabric/fabric_locality.h"
 #include "trueseams/allowance/allowance.h"
 #include "trueseams/fabric/fabric_mesh.h"
 #include "trueseams/fabric/support.h"
@@ -272,19 +273,9 @@ TEST_CASE("fabric nodes are numbered for locality: a triangle's nodes lie close 
     FabricMeshOptions opt;
     const auto m = straightBandMesh(o, s, opt);
     checkMesh(m, o.area);
-    std::vector<int> spread;
-    int lowestBefore = -1;
-    bool sorted = true;
-    for (const auto& t : m.triangles) {
-      const int lo = std::min({t[0], t[1], t[2]}), hi = std::max({t[0], t[1], t[2]});
-      spread.push_back(hi - lo);
-      sorted = sorted && lo >= lowestBefore;
-      lowestBefore = lo;
-    }
-    std::nth_element(spread.begin(), spread.begin() + spread.size() / 2, spread.end());
-    const int median = spread[spread.size() / 2];
-    INFO("scale " << s << ": " << m.positions.size() << " nodes, median index spread in a triangle " << median);
-    CHECK(sorted);
-    CHECK(median * 100 < static_cast<int>(m.positions.size()));
+    const test::MeshLocality l = test::meshLocality(m);
+    INFO("scale " << s << ": " << m.positions.size() << " nodes, median index spread in a triangle " << l.medianSpread);
+    CHECK(l.sortedByLowestNode);
+    CHECK(l.medianSpread * 100 < static_cast<int>(m.positions.size()));
   }
 }

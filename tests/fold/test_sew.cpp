@@ -3,6 +3,7 @@
 // the seam, where each variation puts its allowances.
 #include <map>
 
+#include "fabric/fabric_locality.h"
 #include "fold/fold_test_support.h"
 
 using namespace trueseams;
@@ -329,19 +330,10 @@ TEST_CASE("after folding's refinement each fabric mesh is numbered for locality,
   const lift::SeamedSurface surface = lift::buildSeamedSurface(pf.garment);
   for (size_t m = 0; m < pf.fabric.size(); ++m) {
     const FabricMesh& fm = pf.fabric[m];
-    std::vector<int> spread;
-    int lowestBefore = -1;
-    bool sorted = true;
-    for (const auto& t : fm.triangles) {
-      const int lo = std::min({t[0], t[1], t[2]});
-      spread.push_back(std::max({t[0], t[1], t[2]}) - lo);
-      sorted = sorted && lo >= lowestBefore;
-      lowestBefore = lo;
-    }
-    std::nth_element(spread.begin(), spread.begin() + spread.size() / 2, spread.end());
-    INFO("mesh " << m << ": " << fm.positions.size() << " nodes, median spread " << spread[spread.size() / 2]);
-    CHECK(sorted);
-    CHECK(spread[spread.size() / 2] * 100 < static_cast<int>(fm.positions.size()));
+    const test::MeshLocality l = test::meshLocality(fm);
+    INFO("mesh " << m << ": " << fm.positions.size() << " nodes, median spread " << l.medianSpread);
+    CHECK(l.sortedByLowestNode);
+    CHECK(l.medianSpread * 100 < static_cast<int>(fm.positions.size()));
     double worst = 0;
     for (size_t n = 0; n < fm.positions.size(); ++n)
       worst = std::max(worst, (lift::supportPatternPosition(surface, pf.restNodes[pf.nodeOffset[m] + n]) - fm.positions[n]).norm());

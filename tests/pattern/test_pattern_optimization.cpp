@@ -6,45 +6,25 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <map>
 
-#include "apps/cli_runner.h"
-#include "trueseams/fixtures/fixture_plan.h"
-#include "trueseams/io/garment_writer.h"
+#include "fold/fold_test_support.h"
 #include "trueseams/pattern/pattern_optimization.h"
 #include "trueseams/pipeline/apply.h"
-#include "trueseams/plan/load_job.h"
-#include "trueseams/plan/plan_writer.h"
 #include "trueseams/seamline/build_seamline.h"
-#include "trueseams/util/atomic_file.h"
 
 using namespace trueseams;
 
 namespace {
 
-Job fixtureJob(const std::string& name, double scale, bool laterSeam, const std::string& dir) {
-  FixtureOptions fo;
-  fo.scale = scale;
-  fo.laterSeam = laterSeam;
-  auto fx = buildFixture(name, fo);
-  REQUIRE(fx);
-  const std::string mesh = dir + "/" + name + ".obj";
-  REQUIRE(io::writeGarmentObj(fx->garment, mesh).ok());
-  FixturePlanOptions po;
-  po.resolution = scale;
-  po.allowance = 10 * scale;
-  po.thickness = 0.5 * std::min(scale, 1.0);  // the pattern stage does not read it; 500 mm would be refused
-  Plan plan = fixturePlan(*fx, mesh, po);
-  for (auto& op : plan.operations) {
-    op.stitchLength *= scale;
-    op.threadThickness = 0.2 * scale;
-  }
-  REQUIRE(writeFileAtomic(dir + "/" + name + ".json", planToJson(plan, dir)).ok());
-  JobLoadResult jr = loadJob(dir + "/" + name + ".json");
-  INFO(jr.status.message);
-  REQUIRE(jr.status.ok());
-  return jr.job;
+/// The fixture and its plan at `scale`, as the folding tests write and load them.
+Job fixtureJob(const std::string& name, double scale, bool laterSeam) {
+  test::FoldCase c;
+  c.fixture = name;
+  c.scale = scale;
+  c.laterSeam = laterSeam;
+  c.thickness = 0.5 * std::min(scale, 1.0) / scale;  // the pattern stage does not read it; 500 mm would be refused
+  return test::foldCaseJob(c);
 }
 
 std::vector<pattern::OperationSeamline> seamlinesOf(const Job& job, double capture) {
@@ -78,8 +58,7 @@ TEST_CASE("pattern optimisation makes the flagged ends of the curved seam congru
   std::vector<double> relative;  // largest displacement / scale
   for (double scale : {1e-3, 1.0, 1e3}) {
     INFO("scale " << scale);
-    const std::string dir = test::tempFolder("pattern_opt");
-    const Job job = fixtureJob("asymmetric_curved", scale, true, dir);
+    const Job job = fixtureJob("asymmetric_curved", scale, true);
     const Garment before = job.garment;
     const double capture = 15 * scale;
     const auto ops = seamlinesOf(job, capture);
@@ -156,7 +135,6 @@ TEST_CASE("pattern optimisation makes the flagged ends of the curved seam congru
     CHECK(r.maxDeformation < 2 * scale);
     CHECK(r.maxDeformation > 0.05 * scale);
     relative.push_back(r.maxDeformation / scale);
-    std::filesystem::remove_all(dir);
   }
   REQUIRE(relative.size() == 3);
   CHECK(relative[0] == Approx(relative[1]).epsilon(1e-4));
@@ -164,8 +142,7 @@ TEST_CASE("pattern optimisation makes the flagged ends of the curved seam congru
 }
 
 TEST_CASE("pattern optimisation that misses its constraints gives back the input pattern and says why", "[pattern]") {
-  const std::string dir = test::tempFolder("pattern_opt_short");
-  const Job job = fixtureJob("asymmetric_curved", 1.0, true, dir);
+  const Job job = fixtureJob("asymmetric_curved", 1.0, true);
   const auto ops = seamlinesOf(job, 15);
   pattern::PatternOptions po;
   po.maxIterations = 1;  // measured: two steps reach 1e-4
@@ -180,12 +157,10 @@ TEST_CASE("pattern optimisation that misses its constraints gives back the input
   for (size_t pi = 0; pi < job.garment.pieces.size(); ++pi)
     for (auto v : job.garment.pieces[pi].mesh.vertices())
       REQUIRE(r.pattern[pi][v.idx()] == job.garment.pieces[pi].pattern(v));
-  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("pattern optimisation leaves a symmetric seam alone", "[pattern]") {
-  const std::string dir = test::tempFolder("pattern_opt_t");
-  const Job job = fixtureJob("t_shape", 1.0, false, dir);
+  const Job job = fixtureJob("t_shape", 1.0, false);
   const auto ops = seamlinesOf(job, 15);
   const pattern::PatternResult r = pattern::optimizePattern(job.garment, ops);
   REQUIRE(r.status.ok());
@@ -193,7 +168,6 @@ TEST_CASE("pattern optimisation leaves a symmetric seam alone", "[pattern]") {
   CHECK(r.lengthMismatchBefore < 1e-9);
   CHECK_FALSE(r.changed);
   CHECK(r.maxDeformation == 0);
-  std::filesystem::remove_all(dir);
 }
 
 namespace {
@@ -267,8 +241,7 @@ Continuity acrossCurvedSeam(const PreparedFabric& pf, double reach) {
 
 TEST_CASE("seam 2's seamline space is continuous across the asymmetric curved seam only with the pattern optimisation",
           "[pattern][fold]") {
-  const std::string dir = test::tempFolder("pattern_opt_fold");
-  const Job job = fixtureJob("asymmetric_curved", 1.0, true, dir);
+  const Job job = fixtureJob("asymmetric_curved", 1.0, true);
   for (bool optimize : {true, false}) {
     ApplyOptions o;
     o.keepCaptures = true;
@@ -288,5 +261,4 @@ TEST_CASE("seam 2's seamline space is continuous across the asymmetric curved se
       CHECK(c.spread() > 0.5);
     CHECK(std::abs(c.lowestGap) < 0.4);  // the junction's offset, the same either way
   }
-  std::filesystem::remove_all(dir);
 }
