@@ -139,12 +139,6 @@ struct Problem {
     const int k = variable[v];
     return k < 0 ? rest[v] : rest[v] + scale * Vec2d(x[2 * k], x[2 * k + 1]);
   }
-  void addGradient(double* g, int v, const Vec2d& d) const {
-    const int k = variable[v];
-    if (k < 0) return;
-    g[2 * k] += scale * d[0];
-    g[2 * k + 1] += scale * d[1];
-  }
   static double turning(const Vec2d& p0, const Vec2d& p1, const Vec2d& p2) {
     const Vec2d d1 = p1 - p0, d2 = p2 - p1;
     return std::atan2(cross(d1, d2), d1 | d2);
