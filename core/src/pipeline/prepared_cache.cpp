@@ -346,7 +346,7 @@ void serialize(A& a, stitch::ThreadPoint& x) { fields(a, x.anchor, x.kind, x.fac
 template <class A>
 void serialize(A& a, stitch::Pierce& x) { fields(a, x.thread, x.repeat, x.base, x.axis, x.first, x.layers); }
 template <class A>
-void serialize(A& a, stitch::Thread& x) { fields(a, x.operation, x.row, x.name, x.colour, x.thickness, x.points); }
+void serialize(A& a, stitch::Thread& x) { fields(a, x.operation, x.row, x.name, x.colour, x.thickness, x.layerThickness, x.points); }
 template <class A>
 void serialize(A& a, stitch::OperationStitching& x) {
   fields(a, x.operation, x.stitchType, x.stitchLength, x.threadThickness, x.rows, x.repeats, x.skipped, x.acrossAxis,

@@ -651,6 +651,9 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
           th.name = pat.threads[k].name;
           th.colour = pop.threadColour ? *pop.threadColour : pat.threads[k].colour;
           th.thickness = d;
+          th.layerThickness = 0;
+          for (const auto& p : pts)
+            if (p.mesh >= 0) th.layerThickness = th.layerThickness > 0 ? std::min(th.layerThickness, thickness[p.mesh]) : thickness[p.mesh];
           const int ti = static_cast<int>(out.threads.size());
           std::map<int, int> pierceIndex;
           for (const auto& p : pts) {

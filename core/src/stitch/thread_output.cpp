@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -260,33 +261,61 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       return false;
     });
   };
-  // Does a segment meet fabric other than at a stitch node at its ends?
-  auto segmentCrosses = [&](const Vec3d& a, const Vec3d& b, bool aNode, bool bNode) {
-    // A segment longer than a few cells is a long run (an overedge looper's way to the
-    // edge): not moved.
-    if (!((b - a).norm() < 8 * fcell)) return true;
+  // The fabric a segment meets other than at a stitch node at its ends: how many triangles
+  // (each once, counted up to `limit`) and how far the farthest crossing lies from the
+  // nearest of `nodes` (infinity with none). `count` -1: a segment longer than a few cells,
+  // a long run (an overedge looper's way to the edge), never moved.
+  struct Hits {
+    int count = 0;
+    double farthest = 0;
+  };
+  auto segmentHits = [&](const Vec3d& a, const Vec3d& b, bool aNode, bool bNode, double atNode,
+                         const std::vector<Vec3d>& nodes, int limit) {
+    Hits h;
+    if (!((b - a).norm() < 8 * fcell)) {
+      h.count = -1;
+      return h;
+    }
     std::unordered_set<Cell, CellHash> missing;
     segmentCells(a, b, missing);
     if (!missing.empty() || !scanned) indexCells(missing);
+    const double len = (b - a).norm();
+    // Where along a–b (0..1) the segment meets triangle g, or -1.
     auto hit = [&](const std::array<int, 3>& g) {
       const Vec3d &p0 = positions[g[0]], &p1 = positions[g[1]], &p2 = positions[g[2]];
       const Vec3d d = b - a, e1 = p1 - p0, e2 = p2 - p0, pv = d % e2;
       const double det = e1 | pv;
-      if (std::abs(det) < 1e-18) return false;
+      if (std::abs(det) < 1e-18) return -1.0;
       const Vec3d tv = a - p0, qv = tv % e1;
       const double u = (tv | pv) / det, v = (d | qv) / det, sp = (e2 | qv) / det;
-      if (u < 0 || v < 0 || u + v > 1 || sp < 0 || sp > 1) return false;
-      const double len = d.norm();
-      return !((aNode && sp * len < 1e-3) || (bNode && (1 - sp) * len < 1e-3));
+      if (u < 0 || v < 0 || u + v > 1 || sp < 0 || sp > 1) return -1.0;
+      if ((aNode && sp * len < atNode) || (bNode && (1 - sp) * len < atNode)) return -1.0;
+      return sp;
+    };
+    // A triangle in several cells is tested again (cheaper than a set of those tested) and
+    // counted once. True once `limit` are met.
+    std::vector<std::array<int, 3>> met;
+    auto test = [&](const std::array<int, 3>& g) {
+      const double sp = hit(g);
+      if (sp < 0 || std::find(met.begin(), met.end(), g) != met.end()) return false;
+      met.push_back(g);
+      const Vec3d x = a + sp * (b - a);
+      double fromNode = std::numeric_limits<double>::infinity();
+      for (const Vec3d& n : nodes) fromNode = std::min(fromNode, (x - n).norm());
+      h.farthest = std::max(h.farthest, fromNode);
+      return static_cast<int>(met.size()) >= limit;
+    };
+    auto done = [&] {
+      h.count = static_cast<int>(met.size());
+      return h;
     };
     for (const auto& g : huge)
-      if (hit(g)) return true;
-    // A triangle in several cells is tested again: cheaper than a set of those tested.
+      if (test(g)) return done();
     auto hitsIn = [&](const auto& cells, const Cell& c) {
       auto it = cells.find(c);
       if (it == cells.end()) return false;
       for (const auto& g : it->second)
-        if (hit(g)) return true;
+        if (test(g)) return true;
       return false;
     };
     bool beyond = false;
@@ -294,38 +323,73 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           beyond = beyond || !isThreadBlock(c);
           return hitsIn(largeCells, c);
         }))
-      return true;
+      return done();
     if (beyond)
       for (const auto& g : farLarge)
-        if (hit(g)) return true;
-    return anyCell(cellBox(fkey(a), fkey(b)), [&](const Cell& c) { return hitsIn(fabricCells, c); });
+        if (test(g)) return done();
+    anyCell(cellBox(fkey(a), fkey(b)), [&](const Cell& c) { return hitsIn(fabricCells, c); });
+    return done();
   };
-  auto crossesFabric = [&](int t, int i) {
+  // segmentHits of the two segments point i of thread t ends (none: no hits), each up to
+  // its limit; a crossing within 1/200 of the thread's thickness of a stitch node (1 µm at
+  // 0.2 mm) is that node.
+  // Distances are to the thread's stitch nodes within eight points either side, where
+  // they are now.
+  std::vector<Vec3d> nodes;
+  auto fabricHits = [&](int t, int i, std::array<int, 2> limit) {
     const auto& pts = result.threads[t].points;
+    const int n = static_cast<int>(world[t].size());
+    nodes.clear();
+    for (int j = std::max(0, i - 8); j <= std::min(n - 1, i + 8); ++j)
+      if (pts[j].kind == ThreadPointKind::Puncture) nodes.push_back(world[t][j]);
     const bool node = pts[i].kind == ThreadPointKind::Puncture;
-    if (i > 0 && segmentCrosses(world[t][i - 1], world[t][i], pts[i - 1].kind == ThreadPointKind::Puncture, node)) return true;
-    if (i + 1 < static_cast<int>(world[t].size()) &&
-        segmentCrosses(world[t][i], world[t][i + 1], node, pts[i + 1].kind == ThreadPointKind::Puncture))
-      return true;
-    return false;
+    const double atNode = 5e-3 * result.threads[t].thickness;
+    std::array<Hits, 2> h;
+    if (i > 0)
+      h[0] = segmentHits(world[t][i - 1], world[t][i], pts[i - 1].kind == ThreadPointKind::Puncture, node, atNode,
+                         nodes, limit[0]);
+    if (i + 1 < n)
+      h[1] = segmentHits(world[t][i], world[t][i + 1], node, pts[i + 1].kind == ThreadPointKind::Puncture, atNode,
+                         nodes, limit[1]);
+    return h;
+  };
+  // May point i of thread t move from `old` to where it is now? Not if one of its segments
+  // then meets fabric more often than before, or farther from the thread's stitch nodes
+  // than before (or than its needle hole's reach: Thread::layerThickness, at least the
+  // thread's thickness). A segment through a layer beside a stitch node (a lifted interlock
+  // at a tight turn; trueseams-validate counts it as that puncture's) may slide on, but a
+  // clean one stays clean, a crossing does not wander off along the thread, and one with no
+  // stitch node near stays put. Most moves are clean: the figures before are taken only
+  // when needed.
+  auto mayMove = [&](int t, int i, const Vec3d& old) {
+    std::array<Hits, 2> after = fabricHits(t, i, {{1, 1}});
+    if (after[0].count == 0 && after[1].count == 0) return true;
+    if (after[0].count < 0 || after[1].count < 0) return false;
+    const Vec3d now = world[t][i];
+    world[t][i] = old;
+    const std::array<Hits, 2> before = fabricHits(t, i, {{INT_MAX, INT_MAX}});
+    world[t][i] = now;
+    for (int k = 0; k < 2; ++k)
+      if (before[k].count == 0 && after[k].count > 0) return false;
+    after = fabricHits(t, i, {{before[0].count + 1, before[1].count + 1}});
+    const double hole = std::max(result.threads[t].thickness, result.threads[t].layerThickness);
+    for (int k = 0; k < 2; ++k)
+      if (after[k].count > before[k].count || !(after[k].farthest <= std::max(before[k].farthest, hole)) ||
+          after[k].farthest == std::numeric_limits<double>::infinity())
+        return false;
+    return true;
   };
 
-  // Segments, with their arc length along the thread as laid (which neighbours along one
-  // thread are exempt does not change as points slide).
   struct Seg {
     int thread, index;
-    double s0, s1;
   };
   std::vector<Seg> segs;
   std::vector<int> firstSeg(world.size() + 1, 0);
   double cell = 0;
   for (size_t t = 0; t < world.size(); ++t) {
     firstSeg[t] = static_cast<int>(segs.size());
-    double s = 0;
     for (size_t i = 0; i + 1 < world[t].size(); ++i) {
-      const double l = (world[t][i + 1] - world[t][i]).norm();
-      segs.push_back({static_cast<int>(t), static_cast<int>(i), s, s + l});
-      s += l;
+      segs.push_back({static_cast<int>(t), static_cast<int>(i)});
       cell = std::max(cell, result.threads[t].thickness);
     }
   }
@@ -333,6 +397,17 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   if (segs.empty()) return 0;
   cell = std::max(4 * cell, 0.5);
   const double grow = 0.25 * cell;
+  // Two segments of one thread less than `d` of it apart, as it lies now: exempt, as in
+  // trueseams-validate (the arc length between them changes as points slide, so a pair
+  // exempt as laid may not be after a move).
+  auto closeAlong = [&](const Seg& u, const Seg& v, double d) {
+    if (u.thread != v.thread) return false;
+    const int lo = std::min(u.index, v.index), hi = std::max(u.index, v.index);
+    const auto& w = world[u.thread];
+    double gap = 0;
+    for (int k = lo + 1; k < hi && gap < d; ++k) gap += (w[k + 1] - w[k]).norm();
+    return gap < d;
+  };
   auto key = [&](double v) { return static_cast<long long>(std::floor(v / cell)); };
   // A pair is looked at again only if one of its segments moved or pushed in the round
   // before: every other pair has the same ends as when it was found far enough apart.
@@ -391,8 +466,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           if (!active[list[i]] && !active[list[j]]) continue;
           const Seg &u = segs[list[i]], &v = segs[list[j]];
           const double d = 0.5 * (result.threads[u.thread].thickness + result.threads[v.thread].thickness);
-          if (u.thread == v.thread && std::abs(u.index - v.index) <= 1) continue;
-          if (u.thread == v.thread && (u.s0 < v.s1 + 2 * d && v.s0 < u.s1 + 2 * d)) continue;
+          if (closeAlong(u, v, 2 * d)) continue;
           // A pair is looked at in the first cell the two boxes share: the lowest corner of
           // their overlap, which the sorted order meets first. It is listed, in round 0
           // because every cell is and later because one of the two is active and every cell
@@ -456,7 +530,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     for (const auto& [at, dv] : total) {
       const Vec3d old = world[at.first][at.second];
       world[at.first][at.second] = old + dv;
-      if (crossesFabric(at.first, at.second)) {
+      if (!mayMove(at.first, at.second, old)) {
         world[at.first][at.second] = old;
         continue;
       }

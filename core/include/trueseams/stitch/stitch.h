@@ -77,6 +77,10 @@ struct Thread {
   std::string name;    ///< the table's thread name ("needle", "bobbin", ...)
   Color colour{{0.9, 0.9, 0.85}};
   double thickness = 0.2;  ///< diameter, mm
+  /// The thinnest fabric layer its points are attached to, mm (0: none): where it crosses
+  /// fabric within this of one of its stitch nodes, it is in that node's needle hole (as
+  /// trueseams-validate's puncture tolerance, the fabric's thickness, has it).
+  double layerThickness = 0;
   std::vector<ThreadPoint> points;
 };
 

@@ -21,10 +21,13 @@ std::vector<std::vector<Vec3d>> threadWorldPoints(const StitchResult& result, co
 /// tight turn shortens every offset), slides them apart in `world` by the shortfall, as
 /// flexible threads would, each point along the layer it is attached to only (a stitch node
 /// stays where it pierces, a thread on a face keeps its distance to it), and never so that
-/// one of its segments would meet fabric; up to `rounds` passes. `fabric`, `nodeOffset`, `positions` as for
-/// threadWorldPoints.
+/// one of its segments would meet fabric more often than before, or farther from the
+/// thread's stitch nodes than before and than Thread::layerThickness (a segment that passes
+/// a layer beside a stitch node, as a lifted interlock at a tight turn does, may slide on; a
+/// clean one stays clean); up to `rounds` passes. `fabric`, `nodeOffset`, `positions`
+/// as for threadWorldPoints.
 /// Pairs as trueseams-validate sees them: two segments of different threads, or of one
-/// thread more than two thicknesses apart along it. Returns the pairs moved. Rounds after the
+/// thread more than two thicknesses apart along it as it lies after the last slide. Returns the pairs moved. Rounds after the
 /// first look only at what moved, and stop when nothing does; 40, because a pair whose
 /// closest point lies by a stitch node (which stays on its layer) gains a little each round:
 /// the round bag's side seams under its base seam needed 13-20, and kept 3 pairs 0.004 mm
