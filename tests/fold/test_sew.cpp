@@ -340,3 +340,45 @@ TEST_CASE("after folding's refinement each fabric mesh is numbered for locality,
     CHECK(worst < 1e-6);
   }
 }
+
+TEST_CASE("a sewing that fails leaves the fabric meshes as they were; one that succeeds refines them", "[fold][sew]") {
+  // sewGarment works on the caller's meshes without a copy of them (a garment's meshes are
+  // ~85 bytes a node): only the refinement and the commit change them, after every
+  // operation has sewn.
+  auto same = [](const std::vector<FabricMesh>& a, const std::vector<FabricMesh>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t m = 0; m < a.size(); ++m) {
+      if (a[m].positions != b[m].positions || a[m].triangles != b[m].triangles || a[m].height != b[m].height ||
+          a[m].band != b[m].band || a[m].onSeamLine != b[m].onSeamLine || a[m].support.size() != b[m].support.size())
+        return false;
+      for (size_t n = 0; n < a[m].support.size(); ++n) {
+        const NodeSupport &x = a[m].support[n], &y = b[m].support[n];
+        if (x.piece != y.piece || x.triangle != y.triangle || x.bary != y.bary || x.outside != y.outside) return false;
+      }
+    }
+    return true;
+  };
+  for (const double allowance : {1.0, 10.0}) {
+    CAPTURE(allowance);
+    FoldCase c;
+    c.hemType = "EFb 6.03.01";  // a double turn: 1 mm is too short for it
+    c.allowance = allowance;
+    const Job job = foldCaseJob(c);
+    ApplyOptions o;
+    o.fold = false;
+    o.stitch = false;
+    const PreparedFabric pf = prepareFabric(job, o);
+    REQUIRE(pf.status.ok());
+    std::vector<FabricMesh> meshes = pf.fabric;
+    const fold::SewResult r = fold::sewGarment(pf.garment, pf.resolved, job.plan.fabrics, job.plan.resolution, meshes);
+    if (allowance < 5) {
+      INFO(r.status.message);
+      CHECK(r.status.code == ExitCode::BadInput);
+      CHECK(same(meshes, pf.fabric));
+    } else {
+      REQUIRE(r.status.ok());
+      CHECK(r.nodesAfter > r.nodesBefore);
+      CHECK_FALSE(same(meshes, pf.fabric));
+    }
+  }
+}

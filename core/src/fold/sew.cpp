@@ -52,8 +52,11 @@ struct Hit {
 
 class Sewing {
  public:
+  /// `meshes` are read by the operations and changed only by the refinement and commit,
+  /// which come after every operation has succeeded: a failed sewing leaves them as they
+  /// were, with no copy of a garment's meshes held (~85 bytes a node).
   Sewing(const Garment& g, const ResolvedPlan& plan, const std::vector<Fabric>& fabrics, double resolution,
-         const std::vector<FabricMesh>& meshes, const SewOptions& options)
+         std::vector<FabricMesh>& meshes, const SewOptions& options)
       : g_(g), plan_(plan), fabrics_(fabrics), res_(resolution), opt_(options), meshes_(meshes),
         cat_(options.catalog ? *options.catalog : defaultCatalog()) {
     if (opt_.heightmap.spacing <= 0) opt_.heightmap.spacing = resolution;
@@ -84,8 +87,8 @@ class Sewing {
     return Status::success();
   }
 
-  /// Writes supports and heights into the meshes (the caller's copies are replaced).
-  void commit(std::vector<FabricMesh>& meshes) {
+  /// Writes supports and heights into the meshes.
+  void commit() {
     std::vector<std::unique_ptr<SupportLocator>> locators(g_.pieces.size());
     for (size_t gid = 0; gid < state_.size(); ++gid) {
       FabricMesh& m = meshes_[nodeMesh_[gid]];
@@ -98,7 +101,6 @@ class Sewing {
       if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[s.piece], s.piece);
       m.support[local] = loc->locate(s.position);
     }
-    meshes = std::move(meshes_);
   }
 
   std::vector<SewnOperation>& operations() { return ops_; }
@@ -111,7 +113,7 @@ class Sewing {
   const std::vector<Fabric>& fabrics_;
   double res_;
   SewOptions opt_;
-  std::vector<FabricMesh> meshes_;
+  std::vector<FabricMesh>& meshes_;
   const Catalog& cat_;
   double extension_ = 0;
   double widest_ = 0;  // the plan's widest allowance, mm
@@ -1029,7 +1031,7 @@ SewResult sewGarment(const Garment& garment, const ResolvedPlan& plan, const std
   Sewing sewing(garment, plan, fabrics, resolution, fabric, options);
   out.status = sewing.run(out);
   if (out.status.ok()) {
-    sewing.commit(fabric);
+    sewing.commit();
     out.operations = std::move(sewing.operations());
     out.nodeMesh = sewing.nodeMesh();
     out.nodeLocal = sewing.nodeLocal();
