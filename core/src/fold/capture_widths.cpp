@@ -40,6 +40,7 @@ std::vector<OperationCapture> nominalCaptureWidths(const Garment& garment, const
     }
     in.thickness = thinnest;
     in.clearance = 0.1 * thinnest;
+    in.thread = stitchThreadDiameter(ro.op, catalog);
     if (ro.op.kind == OperationKind::Seam) in.width = {ro.op.allowance[0], ro.op.allowance[1]};
     else if (ro.op.kind == OperationKind::EdgeFinish) in.width = {ro.op.allowance[0], 0.0};
     for (int s = 0; s < sides; ++s) {
@@ -56,6 +57,13 @@ std::vector<OperationCapture> nominalCaptureWidths(const Garment& garment, const
     }
   }
   return out;
+}
+
+double stitchThreadDiameter(const Operation& op, const Catalog& catalog) {
+  if (op.kind == OperationKind::PieceFold || op.stitchType == 0) return 0;
+  if (op.threadThickness > 0) return op.threadThickness;
+  const StitchTypeInfo* st = catalog.findStitchType(op.stitchType);
+  return st ? st->thread : 0;
 }
 
 }  // namespace fold

@@ -37,6 +37,7 @@ std::vector<double> sideValues(const SeamProfile& profile, const ProfileInputs& 
   v[kDepthB] = in.depth[other];
   v[kClearance] = in.clearance;
   v[kThickness] = in.thickness;
+  v[kThread] = in.thread;
   for (size_t k = 0; k < profile.definitions.size(); ++k)
     v[kBuiltinVariables + k] = profile.definitions[k].evaluate(v.data());
   return v;

@@ -12,6 +12,7 @@
 #include <unordered_set>
 
 #include "trueseams/fabric/support.h"
+#include "trueseams/fold/capture_widths.h"
 #include "trueseams/garment/boundary_range.h"
 #include "trueseams/garment/piece.h"
 #include "trueseams/seamline/build_seamline.h"
@@ -337,6 +338,7 @@ class Sewing {
     }
     op.base.thickness = thinnest;
     op.base.clearance = opt_.clearanceFraction * thinnest;
+    op.base.thread = stitchThreadDiameter(ro.op, cat_);  // for turns that hold the stitches (§8)
     if (ro.op.kind == OperationKind::Seam) op.base.width = {ro.op.allowance[0], ro.op.allowance[1]};
     else if (ro.op.kind == OperationKind::EdgeFinish) op.base.width = {ro.op.allowance[0], 0.0};
     ProfileInputs nominal = op.base;

@@ -10,7 +10,7 @@ namespace trueseams {
 
 const std::vector<std::string>& profileVariableNames() {
   static const std::vector<std::string> names = {"upA", "downA", "TA", "wA", "upB", "downB", "TB",
-                                                 "wB", "c", "t", "spanA", "spanB", "depthA", "depthB"};
+                                                 "wB", "c", "t", "spanA", "spanB", "depthA", "depthB", "thread"};
   return names;
 }
 
@@ -148,6 +148,7 @@ void checkTypical(const SeamProfile& p, const ProfileVariation& v, const std::st
   values[kClearance] = 0.1 * t;
   values[kThickness] = t;
   values[kSpanA] = values[kSpanB] = values[kDepthA] = values[kDepthB] = 40;
+  values[kThread] = 0.2;
   for (size_t k = 0; k < p.definitions.size(); ++k) {
     const double x = p.definitions[k].evaluate(values.data());
     if (!std::isfinite(x))

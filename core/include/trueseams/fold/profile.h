@@ -34,6 +34,7 @@ struct ProfileInputs {
   std::array<double, 2> depth{{0, 0}};  ///< reach of captured fabric into the piece, mm
   double clearance = 0.05;              ///< mm, > 0: gap left between layers
   double thickness = 0.5;               ///< mm: the thinnest fabric of the operation
+  double thread = 0;                    ///< mm: its stitching thread's diameter, 0 without a stitch
 };
 
 /// One side's centreline path for one set of inputs: the identity up to `start()`, then

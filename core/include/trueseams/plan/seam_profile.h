@@ -40,9 +40,11 @@ namespace trueseams {
 ///  spanA, spanB: how far each side's captured fabric reaches beyond its seamline, mm
 ///  (a folded half's width); depthA, depthB: the same into the piece (a binding strip's
 ///  width). Measured from the captured nodes; 0 before capture.
+///  thread: the diameter of the operation's stitching thread, mm (0 for an operation sewn
+///  without a stitch type).
 enum ProfileVariable : int {
   kUpA, kDownA, kTA, kWA, kUpB, kDownB, kTB, kWB, kClearance, kThickness,
-  kSpanA, kSpanB, kDepthA, kDepthB, kBuiltinVariables
+  kSpanA, kSpanB, kDepthA, kDepthB, kThread, kBuiltinVariables
 };
 
 /// Names of the built-in variables, in ProfileVariable order.
