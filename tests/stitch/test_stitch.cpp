@@ -325,25 +325,29 @@ TEST_CASE("T shape: seam 1's threads in seam 2's capture are moved by seam 2 and
   CHECK(a.wrongLayers == 0);
 }
 
-TEST_CASE("a 301 across a pressed-open seam's crease is sewn on thin fabric too: the turns hold its loops",
+TEST_CASE("a 301 on a plain seam is sewn on thin fabric too, pressed open or to one side: the turns hold its loops",
           "[stitch]") {
-  // SSa 1.01 open turns each allowance at radius downA + c = 0.6 t; below 0.43 mm that is
-  // lower than a 301's loops reach either side of the needle (1.25 thread diameters), and
-  // every repeat found no fabric under its outer anchors ("sewn nowhere"). The table's
-  // turns are now at least 1.3 thread diameters (the profile variable `thread`).
-  for (const double t : {0.3, 0.4, 0.5}) {
-    CAPTURE(t);
-    FoldCase c;
-    c.thickness = t;
-    auto sc = stitchCase(c, 301);
-    REQUIRE(sc->st().operations.size() == 1);
-    const auto& fig = sc->st().operations[0];
-    CHECK(fig.repeats > 100);
-    CHECK(fig.skipped == 0);
-    CHECK(fig.acrossAxis == fig.repeats);
-    const Audit a = audit(*sc, true);
-    CHECK(a.pierces > 0);
-    CHECK(a.wrongLayers == 0);
-    CHECK(a.strayCrossings == 0);
+  // SSa 1.01 open turns each allowance at radius downA + c = 0.6 t; at 0.3 and 0.4 mm that
+  // is lower than a 301's loops reach either side of the needle (1.25 thread diameters),
+  // and every repeat found no fabric under its outer anchors ("sewn nowhere"); pressed to
+  // one side, a loop crossed A's turn. The table's turns are now at least 1.5 thread
+  // diameters in radius (the profile variable `thread`).
+  for (const std::string variation : {"open/inside", "side-a/inside"}) {
+    for (const double t : {0.3, 0.4, 0.5}) {
+      CAPTURE(variation, t);
+      FoldCase c;
+      c.variation = variation;
+      c.thickness = t;
+      auto sc = stitchCase(c, 301);
+      REQUIRE(sc->st().operations.size() == 1);
+      const auto& fig = sc->st().operations[0];
+      CHECK(fig.repeats > 100);
+      CHECK(fig.skipped == 0);
+      CHECK(fig.acrossAxis == (variation == "open/inside" ? fig.repeats : 0));
+      const Audit a = audit(*sc, true);
+      CHECK(a.pierces > 0);
+      CHECK(a.wrongLayers == 0);
+      CHECK(a.strayCrossings == 0);
+    }
   }
 }
