@@ -50,16 +50,30 @@ std::vector<TypeCase> typeCases(bool allVariations) {
   return v;
 }
 
-validate::ValidationResult validateOutput(const FoldedCase& f, double thickness, std::size_t maxOffenders = 20) {
+/// The GarmentCode shirt fixture (fixtures/shirt.h) written to `dir` and its three-line
+/// plan loaded, as a user's files would be.
+Job shirtJob(const std::string& dir) {
+  REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
+  JobLoadResult jr = loadJob(dir + "/shirt.json");
+  INFO(jr.status.message);
+  REQUIRE(jr.status.ok());
+  return jr.job;
+}
+
+/// `withThreads`: threads.obj read back and checked too, as `trueseams-validate --threads`.
+validate::ValidationResult validateOutput(const FoldedCase& f, double thickness, std::size_t maxOffenders = 20,
+                                          bool withThreads = false) {
   const std::string dir = tempFolder("folded_validate");
   REQUIRE(writeApplyOutputs(dir, f.job, f.prepared, f.lifted).ok());
   validate::TriangleSoup soup;
   REQUIRE(validate::readTriangleSoup(dir + "/fabric.ply", soup).ok());
+  validate::ThreadSet threads;
+  if (withThreads) REQUIRE(validate::readThreadSet(dir + "/threads.obj", threads).ok());
   validate::ValidationOptions vo;
   vo.thickness = thickness;
   vo.maxOffenders = maxOffenders;
   std::filesystem::remove_all(dir);
-  return validate::validateMesh(soup, vo);
+  return validate::validateMesh(soup, vo, withThreads ? &threads : nullptr);
 }
 
 void checkTypes(FixtureShape shape, bool allVariations) {
@@ -307,15 +321,7 @@ TEST_CASE("the GarmentCode skirt hemmed by its panels' bottom edges: the hems ar
     // until Eq. 6 was read at the distance from the seamline there (fold/sew.cpp).
     f.lifted = liftFabric(f.prepared, ao);
     REQUIRE(f.lifted.status.ok());
-    const std::string out = dir + "/out";
-    REQUIRE(writeApplyOutputs(out, f.job, f.prepared, f.lifted).ok());
-    validate::TriangleSoup soup;
-    REQUIRE(validate::readTriangleSoup(out + "/fabric.ply", soup).ok());
-    validate::ThreadSet threads;
-    REQUIRE(validate::readThreadSet(out + "/threads.obj", threads).ok());
-    validate::ValidationOptions vo;
-    vo.thickness = jr.job.plan.fabrics.at(0).thickness;
-    const validate::ValidationResult r = validate::validateMesh(soup, vo, &threads);
+    const validate::ValidationResult r = validateOutput(f, jr.job.plan.fabrics.at(0).thickness, 20, true);
     REQUIRE(r.status.ok());
     CHECK(r.intersectingPairs == 0);
     CHECK(r.threadFabricCrossings == 0);
@@ -507,6 +513,41 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("the shirt's threads lifted as the fabric nodes they are cross its fabric far less than by their "
+          "triangles' facets",
+          "[stitch][validate][slow]") {
+  // §8: stitch nodes are fabric nodes. Lifted by its anchor, a thread point's offset from
+  // its layer ran along the lifted facet's normal, which at the side seams' pressed-open
+  // turns of this flat-packed shirt points across the turn: the bobbins crossed the back
+  // ply there. Lifted by Eq. 8 as a node of its height (stitch/thread_lift.h), they follow
+  // the normal field with the fabric. Measured: 58 thread-fabric crossings by the anchors,
+  // 9 as nodes (the 5 mm shirt: 1,470 and 16).
+  const std::string dir = tempFolder("shirt_thread_lift");
+  const Job job = shirtJob(dir);
+  ApplyOptions ao;
+  FoldedCase f{job, prepareFabric(job, ao), {}};
+  INFO(f.prepared.status.message);
+  REQUIRE(f.prepared.status.ok());
+  std::size_t supported = 0, points = 0;
+  for (const auto& t : f.prepared.threadSupports)
+    for (const auto& s : t) supported += s.piece >= 0, ++points;
+  CHECK(supported > 0.9 * points);
+  auto crossings = [&]() {
+    f.lifted = liftFabric(f.prepared, ao);
+    REQUIRE(f.lifted.status.ok());
+    const validate::ValidationResult r = validateOutput(f, job.plan.fabrics.at(0).thickness, 20, true);
+    REQUIRE(r.status.ok());
+    return r.threadFabricCrossings;
+  };
+  const std::size_t asNodes = crossings();
+  f.prepared.threadSupports.clear();  // every point by its anchor
+  const std::size_t byAnchors = crossings();
+  WARN("shirt thread-fabric crossings: lifted as nodes " << asNodes << ", by their anchors " << byAnchors);
+  CHECK(asNodes * 4 < byAnchors);
+  CHECK(asNodes <= 20);
+  std::filesystem::remove_all(dir);
+}
+
 namespace {
 
 /// The folded stack before the lift (§5): every node at its support's pattern place and
@@ -576,12 +617,9 @@ TEST_CASE("the shirt's folded stack has no self-intersection before the lift, at
   // the armhole's as well: 5 intersecting pairs in the stack, before any drape
   // (seamline/seamline.h extendAtHandovers). Flat in (u, v, h), only the folding is tested.
   const std::string dir = tempFolder("shirt_folded_stack");
-  REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
-  JobLoadResult jr = loadJob(dir + "/shirt.json");
-  INFO(jr.status.message);
-  REQUIRE(jr.status.ok());
+  const Job job = shirtJob(dir);
   std::size_t skipped = 0, faces = 0;
-  const validate::ValidationResult r = validateStack(jr.job, {}, skipped, faces);
+  const validate::ValidationResult r = validateStack(job, {}, skipped, faces);
   for (const auto& p : r.intersections)
     UNSCOPED_INFO("pair in piece " << p.pieceA << " at (" << p.position[0] << ", " << p.position[1]
                                    << ", " << p.position[2] << ")");

@@ -19,6 +19,7 @@
 #include "trueseams/fabric/support.h"
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/seamline/build_seamline.h"
+#include "trueseams/stitch/thread_lift.h"
 #include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
 #include "trueseams/util/memory.h"
@@ -295,6 +296,8 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     for (size_t pi = 0; pi < out.garment.pieces.size(); ++pi)
       for (auto v : out.garment.pieces[pi].mesh.vertices()) out.garment.pieces[pi].pattern(v) = inputPattern[pi][v.idx()];
   }
+  // Thread points lifted as the fabric nodes they are (§8), from supports made once here.
+  out.threadSupports = stitch::threadNodeSupports(out.stitching, out.fabric, out.garment);
   measurePrepared(out);
   return out;
 }
@@ -347,7 +350,12 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
   out.positions = std::move(lr.positions);
   if (!prepared.stitching.threads.empty()) {
     Stopwatch st;
-    out.threads = stitch::threadWorldPoints(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions);
+    out.threads = stitch::liftThreadPoints(prepared.stitching, prepared.threadSupports, surface, out.normals.normals,
+                                           prepared.fabric, prepared.nodeOffset, out.positions);
+    if (out.threads.empty()) {
+      out.status = Status::failure(ExitCode::BadInput, "threads: a stitch node's support names no face of its piece");
+      return out;
+    }
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
     record(out.timings, options, {"threads", st.seconds()});
   }

@@ -367,7 +367,7 @@ void serialize(A& a, pattern::PatternResult& x) {
 template <class A>
 void payload(A& a, PreparedFabric& x, std::vector<std::string>& variations) {
   fields(a, x.garment, x.resolved, x.outlines, x.fabric, x.nodes, x.restNodes, x.nodeOffset, x.refinement, x.patternOptimization, x.sewing,
-         variations, x.stitching, x.timings);
+         variations, x.stitching, x.threadSupports, x.timings);
 }
 
 template <class A>

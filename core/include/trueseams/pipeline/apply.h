@@ -109,6 +109,9 @@ struct PreparedFabric {
   pattern::PatternResult patternOptimization;
   fold::SewResult sewing;                  ///< the construction (§4-5): operations, figures
   stitch::StitchResult stitching;          ///< the threads (§8), attached to `fabric`
+  /// Per thread, per point: its support and height as a fabric node (piece -1: lifted by
+  /// its anchor instead; stitch/thread_lift.h).
+  std::vector<std::vector<lift::FabricNodeSupport>> threadSupports;
   /// report.json's per-piece figures, one per piece, made once by prepareFabric (and on
   /// loading a cache) so that each frame's report does not measure the 2D meshes again;
   /// writeApplyOutputs measures them itself when these do not match `fabric`.
