@@ -128,8 +128,12 @@ wait_log() {
 # filter's dialog. Keys sent before a menu has opened under load go astray: up to three
 # tries, each slower, menus closed with Escape between them.
 open_filter() {
-  local keys=$1 title=$2 id attempt
+  local keys=$1 title=$2 id attempt now
   for attempt in 1 2 3; do
+    # The main window looked up again: once, after an Apply that added layers, the id found
+    # at the start was gone (BadWindow on focusing it, all three tries).
+    now=$(visible | grep -F -- '"MeshLab 2020.09 - [' | head -n 1)
+    [ -n "$now" ] && main=${now%% *}
     xdotool mousemove 5 790 windowfocus "$main"
     sleep 0.3
     xdotool key alt+l
