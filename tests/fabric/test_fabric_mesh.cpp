@@ -72,16 +72,31 @@ FabricMesh straightBandMesh(const AllowanceOutline& o, double s, FabricMeshOptio
   return meshFabricOutline(o, {b}, opt);
 }
 
+/// rectOutline(s, 10) (300 s x 200 s with a 10 s allowance on its right) meshed as
+/// straightBandMesh does, its outline and mesh checked (checkMesh).
+struct StraightBand {
+  AllowanceOutline outline;
+  FabricMeshOptions opt;
+  FabricMesh mesh;
+};
+StraightBand checkedStraightBand(double s) {
+  StraightBand b;
+  b.outline = rectOutline(s, 10);
+  REQUIRE(b.outline.status.ok());
+  b.mesh = straightBandMesh(b.outline, s, b.opt);
+  checkMesh(b.mesh, b.outline.area);
+  return b;
+}
+
 }  // namespace
 
 TEST_CASE("straight seam band: edges <= resolution in the band, graded outside, node count near reference",
           "[fabric]") {
   for (double s : {1e-3, 1.0, 1e3}) {
-    const auto o = rectOutline(s, 10);
-    REQUIRE(o.status.ok());
-    FabricMeshOptions opt;
-    const auto m = straightBandMesh(o, s, opt);
-    checkMesh(m, o.area);
+    const StraightBand band = checkedStraightBand(s);
+    const auto& o = band.outline;
+    const auto& opt = band.opt;
+    const auto& m = band.mesh;
     const auto st = fabricMeshStats(m);
     CHECK(st.maxBandEdge <= opt.resolution * (1 + 1e-9));
     CHECK(st.maxEdge > 8 * opt.resolution);  // graded, not a uniform fine mesh
@@ -268,11 +283,7 @@ TEST_CASE("fabric nodes are numbered for locality: a triangle's nodes lie close 
   // numbered in CGAL's face order they lay a quarter of the nodes apart (a median 10^5 on
   // the GarmentCode skirt). Along a Z-order curve, and the triangles by their lowest node.
   for (double s : {1e-3, 1.0, 1e3}) {
-    const auto o = rectOutline(s, 10);
-    REQUIRE(o.status.ok());
-    FabricMeshOptions opt;
-    const auto m = straightBandMesh(o, s, opt);
-    checkMesh(m, o.area);
+    const FabricMesh m = checkedStraightBand(s).mesh;
     const test::MeshLocality l = test::meshLocality(m);
     INFO("scale " << s << ": " << m.positions.size() << " nodes, median index spread in a triangle " << l.medianSpread);
     CHECK(l.sortedByLowestNode);

@@ -59,12 +59,5 @@ std::vector<OperationCapture> nominalCaptureWidths(const Garment& garment, const
   return out;
 }
 
-double stitchThreadDiameter(const Operation& op, const Catalog& catalog) {
-  if (op.kind == OperationKind::PieceFold || op.stitchType == 0) return 0;
-  if (op.threadThickness > 0) return op.threadThickness;
-  const StitchTypeInfo* st = catalog.findStitchType(op.stitchType);
-  return st ? st->thread : 0;
-}
-
 }  // namespace fold
 }  // namespace trueseams

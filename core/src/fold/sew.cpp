@@ -12,7 +12,6 @@
 #include <unordered_set>
 
 #include "trueseams/fabric/support.h"
-#include "trueseams/fold/capture_widths.h"
 #include "trueseams/garment/boundary_range.h"
 #include "trueseams/garment/piece.h"
 #include "trueseams/seamline/build_seamline.h"

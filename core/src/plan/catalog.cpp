@@ -105,6 +105,13 @@ const SeamTypeInfo* Catalog::findSeamType(const std::string& text) const {
   return nullptr;
 }
 
+double stitchThreadDiameter(const Operation& op, const Catalog& catalog) {
+  if (op.kind == OperationKind::PieceFold || op.stitchType == 0) return 0;
+  if (op.threadThickness > 0) return op.threadThickness;
+  const StitchTypeInfo* st = catalog.findStitchType(op.stitchType);
+  return st ? st->thread : 0;
+}
+
 const StitchTypeInfo* Catalog::findStitchType(int code) const {
   for (const auto& s : stitchTypes)
     if (s.code == code) return &s;

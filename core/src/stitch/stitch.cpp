@@ -572,7 +572,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     }
     const StitchPattern& pat = *st->pattern;
     const double L = pop.stitchLength;
-    const double d = pop.threadThickness > 0 ? pop.threadThickness : st->thread;
+    const double d = stitchThreadDiameter(pop, cat);
     fig.stitchLength = L;
     fig.threadThickness = d;
     const std::vector<double> vals = pat.values(L, d, op.base.thickness);
@@ -651,9 +651,10 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
           th.name = pat.threads[k].name;
           th.colour = pop.threadColour ? *pop.threadColour : pat.threads[k].colour;
           th.thickness = d;
-          th.layerThickness = 0;
+          double thinnest = kInf;
           for (const auto& p : pts)
-            if (p.mesh >= 0) th.layerThickness = th.layerThickness > 0 ? std::min(th.layerThickness, thickness[p.mesh]) : thickness[p.mesh];
+            if (p.mesh >= 0) thinnest = std::min(thinnest, thickness[p.mesh]);
+          th.layerThickness = std::isfinite(thinnest) ? thinnest : 0;
           const int ti = static_cast<int>(out.threads.size());
           std::map<int, int> pierceIndex;
           for (const auto& p : pts) {

@@ -332,9 +332,8 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   };
   // segmentHits of the two segments point i of thread t ends (none: no hits), each up to
   // its limit; a crossing within 1/200 of the thread's thickness of a stitch node (1 µm at
-  // 0.2 mm) is that node.
-  // Distances are to the thread's stitch nodes within eight points either side, where
-  // they are now.
+  // 0.2 mm) is that node, and distances are to the thread's stitch nodes within eight
+  // points either side, where they are now.
   std::vector<Vec3d> nodes;
   auto fabricHits = [&](int t, int i, std::array<int, 2> limit) {
     const auto& pts = result.threads[t].points;

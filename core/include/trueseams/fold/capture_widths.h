@@ -24,10 +24,5 @@ std::vector<OperationCapture> nominalCaptureWidths(const Garment& garment, const
                                                    const std::vector<Fabric>& fabrics, double layers,
                                                    double foldBand, const Catalog& catalog = defaultCatalog());
 
-/// The diameter of the thread `op` is stitched with (the profile variable `thread`), mm:
-/// the plan's thread thickness, else its stitch type's table value; 0 for a piece fold or
-/// an operation without a stitch type (or one `catalog` does not know: stitching reports it).
-double stitchThreadDiameter(const Operation& op, const Catalog& catalog = defaultCatalog());
-
 }  // namespace fold
 }  // namespace trueseams

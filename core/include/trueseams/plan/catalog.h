@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "trueseams/plan/plan.h"
 #include "trueseams/plan/seam_profile.h"
 #include "trueseams/stitch/stitch_pattern.h"
 #include "trueseams/util/status.h"
@@ -52,6 +53,12 @@ struct Catalog {
   const SeamTypeInfo* findSeamType(const std::string& text) const;
   const StitchTypeInfo* findStitchType(int code) const;
 };
+
+/// The diameter of the thread `op` is stitched with, mm: the plan's thread thickness, else
+/// its stitch type's table value; 0 for a piece fold or an operation without a stitch type
+/// (or one `catalog` does not know: stitching reports it). The seam profiles read it as
+/// `thread`, stitching lays its threads at it.
+double stitchThreadDiameter(const Operation& op, const Catalog& catalog);
 
 /// Reads every *.json table in the seam_types/ and stitch_types/ folders under `dataDir`.
 /// Fails with BadInput naming the file and JSON path on a malformed table.
