@@ -62,8 +62,13 @@ class Sewing {
     if (opt_.heightmap.spacing <= 0) opt_.heightmap.spacing = resolution;
     pieceLocators_.resize(g.pieces.size());
     localToGlobal_.resize(meshes_.size());
-    for (size_t m = 0; m < meshes_.size(); ++m)
+    size_t nodes = 0;
+    for (const FabricMesh& m : meshes_) nodes += m.positions.size();
+    reserveNodes(nodes);
+    for (size_t m = 0; m < meshes_.size(); ++m) {
+      localToGlobal_[m].reserve(meshes_[m].positions.size());
       for (size_t n = 0; n < meshes_[m].positions.size(); ++n) addNode(static_cast<int>(m), static_cast<int>(n));
+    }
     originalNodes_ = state_.size();
     double widest = 0;
     for (const auto& ro : plan_.operations) widest = std::max({widest, ro.op.allowance[0], ro.op.allowance[1]});
@@ -95,8 +100,7 @@ class Sewing {
       const int local = nodeLocal_[gid];
       const NodeState& s = state_[gid];
       m.height[local] = s.h;
-      const bool unmoved = s.piece == rest_[gid].piece && s.position == rest_[gid].position;
-      if (unmoved && gid < originalNodes_) continue;  // meshing's support holds
+      if (!changed_[gid] && gid < originalNodes_) continue;  // meshing's support holds
       auto& loc = locators[s.piece];
       if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[s.piece], s.piece);
       m.support[local] = loc->locate(s.position);
@@ -121,7 +125,10 @@ class Sewing {
 
   std::vector<std::vector<int>> localToGlobal_;
   std::vector<int> nodeMesh_, nodeLocal_;
-  std::vector<NodeState> state_, rest_;
+  std::vector<NodeState> state_;
+  // Per node: an operation put it at another place or on another piece (a flag, not a copy
+  // of the rest state: 1 byte a node instead of 32).
+  std::vector<char> changed_;
   std::vector<double> half_;
   std::vector<std::vector<int>> nodesOnPiece_;  // rebuilt per operation
   std::vector<SewnOperation> ops_;
@@ -141,11 +148,21 @@ class Sewing {
     s.position = m.positions[local];
     s.h = 0;
     state_.push_back(s);
-    rest_.push_back(s);
+    changed_.push_back(0);
     const Piece& p = g_.pieces[s.piece];
     const int fi = std::clamp(p.fabric, 0, static_cast<int>(fabrics_.size()) - 1);
     half_.push_back(0.5 * fabrics_[fi].thickness);
     return gid;
+  }
+
+  /// Room for `total` nodes in the per-node arrays, exactly: they are most of the sewing's
+  /// memory, and grown by doubling they would hold up to twice that at its peak.
+  void reserveNodes(size_t total) {
+    state_.reserve(total);
+    changed_.reserve(total);
+    half_.reserve(total);
+    nodeMesh_.reserve(total);
+    nodeLocal_.reserve(total);
   }
 
   double pieceThickness(int piece) const {
@@ -275,8 +292,11 @@ class Sewing {
         ++op.figures.changedPiece[hit.side];
       }
       const auto& target = op.seamline.sides[side];
-      s.piece = target.pieceOf(to.segment);
-      s.position = target.position(to.segment, to.alpha, to.u);
+      const int piece = target.pieceOf(to.segment);
+      const Vec2d position = target.position(to.segment, to.alpha, to.u);
+      if (piece != s.piece || position != s.position) changed_[gid] = 1;
+      s.piece = piece;
+      s.position = position;
       s.h = folded[1];
       if (c.moved) ++op.figures.moved[hit.side];
     }
@@ -473,6 +493,7 @@ class Sewing {
       continues_.push_back(goesOn);
       ops_.push_back(std::move(op));
       SewnOperation& live = ops_.back();
+      live.captured.reserve(hits.size());
       for (int s = 0; s < sides; ++s) {
         live.figures.captureInside[s] = inside[s];
         live.figures.captureOutside[s] = outside[s];
@@ -901,13 +922,23 @@ class Sewing {
         std::sort(keys.begin(), keys.end());
         keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
       });
+      reserveForSplits(marked);
       for (size_t m = 0; m < meshes_.size(); ++m) {
         FabricMesh& mesh = meshes_[m];
         firstNew[m] = static_cast<int>(mesh.positions.size());
         if (marked[m].empty()) continue;
         // New nodes at the rest midpoints, then the same operations on them.
+        const size_t grown = mesh.positions.size() + marked[m].size();
+        mesh.positions.reserve(grown);
+        mesh.support.reserve(grown);
+        mesh.height.reserve(grown);
+        mesh.band.reserve(grown);
+        mesh.onSeamLine.reserve(grown);
+        localToGlobal_[m].reserve(grown);
         std::unordered_map<long long, int> mid;  // marked edge -> new local node
+        mid.reserve(marked[m].size());
         std::vector<std::pair<long long, int>> order;
+        order.reserve(marked[m].size());
         for (long long key : marked[m]) order.push_back({key, -1});
         for (auto& [key, local] : order) {
           const int a = static_cast<int>(key >> 32), b = static_cast<int>(key & 0xffffffff);
@@ -923,7 +954,7 @@ class Sewing {
         }
         splits += static_cast<int>(order.size());
         std::vector<std::array<int, 3>> tris;
-        tris.reserve(mesh.triangles.size() * 2);
+        tris.reserve(mesh.triangles.size() + 2 * order.size());  // a split edge borders at most two
         for (const auto& t : mesh.triangles) splitTriangle(mesh, t, mid, tris);
         mesh.triangles = std::move(tris);
       }
@@ -944,6 +975,32 @@ class Sewing {
       }
       localToGlobal_[m] = std::move(l2g);
     }
+  }
+
+  /// Room for a round's splits (`marked`: per mesh, the edges to split) in the per-node
+  /// arrays and in the captures of each operation that holds either end of a split edge,
+  /// where the new node will most likely be captured too (an estimate: a capture past it
+  /// still grows its vector). Precondition: indexCaptures() this round.
+  void reserveForSplits(const std::vector<std::vector<long long>>& marked) {
+    size_t total = state_.size();
+    std::vector<size_t> grow(ops_.size(), 0);
+    for (size_t m = 0; m < marked.size(); ++m) {
+      total += marked[m].size();
+      for (long long key : marked[m]) {
+        const int ga = localToGlobal_[m][static_cast<int>(key >> 32)], gb = localToGlobal_[m][static_cast<int>(key & 0xffffffff)];
+        for (int c = capturedStart_[ga]; c < capturedStart_[ga + 1]; ++c) ++grow[capturedBy_[c].op];
+        for (int c = capturedStart_[gb]; c < capturedStart_[gb + 1]; ++c)
+          if (!capturedByOp(ga, capturedBy_[c].op)) ++grow[capturedBy_[c].op];
+      }
+    }
+    reserveNodes(total);
+    for (size_t k = 0; k < ops_.size(); ++k) ops_[k].captured.reserve(ops_[k].captured.size() + grow[k]);
+  }
+
+  bool capturedByOp(int gid, int op) const {
+    for (int c = capturedStart_[gid]; c < capturedStart_[gid + 1]; ++c)
+      if (capturedBy_[c].op == op) return true;
+    return false;
   }
 
   /// Conforming split of one triangle by the midpoints of its marked edges (1, 2 or 3).
