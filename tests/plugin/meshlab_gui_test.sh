@@ -134,7 +134,15 @@ open_filter() {
     # at the start was gone (BadWindow on focusing it, all three tries).
     now=$(visible | grep -F -- '"MeshLab 2020.09 - [' | head -n 1)
     [ -n "$now" ] && main=${now%% *}
-    xdotool mousemove 5 790 windowfocus "$main"
+    xdotool mousemove 5 790
+    if ! xdotool windowfocus "$main" 2>/dev/null; then
+      # Still BadWindow (it happened with the id just looked up, all three tries): the window
+      # as X11 names it, else a click on the main window's status bar, under the pointer,
+      # gives it the keyboard.
+      echo "note: focusing the main window $main failed; windows now: $(visible | tr '\n' ';')" >&2
+      now=$(xdotool search --onlyvisible --name '^MeshLab 2020\.09 - \[' 2>/dev/null | head -n 1)
+      if [ -n "$now" ] && xdotool windowfocus "$now" 2>/dev/null; then main=$now; else xdotool click 1; fi
+    fi
     sleep 0.3
     xdotool key alt+l
     sleep "0.$((attempt * 3))"
