@@ -92,8 +92,9 @@ class Sewing {
     return Status::success();
   }
 
-  /// Writes supports and heights into the meshes.
-  void commit() {
+  /// Writes supports and heights into the meshes; `replaced` gets the meshing's supports
+  /// it overwrites (SewResult::replacedSupports).
+  void commit(std::vector<std::pair<int, NodeSupport>>& replaced) {
     std::vector<std::unique_ptr<SupportLocator>> locators(g_.pieces.size());
     for (size_t gid = 0; gid < state_.size(); ++gid) {
       FabricMesh& m = meshes_[nodeMesh_[gid]];
@@ -103,6 +104,7 @@ class Sewing {
       if (!changed_[gid] && gid < originalNodes_) continue;  // meshing's support holds
       auto& loc = locators[s.piece];
       if (!loc) loc = std::make_unique<SupportLocator>(g_.pieces[s.piece], s.piece);
+      if (gid < originalNodes_) replaced.emplace_back(static_cast<int>(gid), m.support[local]);
       m.support[local] = loc->locate(s.position);
     }
   }
@@ -1089,7 +1091,7 @@ SewResult sewGarment(const Garment& garment, const ResolvedPlan& plan, const std
   Sewing sewing(garment, plan, fabrics, resolution, fabric, options);
   out.status = sewing.run(out);
   if (out.status.ok()) {
-    sewing.commit();
+    sewing.commit(out.replacedSupports);
     out.operations = std::move(sewing.operations());
     out.nodeMesh = sewing.nodeMesh();
     out.nodeLocal = sewing.nodeLocal();

@@ -202,12 +202,6 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     record(out.timings, options, {"fabric meshing", sw.seconds()});
   }
 
-  std::vector<size_t> meshed;
-  std::vector<std::vector<NodeSupport>> cutSupports;
-  for (const FabricMesh& fm : out.fabric) {
-    meshed.push_back(fm.positions.size());
-    cutSupports.push_back(fm.support);
-  }
   if (options.fold) {
     Stopwatch sw;
     fold::SewOptions sew = options.sew;
@@ -245,21 +239,19 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   }
   out.nodes.resize(total);
   out.restNodes.resize(total);
-  // Per mesh, per node, its index as meshed (-1 for the sewing's splits): the sewing
-  // renumbers each mesh for locality, and global node ids below nodesBefore are the meshed
-  // nodes, mesh after mesh, in meshing order.
+  // Per mesh, per node, whether it was meshed (not one of the sewing's splits), and where
+  // its support as meshed is when the sewing replaced it (index into replacedSupports, else
+  // -1: the mesh still holds it). Global node ids below nodesBefore are the meshed nodes.
+  constexpr int kSplit = -2;
   std::vector<std::vector<int>> meshedIndex(out.fabric.size());
-  for (size_t pi = 0; pi < out.fabric.size(); ++pi) {
-    meshedIndex[pi].assign(out.fabric[pi].positions.size(), -1);
-    if (!options.fold)
-      for (size_t n = 0; n < meshed[pi]; ++n) meshedIndex[pi][n] = static_cast<int>(n);
-  }
+  for (size_t pi = 0; pi < out.fabric.size(); ++pi) meshedIndex[pi].assign(out.fabric[pi].positions.size(), options.fold ? kSplit : -1);
   if (options.fold) {
-    std::vector<size_t> first(out.fabric.size() + 1, 0);
-    for (size_t pi = 0; pi < out.fabric.size(); ++pi) first[pi + 1] = first[pi] + meshed[pi];
+    const auto& replaced = out.sewing.replacedSupports;
+    size_t r = 0;
     for (int g = 0; g < out.sewing.nodesBefore; ++g) {
-      const int m = out.sewing.nodeMesh[g];
-      meshedIndex[m][out.sewing.nodeLocal[g]] = static_cast<int>(g - first[m]);
+      while (r < replaced.size() && replaced[r].first < g) ++r;
+      const bool moved = r < replaced.size() && replaced[r].first == g;
+      meshedIndex[out.sewing.nodeMesh[g]][out.sewing.nodeLocal[g]] = moved ? static_cast<int>(r) : -1;
     }
   }
   parallelFor(out.fabric.size(), options.threads, [&](size_t pi) {
@@ -271,7 +263,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.nodes[o + n] = lift::FabricNodeSupport{s.piece, s.triangle, s.bary, fm.height[n]};
       NodeSupport cut;
       if (meshedIndex[pi][n] >= 0) {
-        cut = cutSupports[pi][meshedIndex[pi][n]];
+        cut = out.sewing.replacedSupports[meshedIndex[pi][n]].second;
+      } else if (meshedIndex[pi][n] != kSplit) {
+        cut = s;
       } else {
         if (!locator) locator = std::make_unique<SupportLocator>(out.garment.pieces[pi], static_cast<int>(pi), out.outlines[pi].foldLine);
         cut = locator->locate(fm.positions[n]);
@@ -279,6 +273,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
       out.restNodes[o + n] = lift::FabricNodeSupport{cut.piece, cut.triangle, cut.bary, 0.0};
     }
   });
+  std::vector<std::pair<int, NodeSupport>>().swap(out.sewing.replacedSupports);  // in restNodes now
   if (!inputPattern.empty()) {
     // The input pattern back: each node's cut position is its cut support's barycentric
     // point on it (the supports, and so the lift, do not change).
@@ -373,15 +368,26 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
       // A piece at a time: pieces share no node, so no edge, and their node ranges ascend,
       // so the pieces' sorted lists joined are the sorted list of all (the half-edges of
       // one piece, not of the garment, are in memory at once).
+      // Each piece's list, then all joined at their exact size: grown piece by piece, the
+      // garment's list would be reallocated, and held twice, at its largest.
       std::vector<std::array<int, 3>> tris;
+      std::vector<std::vector<lift::RestAngle>> pieces(prepared.fabric.size());
+      size_t total = 0;
       for (size_t pi = 0; pi < prepared.fabric.size(); ++pi) {
         tris.clear();
+        tris.reserve(prepared.fabric[pi].triangles.size());
         for (const auto& t : prepared.fabric[pi].triangles) {
           const std::array<int, 3> g{t[0] + prepared.nodeOffset[pi], t[1] + prepared.nodeOffset[pi], t[2] + prepared.nodeOffset[pi]};
           if (moved[g[0]] || moved[g[1]] || moved[g[2]]) tris.push_back(g);
         }
-        const auto piece = lift::ironingRestAngles(tris, out.positions, flat.positions);
+        pieces[pi] = lift::ironingRestAngles(tris, out.positions, flat.positions);
+        total += pieces[pi].size();
+      }
+      std::vector<std::array<int, 3>>().swap(tris);
+      out.restAngles.reserve(total);
+      for (auto& piece : pieces) {
         out.restAngles.insert(out.restAngles.end(), piece.begin(), piece.end());
+        std::vector<lift::RestAngle>().swap(piece);
       }
     }
     record(out.timings, options, {"rest angles", sr.seconds()});

@@ -13,6 +13,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "trueseams/fabric/fabric_mesh.h"
@@ -116,6 +117,11 @@ struct SewResult {
   std::vector<SewnOperation> operations;
   /// Global node id (CapturedNode::node) -> fabric mesh (= piece) and node index in it.
   std::vector<int> nodeMesh, nodeLocal;
+  /// (global node id, support as meshed) of every meshed node (id < nodesBefore) whose
+  /// support the sewing replaced, ids ascending: with the meshes' supports of the others,
+  /// each meshed node's cut support, without a copy of them all held through the sewing.
+  /// (prepareFabric empties it once its rest supports are made.)
+  std::vector<std::pair<int, NodeSupport>> replacedSupports;
   int nodesBefore = 0;       ///< fabric nodes from meshing
   int nodesAfter = 0;        ///< after refinement; each node supported exactly once
   int refinementRounds = 0;  ///< rounds that split something
