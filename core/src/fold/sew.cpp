@@ -132,6 +132,9 @@ class Sewing {
   // of the rest state: 1 byte a node instead of 32).
   std::vector<char> changed_;
   std::vector<double> half_;
+  // Per node: how much further than its fabric's half thickness the stack reaches from it
+  // for a later operation's heightmap: the threads an earlier seam's stitches lay on it.
+  std::vector<double> threadRoom_;
   std::vector<std::vector<int>> nodesOnPiece_;  // rebuilt per operation
   std::vector<SewnOperation> ops_;
   // Per op, per side, per segment: bit 0 when the side goes on before its start (a chunk
@@ -154,6 +157,7 @@ class Sewing {
     const Piece& p = g_.pieces[s.piece];
     const int fi = std::clamp(p.fabric, 0, static_cast<int>(fabrics_.size()) - 1);
     half_.push_back(0.5 * fabrics_[fi].thickness);
+    threadRoom_.push_back(0);
     return gid;
   }
 
@@ -163,6 +167,7 @@ class Sewing {
     state_.reserve(total);
     changed_.reserve(total);
     half_.reserve(total);
+    threadRoom_.reserve(total);
     nodeMesh_.reserve(total);
     nodeLocal_.reserve(total);
   }
@@ -458,12 +463,13 @@ class Sewing {
         if (allOut[h.side]) op.base.span[h.side] = std::max(op.base.span[h.side], h.at.u);
         if (allIn[h.side]) op.base.depth[h.side] = std::max(op.base.depth[h.side], -h.at.u);
       }
-      // §5.2: heightmaps from the captured nodes before folding.
+      // §5.2: heightmaps from the captured nodes before folding, earlier seams' threads
+      // included (markThreadRoom).
       for (int s = 0; s < sides; ++s) {
         std::vector<HeightSample> samples;
         const auto& side = op.seamline.sides[s];
         for (const auto& [gid, h] : hits)
-          if (h.side == s) samples.push_back({side.arcLength(h.at.segment, h.at.alpha), state_[gid].h, half_[gid]});
+          if (h.side == s) samples.push_back({side.arcLength(h.at.segment, h.at.alpha), state_[gid].h, half_[gid] + threadRoom_[gid]});
         op.heightmaps[s] = Heightmap(side.length(), samples, 0.5 * sideThickness[s], opt_.heightmap);
         op.figures.maxPlate[s] = op.heightmaps[s].maxThickness();
       }
@@ -509,10 +515,34 @@ class Sewing {
       ProfileInputs thick = live.base;
       for (int s = 0; s < sides; ++s) thick.plate[s] = {live.heightmaps[s].maxUp(), live.heightmaps[s].maxDown()};
       live.figures.rows = evaluateRows(*live.profile, *live.variation, thick);
+      if (opt_.threadsTakeRoom) markThreadRoom(live);
       break;
     }
     ops_.back().figures.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return Status::success();
+  }
+
+  /// §8 after §5.2: the stitches of `op` lay threads on both faces of its stack along its
+  /// needle rows (needle above, bobbin or looper below), so a later seam that turns this one
+  /// must fold around them too. Otherwise an early seam's bobbin, turned into a later hem's
+  /// crease with its allowance, lies where the bobbin before the turn lies (the GarmentCode
+  /// skirt's side seams pressed to one side under raw-edge hems: 212 thread-thread
+  /// crossings; 12 with). The nodes the thread lies on, folded to within a thread diameter
+  /// of a row, reach a thread diameter further on both sides. (Taken by the nodes within
+  /// half a resolution more, the flat-packed fixtures' junctions, where the lift is weak,
+  /// got worse: the shirt's underarm 19 -> 48 intersecting pairs, the 5 mm sweatshirt's
+  /// 290 -> 892.)
+  void markThreadRoom(const SewnOperation& op) {
+    const double d = op.base.thread;
+    if (!(d > 0) || op.figures.rows.empty()) return;
+    for (const CapturedNode& c : op.captured) {
+      const double mu = c.side == 0 ? c.folded[0] : -c.folded[0];  // side A's frame, as the rows
+      for (double row : op.figures.rows)
+        if (std::abs(mu - row) <= d) {
+          threadRoom_[c.node] = std::max(threadRoom_[c.node], d);
+          break;
+        }
+    }
   }
 
   /// Which segment ends of each side hand over to another chunk (see continues_): the

@@ -206,6 +206,7 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     Stopwatch sw;
     fold::SewOptions sew = options.sew;
     sew.threads = options.threads;
+    sew.threadsTakeRoom = options.stitch;
     if (options.onProgress) sew.onProgress = options.onProgress;
     out.sewing = fold::sewGarment(out.garment, out.resolved, job.plan.fabrics, resolution, out.fabric, sew);
     if (!out.sewing.status.ok()) {

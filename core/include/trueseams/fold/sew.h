@@ -75,6 +75,10 @@ struct SewOptions {
   /// to square, one world direction where they run on at a shallow angle (sew.cpp says
   /// why). false: every chunk end on an earlier seam is only pinned along it.
   bool shareTransitionNormals = true;
+  /// The threads a stitching after the sewing lays (§8) take room in later operations'
+  /// heightmaps: a thread diameter on both faces of a stitched stack along its needle rows
+  /// (fold/sew.cpp markThreadRoom). false: fabric only (the sewing without stitching).
+  bool threadsTakeRoom = false;
   const Catalog* catalog = nullptr;  ///< null: defaultCatalog()
   /// Threads for the work per node within an operation (capture, §4.3) and per mesh in the
   /// refinement's search for edges to split: 0 = every core, 1 = one. Operations still
