@@ -382,3 +382,49 @@ TEST_CASE("a sewing that fails leaves the fabric meshes as they were; one that s
     }
   }
 }
+
+TEST_CASE("an earlier seam's threads take room in a later seam's heightmap, a thread on each face", "[fold][sew]") {
+  // §8 after §5.2: the T-shape's second seam turns the first one's stitched stack; with
+  // threadsTakeRoom its plates there are thicker by the first seam's needle thread above
+  // and its bobbin below, and the first seam's own plates do not change. Pressed to one
+  // side, so that the rows run through the layers (pressed open, a row runs between the
+  // two turns, in the ditch, where no fabric node lies within a thread of it). A thin
+  // fabric, so that at 1e3 times the size it is still one a plan accepts.
+  for (const double scale : {1e-3, 1.0, 1e3}) {
+    CAPTURE(scale);
+    FoldCase c;
+    c.fixture = "t_shape";
+    c.variation = "side-a/inside";
+    c.thickness = 0.05;
+    c.scale = scale;
+    const Job job = foldCaseJob(c);
+    ApplyOptions o;
+    o.fold = false;
+    o.stitch = false;
+    const PreparedFabric pf = prepareFabric(job, o);
+    REQUIRE(pf.status.ok());
+    std::array<fold::SewResult, 2> r;
+    for (int room = 0; room < 2; ++room) {
+      std::vector<FabricMesh> meshes = pf.fabric;
+      fold::SewOptions so;
+      so.threadsTakeRoom = room == 1;
+      r[room] = fold::sewGarment(pf.garment, pf.resolved, job.plan.fabrics, job.plan.resolution, meshes, so);
+      INFO(r[room].status.message);
+      REQUIRE(r[room].status.ok());
+      REQUIRE(r[room].operations.size() == 2);
+    }
+    const double d = 0.2 * scale;  // the fixture plan's thread diameter
+    // Seam 2's side on the first seam's pieces crosses its stack; its other side (the
+    // third piece) crosses no earlier seam.
+    int crossing = 0;
+    for (int s = 0; s < 2; ++s) {
+      CHECK(r[1].operations[0].figures.maxPlate[s] == Approx(r[0].operations[0].figures.maxPlate[s]));
+      const double grown = r[1].operations[1].figures.maxPlate[s] - r[0].operations[1].figures.maxPlate[s];
+      CAPTURE(s, grown, d);
+      CHECK(grown <= 2 * d * (1 + 1e-9));
+      CHECK((std::abs(grown) <= 1e-9 * scale || grown >= 1.5 * d));
+      crossing += grown >= 1.5 * d;
+    }
+    CHECK(crossing == 1);
+  }
+}

@@ -528,7 +528,8 @@ class Sewing {
   /// crease with its allowance, lies where the bobbin before the turn lies (the GarmentCode
   /// skirt's side seams pressed to one side under raw-edge hems: 212 thread-thread
   /// crossings; 12 with). The nodes the thread lies on, folded to within a thread diameter
-  /// of a row, reach a thread diameter further on both sides. (Taken by the nodes within
+  /// of a row, reach a thread diameter further on both sides (none in a seam pressed open:
+  /// its row runs in the ditch between the two turns, clear of them). (Taken by the nodes within
   /// half a resolution more, the flat-packed fixtures' junctions, where the lift is weak,
   /// got worse: the shirt's underarm 19 -> 48 intersecting pairs, the 5 mm sweatshirt's
   /// 290 -> 892.)
