@@ -341,6 +341,21 @@ TEST_CASE("after folding's refinement each fabric mesh is numbered for locality,
   }
 }
 
+namespace {
+
+/// `job` cut and meshed, not sewn: the fabric meshes sewGarment takes.
+PreparedFabric meshedUnsewn(const Job& job) {
+  ApplyOptions o;
+  o.fold = false;
+  o.stitch = false;
+  PreparedFabric pf = prepareFabric(job, o);
+  INFO(pf.status.message);
+  REQUIRE(pf.status.ok());
+  return pf;
+}
+
+}  // namespace
+
 TEST_CASE("a sewing that fails leaves the fabric meshes as they were; one that succeeds refines them", "[fold][sew]") {
   // sewGarment works on the caller's meshes without a copy of them (a garment's meshes are
   // ~85 bytes a node): only the refinement and the commit change them, after every
@@ -364,11 +379,7 @@ TEST_CASE("a sewing that fails leaves the fabric meshes as they were; one that s
     c.hemType = "EFb 6.03.01";  // a double turn: 1 mm is too short for it
     c.allowance = allowance;
     const Job job = foldCaseJob(c);
-    ApplyOptions o;
-    o.fold = false;
-    o.stitch = false;
-    const PreparedFabric pf = prepareFabric(job, o);
-    REQUIRE(pf.status.ok());
+    const PreparedFabric pf = meshedUnsewn(job);
     std::vector<FabricMesh> meshes = pf.fabric;
     const fold::SewResult r = fold::sewGarment(pf.garment, pf.resolved, job.plan.fabrics, job.plan.resolution, meshes);
     if (allowance < 5) {
@@ -398,11 +409,7 @@ TEST_CASE("an earlier seam's threads take room in a later seam's heightmap, a th
     c.thickness = 0.05;
     c.scale = scale;
     const Job job = foldCaseJob(c);
-    ApplyOptions o;
-    o.fold = false;
-    o.stitch = false;
-    const PreparedFabric pf = prepareFabric(job, o);
-    REQUIRE(pf.status.ok());
+    const PreparedFabric pf = meshedUnsewn(job);
     std::array<fold::SewResult, 2> r;
     for (int room = 0; room < 2; ++room) {
       std::vector<FabricMesh> meshes = pf.fabric;
