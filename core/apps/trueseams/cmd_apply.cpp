@@ -211,7 +211,7 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_flag("--no-refine", args->noRefine, "Do not refine the garment's triangles near seams (§9.3)");
   sub->add_flag("--no-pattern-optimisation", args->noPatternOptimization,
                 "Sew on the pattern as given: no pattern-space optimisation (§6.2) of seams that later seams cross");
-  sub->add_flag("--no-stitch", args->noStitch, "Fold the seams but lay no threads (§8): no threads.obj");
+  sub->add_flag("--no-stitch", args->noStitch, "Fold the seams but lay no threads (§8): no threads.obj, and later folds leave them no room");
   sub->add_flag("--thread-tubes", args->threadTubes, "Also write threads_tubes.ply: the threads as tubes of their thickness");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "Allowance of edges no operation names, mm")->capture_default_str();
