@@ -907,13 +907,19 @@ class Sewing {
       for (const CapturedNode& c : ops_[k].captured) capturedBy_[fill[c.node]++] = {static_cast<int>(k), c.side, c.turning};
   }
 
+  /// Operation `op`'s capture of node `gid` in the index, or null. Precondition:
+  /// indexCaptures() since `gid` was added.
+  const CaptureRef* captureOf(int gid, int op) const {
+    for (int c = capturedStart_[gid]; c < capturedStart_[gid + 1]; ++c)
+      if (capturedBy_[c].op == op) return &capturedBy_[c];
+    return nullptr;
+  }
+
   /// Precondition: indexCaptures() since the last node was added.
   bool turnsTooMuch(int ga, int gb, double restLength) const {
     for (int c = capturedStart_[ga]; c < capturedStart_[ga + 1]; ++c) {
       const CaptureRef& a = capturedBy_[c];
-      const CaptureRef* b = nullptr;
-      for (int d = capturedStart_[gb]; d < capturedStart_[gb + 1] && !b; ++d)
-        if (capturedBy_[d].op == a.op) b = &capturedBy_[d];
+      const CaptureRef* b = captureOf(gb, a.op);
       if (!b || a.side != b->side) continue;
       // A turn of the thinnest layer spans about π t / 2: edges a quarter of t long resolve
       // it at 45° a step. Shorter ones would only chase a place where the fold is not
@@ -1023,17 +1029,11 @@ class Sewing {
         const int ga = localToGlobal_[m][static_cast<int>(key >> 32)], gb = localToGlobal_[m][static_cast<int>(key & 0xffffffff)];
         for (int c = capturedStart_[ga]; c < capturedStart_[ga + 1]; ++c) ++grow[capturedBy_[c].op];
         for (int c = capturedStart_[gb]; c < capturedStart_[gb + 1]; ++c)
-          if (!capturedByOp(ga, capturedBy_[c].op)) ++grow[capturedBy_[c].op];
+          if (!captureOf(ga, capturedBy_[c].op)) ++grow[capturedBy_[c].op];
       }
     }
     reserveNodes(total);
     for (size_t k = 0; k < ops_.size(); ++k) ops_[k].captured.reserve(ops_[k].captured.size() + grow[k]);
-  }
-
-  bool capturedByOp(int gid, int op) const {
-    for (int c = capturedStart_[gid]; c < capturedStart_[gid + 1]; ++c)
-      if (capturedBy_[c].op == op) return true;
-    return false;
   }
 
   /// Conforming split of one triangle by the midpoints of its marked edges (1, 2 or 3).
