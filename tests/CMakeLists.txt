@@ -10,7 +10,8 @@ file(GLOB_RECURSE TRUESEAMS_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/fabric/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lift/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/seamline/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fold/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/stitch/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/pattern/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/stitch/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/pattern/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/geometry/*.cpp)
 add_executable(trueseams_tests test_main.cpp ${TRUESEAMS_TEST_SOURCES})
 target_link_libraries(trueseams_tests PRIVATE trueseams Catch2::Catch2 nlohmann_json::nlohmann_json
   CGAL::CGAL NLopt::nlopt)

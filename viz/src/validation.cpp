@@ -5,6 +5,8 @@
 // (shared edge: coplanar fold; shared vertex: opposite edge pierces the other face).
 #include "trueseams/validate/validation.h"
 
+#include "trueseams/geometry/triangle_crossing.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
@@ -664,64 +666,18 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
   auto testPair = [&](std::uint32_t fa, std::uint32_t fb, PairHits& out) {
     if (fa > fb) std::swap(fa, fb);
     const auto &ta = F[fa], &tb = F[fb];
-    int shared = 0, ia[3], ib[3];
+    int shared = 0;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        if (ta[i] == tb[j]) ia[shared] = i, ib[shared] = j, ++shared;
-    if (shared == 3) {  // the same triangle twice: full overlap
+      for (int j = 0; j < 3; ++j) shared += ta[i] == tb[j];
+    const std::array<int, 3> ia{{int(ta[0]), int(ta[1]), int(ta[2])}}, ib{{int(tb[0]), int(tb[1]), int(tb[2])}};
+    auto vec = [](const V3& p) { return Vec3d(p[0], p[1], p[2]); };
+    if (geometry::trianglesCross(ia, {{vec(P[ta[0]]), vec(P[ta[1]]), vec(P[ta[2]])}}, ib,
+                                 {{vec(P[tb[0]]), vec(P[tb[1]]), vec(P[tb[2]])}})) {
       out.intersections.emplace_back(fa, fb);
       return;
     }
-    const Point A[3] = {toPoint(P[ta[0]]), toPoint(P[ta[1]]), toPoint(P[ta[2]])};
-    const Point B[3] = {toPoint(P[tb[0]]), toPoint(P[tb[1]]), toPoint(P[tb[2]])};
-    if (shared == 2) {
-      // Shared edge: the two faces overlap only if coplanar and on the same side of it.
-      const Point& a = A[ia[0]];
-      const Point& b = A[ia[1]];
-      const Point& c = A[3 - ia[0] - ia[1]];
-      const Point& d = B[3 - ib[0] - ib[1]];
-      if (CGAL::orientation(a, b, c, d) == CGAL::COPLANAR && CGAL::coplanar_orientation(a, b, c, d) == CGAL::POSITIVE)
-        out.intersections.emplace_back(fa, fb);
-      return;
-    }
-    if (shared == 1) {
-      const int a0 = ia[0], b0 = ib[0];
-      const Point &b1 = A[(a0 + 1) % 3], &b2 = A[(a0 + 2) % 3];
-      const Point &d1 = B[(b0 + 1) % 3], &d2 = B[(b0 + 2) % 3];
-      // If B's other corners lie strictly on one side of A's plane (or vice versa), the
-      // faces meet only at the shared vertex.
-      const auto o1 = CGAL::orientation(A[0], A[1], A[2], d1), o2 = CGAL::orientation(A[0], A[1], A[2], d2);
-      if (o1 != CGAL::COPLANAR && o1 == o2) return;
-      const auto o3 = CGAL::orientation(B[0], B[1], B[2], b1), o4 = CGAL::orientation(B[0], B[1], B[2], b2);
-      if (o3 != CGAL::COPLANAR && o3 == o4) return;
-      const Triangle TA(A[0], A[1], A[2]), TB(B[0], B[1], B[2]);
-      if (CGAL::do_intersect(Segment(b1, b2), TB) || CGAL::do_intersect(Segment(d1, d2), TA))
-        out.intersections.emplace_back(fa, fb);
-      return;
-    }
-    // No shared vertex. The boxes were inflated by half the clearance: first see whether
-    // the faces' own boxes overlap at all.
+    if (shared > 0) return;
     const V3 VA[3] = {P[ta[0]], P[ta[1]], P[ta[2]]}, VB[3] = {P[tb[0]], P[tb[1]], P[tb[2]]};
-    bool separated = false;
-    for (int d = 0; d < 3 && !separated; ++d) {
-      const double alo = std::min({VA[0][d], VA[1][d], VA[2][d]}), ahi = std::max({VA[0][d], VA[1][d], VA[2][d]});
-      const double blo = std::min({VB[0][d], VB[1][d], VB[2][d]}), bhi = std::max({VB[0][d], VB[1][d], VB[2][d]});
-      separated = ahi < blo || bhi < alo;
-    }
-    if (!separated) {
-      const auto o0 = CGAL::orientation(A[0], A[1], A[2], B[0]);
-      separated = o0 != CGAL::COPLANAR && o0 == CGAL::orientation(A[0], A[1], A[2], B[1]) &&
-                  o0 == CGAL::orientation(A[0], A[1], A[2], B[2]);
-      if (!separated) {
-        const auto q0 = CGAL::orientation(B[0], B[1], B[2], A[0]);
-        separated = q0 != CGAL::COPLANAR && q0 == CGAL::orientation(B[0], B[1], B[2], A[1]) &&
-                    q0 == CGAL::orientation(B[0], B[1], B[2], A[2]);
-      }
-    }
-    if (!separated && CGAL::do_intersect(Triangle(A[0], A[1], A[2]), Triangle(B[0], B[1], B[2]))) {
-      out.intersections.emplace_back(fa, fb);
-      return;
-    }
     if (clearance <= 0) return;
     const bool sameSheet = sheetOf[fa] == sheetOf[fb];
     if (sameSheet && dot(normal[fa], normal[fb]) > cosFacing) {
