@@ -361,7 +361,7 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     for (const auto& w : job.warnings) result.lines.push_back("warning: " + w);
     for (const auto& op : pf.sewing.operations)
       for (const auto& w : op.warnings) result.lines.push_back("warning: " + w);
-    if (!lf.normals.status.ok()) result.lines.push_back("warning: normal field: " + lf.normals.status.message);
+    for (const auto& w : liftWarnings(lf)) result.lines.push_back("warning: " + w);
     if (outcome) {
       if (!haveLayer) {
         made.fabric = MeshArrays{};

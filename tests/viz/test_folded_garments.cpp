@@ -461,7 +461,7 @@ TEST_CASE("the collar's three construction orders of Fig. 15 give three differen
 }
 
 TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds them with fewer intersections; "
-          "the facing-sheet bounds of the lift fewer still",
+          "the facing-sheet bounds of the lift fewer still, and the re-lift at the junctions none",
           "[fold][validate][slow]") {
   // §6.1 at a shallow chunk transition (fold/sew.cpp, shareTransitionNormals): measured
   // against the same garment with every chunk end only pinned along the earlier seam.
@@ -472,7 +472,7 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
   // the allowances lie between the drape's two sheets (lift/sheet_gaps.h).
   const std::string dir = tempFolder("shirt_underarms");
   REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
-  std::array<std::size_t, 3> underarm{{0, 0, 0}}, total{{0, 0, 0}};
+  std::array<std::size_t, 4> underarm{{0, 0, 0, 0}}, total{{0, 0, 0, 0}};
   auto count = [&](const FoldedCase& f, double thickness, int k) {
     const validate::ValidationResult r = validateOutput(f, thickness, 1u << 20);
     REQUIRE(r.status.ok());
@@ -487,6 +487,7 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
     REQUIRE(jr.status.ok());
     ApplyOptions ao;
     ao.sew.shareTransitionNormals = share == 1;
+    ao.separateLayers = false;  // the lift's own figures: the re-lift below comes after
     FoldedCase f{jr.job, prepareFabric(jr.job, ao), {}};
     INFO(f.prepared.status.message);
     REQUIRE(f.prepared.status.ok());
@@ -502,14 +503,27 @@ TEST_CASE("the shirt's cyclic armholes: a shared normal at the underarms folds t
       REQUIRE(f.lifted.status.ok());
       CHECK(f.lifted.normals.sheetGaps == 0);
       count(f, thickness, 2);
+      // And as `trueseams apply` lifts it: what crosses at the four-piece junctions is
+      // lifted again along one direction there (lift/layer_separation.h).
+      ao.normals.sheetGaps = true;
+      ao.separateLayers = true;
+      f.lifted = liftFabric(f.prepared, ao);
+      REQUIRE(f.lifted.status.ok());
+      CHECK(f.lifted.layers.found == static_cast<int>(total[1]));
+      CHECK(f.lifted.layers.left == 0);
+      CHECK_FALSE(f.lifted.layers.moved.empty());
+      count(f, thickness, 3);
     }
   }
   WARN("shirt intersecting pairs at the underarms / in all: pinned along the side seams " << underarm[0] << " / "
        << total[0] << ", shared normals " << underarm[1] << " / " << total[1]
-       << ", shared normals without facing-sheet bounds " << underarm[2] << " / " << total[2]);
+       << ", shared normals without facing-sheet bounds " << underarm[2] << " / " << total[2]
+       << ", shared normals and the layers re-lifted " << underarm[3] << " / " << total[3]);
   CHECK(underarm[1] * 3 < underarm[0]);
   CHECK(total[1] == underarm[1]);  // nothing at the shoulders (measured 6 in all, 892 pinned)
   CHECK(total[1] * 3 < total[2]);  // measured 6 against 64 (11 against 69 before the handover wedge)
+  CHECK(total[1] > 0);   // the lift alone leaves some (measured 19)
+  CHECK(total[3] == 0);  // the re-lift none
   std::filesystem::remove_all(dir);
 }
 

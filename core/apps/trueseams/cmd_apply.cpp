@@ -24,6 +24,7 @@ struct ApplyArgs {
   bool noRefine = false;
   bool noPatternOptimization = false;
   bool noStitch = false;
+  bool noLayerSeparation = false;
   bool threadTubes = false;
   double supportEdge = 0;
   double freeEdge = 0;
@@ -103,6 +104,7 @@ int run(const ApplyArgs& a) {
   opt.refineSupports = !a.noRefine;
   opt.optimizePattern = !a.noPatternOptimization;
   opt.stitch = !a.noStitch;
+  opt.separateLayers = !a.noLayerSeparation;
   opt.supportEdgeLength = a.supportEdge;
   opt.allowance.freeEdgeWidth = a.freeEdge;
   opt.maxFabricNodes = a.maxNodes;
@@ -171,7 +173,7 @@ int run(const ApplyArgs& a) {
         line << "frame " << path << " -> " << dir << ": read " << readSeconds << " s, drape " << lfr.loadSeconds << " s, refinement "
              << lfr.refineSeconds << " s, lift " << liftSeconds << " s, write " << since(tw) << " s, " << since(tf) << " s in all\n";
         fr.line = line.str();
-        if (!lfr.lifted.normals.status.ok()) fr.warning = "warning: " + path + ": normal field: " + lfr.lifted.normals.status.message + "\n";
+        for (const auto& w : liftWarnings(lfr.lifted)) fr.warning += "warning: " + path + ": " + w + "\n";
       });
       for (const FrameRun& fr : runs) {
         if (!fr.status.ok()) return fail(static_cast<int>(fr.status.code), fr.status.message);
@@ -199,7 +201,7 @@ int run(const ApplyArgs& a) {
   for (const auto& w : jr.job.warnings) std::cout << "warning: " << w << "\n";
   for (const auto& op : pf.sewing.operations)
     for (const auto& w : op.warnings) std::cout << "warning: " << w << "\n";
-  if (!lf.normals.status.ok()) std::cout << "warning: normal field: " << lf.normals.status.message << "\n";
+  for (const auto& w : liftWarnings(lf)) std::cout << "warning: " << w << "\n";
   return 0;
 }
 
@@ -212,6 +214,8 @@ CommandRegistration reg("apply", [](CLI::App& app, int& exitCode) {
   sub->add_flag("--no-pattern-optimisation", args->noPatternOptimization,
                 "Sew on the pattern as given: no pattern-space optimisation (§6.2) of seams that later seams cross");
   sub->add_flag("--no-stitch", args->noStitch, "Fold the seams but lay no threads (§8): no threads.obj, and later folds leave them no room");
+  sub->add_flag("--no-layer-separation", args->noLayerSeparation,
+                "Keep Eq. 8's lift as it is where layers cross at sharp turns of the drape (not re-lifted along one direction)");
   sub->add_flag("--thread-tubes", args->threadTubes, "Also write threads_tubes.ply: the threads as tubes of their thickness");
   sub->add_option("--support-edge", args->supportEdge, "Support edge length near seams, mm (0 = 2 x resolution)");
   sub->add_option("--free-edge", args->freeEdge, "Allowance of edges no operation names, mm")->capture_default_str();

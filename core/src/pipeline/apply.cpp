@@ -344,6 +344,12 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
     return out;
   }
   out.positions = std::move(lr.positions);
+  if (options.separateLayers) {
+    Stopwatch sp;
+    out.layers = lift::separateLayers(surface, out.normals.normals, prepared.nodes, prepared.fabric, prepared.nodeOffset,
+                                      out.positions, options.layers);
+    record(out.timings, options, {"layer separation", sp.seconds()});
+  }
   if (!prepared.stitching.threads.empty()) {
     Stopwatch st;
     out.threads = stitch::liftThreadPoints(prepared.stitching, prepared.threadSupports, surface, out.normals.normals,
@@ -352,6 +358,8 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
       out.status = Status::failure(ExitCode::BadInput, "threads: a stitch node's support names no face of its piece");
       return out;
     }
+    stitch::moveThreadsWithFabric(prepared.stitching, prepared.threadSupports, surface, out.normals.normals, prepared.nodes,
+                                  prepared.fabric, prepared.nodeOffset, out.layers.moved, out.threads);
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
     record(out.timings, options, {"threads", st.seconds()});
   }
@@ -397,6 +405,20 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
 }
 
 }  // namespace
+
+std::vector<std::string> liftWarnings(const LiftedFabric& lf) {
+  std::vector<std::string> out;
+  if (!lf.normals.status.ok()) out.push_back("normal field: " + lf.normals.status.message);
+  if (lf.layers.left > 0) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "layer separation: %d crossing pairs of fabric triangles left where the drape's faces turn too sharply "
+                  "for the lift to keep the layers apart (%d after the lift; %zu nodes re-lifted, by %.3g mm at most)",
+                  lf.layers.left, lf.layers.found, lf.layers.moved.size(), lf.layers.largestMove);
+    out.push_back(buf);
+  }
+  return out;
+}
 
 LiftSetup prepareLift(const PreparedFabric& prepared) { return setupOn(prepared, prepared.garment); }
 
@@ -751,6 +773,12 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                                  {"iterations", po.iterations}};
   }
   const auto& nf = lf.normals;
+  r["layer_separation"] = {{"tested_triangles", lf.layers.tested},
+                           {"crossing_pairs_found", lf.layers.found},
+                           {"crossing_pairs_left", lf.layers.left},
+                           {"nodes_relifted", lf.layers.moved.size()},
+                           {"largest_move_mm", lf.layers.largestMove},
+                           {"rounds", lf.layers.rounds}};
   r["normal_field"] = {{"status", nf.status.ok() ? "ok" : nf.status.message},
                        {"constraints", nf.constraints},
                        {"active_constraints", nf.activeConstraints},

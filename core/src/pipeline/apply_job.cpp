@@ -28,7 +28,7 @@ ApplyJobResult applyPlanFile(const std::string& planPath, const std::string& out
   for (const auto& so : pf.stitching.operations) r.warnings.insert(r.warnings.end(), so.warnings.begin(), so.warnings.end());
   r.warnings.insert(r.warnings.end(), jr.job.warnings.begin(), jr.job.warnings.end());
   for (const auto& op : pf.sewing.operations) r.warnings.insert(r.warnings.end(), op.warnings.begin(), op.warnings.end());
-  if (!lf.normals.status.ok()) r.warnings.push_back("normal field: " + lf.normals.status.message);
+  for (const auto& w : liftWarnings(lf)) r.warnings.push_back(w);
   return r;
 }
 

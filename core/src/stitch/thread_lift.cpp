@@ -92,5 +92,44 @@ std::vector<std::vector<Vec3d>> liftThreadPoints(const StitchResult& result,
   return world;
 }
 
+void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::vector<lift::FabricNodeSupport>>& supports,
+                           const lift::SeamedSurface& surface, const std::vector<Vec3d>& normals,
+                           const std::vector<lift::FabricNodeSupport>& nodes, const std::vector<FabricMesh>& fabric,
+                           const std::vector<int>& nodeOffset, const std::vector<std::pair<int, Vec3d>>& moved,
+                           std::vector<std::vector<Vec3d>>& world) {
+  if (moved.empty() || supports.size() != result.threads.size()) return;
+  auto fieldAt = [&](const lift::FabricNodeSupport& s) {
+    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
+    const Vec3d v = s.bary[0] * normals[t[0]] + s.bary[1] * normals[t[1]] + s.bary[2] * normals[t[2]];
+    const double l = v.norm();
+    return l > 1e-12 ? Vec3d(v / l) : Vec3d(0, 0, 0);
+  };
+  // How far a node's direction turned (its new unit direction minus the field's).
+  auto turn = [&](int node) {
+    const auto it = std::lower_bound(moved.begin(), moved.end(), node,
+                                     [](const std::pair<int, Vec3d>& m, int n) { return m.first < n; });
+    if (it == moved.end() || it->first != node || nodes[node].h == 0) return Vec3d(0, 0, 0);
+    return Vec3d(it->second / nodes[node].h);
+  };
+  for (size_t t = 0; t < result.threads.size(); ++t) {
+    const auto& pts = result.threads[t].points;
+    TRUESEAMS_ASSERT(world[t].size() == pts.size() && supports[t].size() == pts.size(), "one point per support expected");
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const lift::FabricNodeSupport& s = supports[t][i];
+      if (s.piece < 0 || s.h == 0) continue;
+      const FabricAnchor& a = pts[i].anchor;
+      const auto& tri = fabric[a.mesh].triangles[a.triangle];
+      Vec3d dt(0, 0, 0);
+      for (int k = 0; k < 3; ++k) dt += a.bary[k] * turn(nodeOffset[a.mesh] + tri[k]);
+      if (dt.sqrnorm() == 0) continue;
+      const Vec3d n = fieldAt(s);
+      Vec3d d = n + dt;
+      if (!(d.norm() > 1e-12)) continue;
+      d /= d.norm();
+      world[t][i] += s.h * (d - n);  // Eq. 8 along d instead of the field
+    }
+  }
+}
+
 }  // namespace stitch
 }  // namespace trueseams

@@ -16,6 +16,7 @@
 #include "trueseams/allowance/allowance_plan.h"
 #include "trueseams/fabric/fabric_mesh.h"
 #include "trueseams/fold/sew.h"
+#include "trueseams/lift/layer_separation.h"
 #include "trueseams/lift/lift.h"
 #include "trueseams/lift/normal_field.h"
 #include "trueseams/lift/rest_angles.h"
@@ -75,6 +76,10 @@ struct ApplyOptions {
   /// capture widths, fold/capture_widths.h).
   double bandLayers = 3;
   lift::NormalFieldOptions normals;
+  /// Re-lift the layers that cross after the lift where the field leans far from the
+  /// drape (lift/layer_separation.h; not in the paper). Off: Eq. 8's positions as they are.
+  bool separateLayers = true;
+  lift::LayerSeparationOptions layers;
   /// Compute the ironing rest angles (§7.2) when lifting. Off: LiftedFabric::restAngles
   /// stays empty (frames that do not write rest_angles.txt save ~0.5 s each on the skirt).
   bool restAngles = true;
@@ -146,6 +151,8 @@ struct LiftedFabric {
   /// Thread segment pairs later folds had pressed closer than a thread thickness, slid
   /// apart on the lifted garment (stitch/thread_output.h separateThreads).
   int threadsSeparated = 0;
+  /// Crossing layers pushed apart after the lift (lift/layer_separation.h).
+  lift::LayerSeparationResult layers;
   std::vector<StageTiming> timings;
   Status status;
 };
@@ -175,6 +182,11 @@ LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, co
 /// gives, without rebuilding the surface and the problem. `setup` is not modified.
 LiftedFabric liftFabric(const PreparedFabric& prepared, const Garment& drape, const LiftSetup& setup,
                         const ApplyOptions& options = {});
+
+/// What a user should hear of a lift that succeeded, one line each, without the
+/// "warning: " prefix: a normal field that did not converge, crossing layers the layer
+/// separation could not re-lift apart.
+std::vector<std::string> liftWarnings(const LiftedFabric& lifted);
 
 /// Which files writeApplyOutputs writes besides report.json (always written). An
 /// animation's frames often need only the moved fabric and its threads: the text OBJ is

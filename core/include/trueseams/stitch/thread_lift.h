@@ -8,6 +8,7 @@
 // Here the point gets the support and height a fabric node there would have: the
 // triangle's corners' supports and heights interpolated, the offset taken in that
 // (pattern, height) frame, so that Eq. 8 lifts it along the normal field with the fabric.
+#include <utility>
 #include <vector>
 
 #include "trueseams/garment/garment.h"
@@ -34,6 +35,19 @@ std::vector<std::vector<Vec3d>> liftThreadPoints(const StitchResult& result,
                                                  const lift::SeamedSurface& surface, const std::vector<Vec3d>& normals,
                                                  const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
                                                  const std::vector<Vec3d>& positions);
+
+/// Re-lifts the thread points lifted by a support (piece >= 0 in `supports`) the way
+/// lift::separateLayers re-lifted the fabric under them, after liftThreadPoints: a point's
+/// direction turns by its anchor triangle's corners' turns (`moved`: node, displacement,
+/// as lift::LayerSeparationResult::moved gives them, sorted by node; a corner at h turned
+/// by displacement / h) weighted by the anchor's barycentric coordinates. `nodes`: the
+/// fabric nodes' supports; `surface`, `normals`: the lift's. Points kept on their anchor
+/// were evaluated on the moved fabric already.
+void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::vector<lift::FabricNodeSupport>>& supports,
+                           const lift::SeamedSurface& surface, const std::vector<Vec3d>& normals,
+                           const std::vector<lift::FabricNodeSupport>& nodes, const std::vector<FabricMesh>& fabric,
+                           const std::vector<int>& nodeOffset, const std::vector<std::pair<int, Vec3d>>& moved,
+                           std::vector<std::vector<Vec3d>>& world);
 
 }  // namespace stitch
 }  // namespace trueseams

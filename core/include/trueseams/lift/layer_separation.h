@@ -1,0 +1,65 @@
+#pragma once
+// Crossing layers after the lift, re-lifted along one direction where the normal field
+// cannot keep them apart.
+//
+// Eq. 8 offsets a node by h along the normal field. Where the drape's faces around a
+// vertex turn through nearly a half sphere (the seam junctions of a garment packed flat:
+// an armpit, a shoulder point, a collar's ends), no direction is far from all of them:
+// at a flat-packed shirt's armpit the best one (the direction that maximises the smallest
+// dot product with the incident faces) is still 77° from one of them, and Eq. 9 only
+// bounds how fast the field turns (Appendix A.2 assumes it stays near the faces' normal).
+// An offset along it mostly slides a layer within the surface, and where the field
+// turns, the turn of a fold lands on itself. The folds are clean there: lifted flat, at
+// (pattern position, h), these garments have no crossing.
+//
+// This is not in the paper. After the lift, the fabric triangles supported where the
+// field leans far from the drape's faces are tested for crossings (the test
+// trueseams-validate counts, geometry/triangle_crossing.h). Around each place that has
+// some, the nodes are lifted again along one direction, blended back into the field over
+// a few rings of neighbours: along one direction the layers shear, and cannot fold onto
+// each other. A place is changed only if that leaves it fewer crossings.
+#include <utility>
+#include <vector>
+
+#include "trueseams/fabric/fabric_mesh.h"
+#include "trueseams/lift/lift.h"
+#include "trueseams/lift/surface.h"
+
+namespace trueseams {
+namespace lift {
+
+struct LayerSeparationOptions {
+  /// A surface triangle is looked at when one of its corner normals leans from its face
+  /// normal by more than this angle (radians; default 60°), with the triangles around it.
+  double leaning = 1.0471975511965976;
+  /// Widths tried for the blend back into the field around a place, in fabric rings
+  /// (neighbour steps; at 1 mm resolution about mm).
+  std::vector<int> blendRings{2, 4, 8, 16, 32};
+  /// Rounds of detection and re-lifting at most.
+  int rounds = 4;
+};
+
+struct LayerSeparationResult {
+  int tested = 0;          ///< fabric triangles looked at
+  int found = 0;           ///< crossing pairs among the leaning ones after the lift
+  int left = 0;            ///< crossing pairs left among the tested ones after the last kept round
+  int rounds = 0;          ///< rounds kept
+  double largestMove = 0;  ///< the largest move of a node from where the field lifted it, mm
+  /// The nodes moved and by how much (world mm), in increasing node order.
+  std::vector<std::pair<int, Vec3d>> moved;
+};
+
+/// Re-lifts the nodes around the crossing layers of the lifted fabric (see above).
+/// `positions`: the lifted node positions (liftNodes over `nodes`; piece p's node i at
+/// nodeOffset[p] + i), moved in place; `normals`: the field the lift used, one per surface
+/// vertex. Only nodes with h != 0 move, so the drape itself stays where it is. A place is
+/// re-lifted only if that leaves it fewer crossings, a round kept only if it leaves fewer
+/// in all; crossings it cannot reduce stay, counted in `left`. Deterministic: the same
+/// input gives the same moves, whatever the thread count.
+LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
+                                     const std::vector<FabricNodeSupport>& nodes,
+                                     const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
+                                     std::vector<Vec3d>& positions, const LayerSeparationOptions& options = {});
+
+}  // namespace lift
+}  // namespace trueseams

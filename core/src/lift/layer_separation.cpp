@@ -1,0 +1,396 @@
+#include "trueseams/lift/layer_separation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "trueseams/geometry/triangle_crossing.h"
+#include "trueseams/util/error.h"
+
+namespace trueseams {
+namespace lift {
+namespace {
+
+struct Box {
+  Vec3d lo{std::numeric_limits<double>::max()}, hi{-std::numeric_limits<double>::max()};
+  void add(const Vec3d& p) { lo.minimize(p), hi.maximize(p); }
+  void grow(double by) { lo -= Vec3d(by, by, by), hi += Vec3d(by, by, by); }
+  bool meets(const Box& b) const {
+    for (int d = 0; d < 3; ++d)
+      if (hi[d] < b.lo[d] || b.hi[d] < lo[d]) return false;
+    return true;
+  }
+};
+
+using Tri = std::array<int, 3>;
+using Pair = std::pair<int, int>;
+
+Box boxOf(const Tri& t, const std::vector<Vec3d>& positions) {
+  Box b;
+  for (int k = 0; k < 3; ++k) b.add(positions[t[k]]);
+  return b;
+}
+
+/// A uniform grid's cell keys: 21 bits a coordinate (wrapping, so a key names a cell or
+/// its far aliases; callers test the boxes themselves).
+struct Cells {
+  double size = 1;
+  long long at(double x) const { return static_cast<long long>(std::floor(x / size)); }
+  static std::uint64_t key(long long x, long long y, long long z) {
+    return static_cast<std::uint64_t>(x & 0x1fffff) | static_cast<std::uint64_t>(y & 0x1fffff) << 21 |
+           static_cast<std::uint64_t>(z & 0x1fffff) << 42;
+  }
+  template <class F>
+  void forEach(const Box& b, F&& f) const {
+    for (long long x = at(b.lo[0]); x <= at(b.hi[0]); ++x)
+      for (long long y = at(b.lo[1]); y <= at(b.hi[1]); ++y)
+        for (long long z = at(b.lo[2]); z <= at(b.hi[2]); ++z) f(key(x, y, z));
+  }
+};
+
+/// Twice the median of the boxes' largest extents: a grid cell a box of the set meets a
+/// few of.
+double cellFor(const std::vector<Tri>& tris, const std::vector<int>& subset, const std::vector<Vec3d>& positions) {
+  std::vector<double> ext;
+  ext.reserve(subset.size());
+  for (int i : subset) {
+    const Box b = boxOf(tris[i], positions);
+    ext.push_back((b.hi - b.lo).max());
+  }
+  if (ext.empty()) return 1;
+  std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(ext.size() / 2), ext.end());
+  return std::max(2 * ext[ext.size() / 2], 1e-300);
+}
+
+/// The crossing pairs (indices into `tris`, first < second, in increasing order) among the
+/// triangles `subset` at `positions`. Each pair of boxes that meet is tested once, in the
+/// cell of the low corner of their overlap.
+std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>& subset,
+                            const std::vector<Vec3d>& positions) {
+  std::vector<Pair> out;
+  if (subset.size() < 2) return out;
+  Cells cells{cellFor(tris, subset, positions)};
+  std::vector<Box> boxes(subset.size());
+  std::vector<std::pair<std::uint64_t, int>> entries;
+  for (size_t i = 0; i < subset.size(); ++i) {
+    boxes[i] = boxOf(tris[subset[i]], positions);
+    cells.forEach(boxes[i], [&](std::uint64_t k) { entries.push_back({k, static_cast<int>(i)}); });
+  }
+  std::sort(entries.begin(), entries.end());
+  auto corners = [&](const Tri& t) { return std::array<Vec3d, 3>{{positions[t[0]], positions[t[1]], positions[t[2]]}}; };
+  for (size_t e0 = 0; e0 < entries.size();) {
+    size_t e1 = e0;
+    while (e1 < entries.size() && entries[e1].first == entries[e0].first) ++e1;
+    for (size_t i = e0; i < e1; ++i)
+      for (size_t j = i + 1; j < e1; ++j) {
+        const int a = entries[i].second, b = entries[j].second;
+        if (!boxes[a].meets(boxes[b])) continue;
+        const Box& A = boxes[a];
+        const Box& B = boxes[b];
+        if (Cells::key(cells.at(std::max(A.lo[0], B.lo[0])), cells.at(std::max(A.lo[1], B.lo[1])),
+                       cells.at(std::max(A.lo[2], B.lo[2]))) != entries[e0].first)
+          continue;
+        const Tri &ta = tris[subset[a]], &tb = tris[subset[b]];
+        if (geometry::trianglesCross(ta, corners(ta), tb, corners(tb)))
+          out.push_back({std::min(subset[a], subset[b]), std::max(subset[a], subset[b])});
+      }
+    e0 = e1;
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace
+
+LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
+                                     const std::vector<FabricNodeSupport>& nodes,
+                                     const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
+                                     std::vector<Vec3d>& positions, const LayerSeparationOptions& options) {
+  LayerSeparationResult r;
+  TRUESEAMS_ASSERT(normals.size() == surface.points.size(), "one normal per surface vertex");
+  TRUESEAMS_ASSERT(nodes.size() == positions.size(), "one support per lifted node");
+  TRUESEAMS_ASSERT(!options.blendRings.empty(), "at least one blend width");
+  // Surface triangles where a corner's field leans far from the face, and the ones around
+  // them (a crossing pair may have one triangle supported just beside).
+  const double cosLeaning = std::cos(options.leaning);
+  std::vector<char> leaningVertex(surface.points.size(), 0);
+  for (const auto& t : surface.triangles) {
+    Vec3d f = OpenMesh::cross(surface.points[t[1]] - surface.points[t[0]], surface.points[t[2]] - surface.points[t[0]]);
+    const double l = f.norm();
+    if (!(l > 0)) continue;
+    f /= l;
+    if ((normals[t[0]] | f) < cosLeaning || (normals[t[1]] | f) < cosLeaning || (normals[t[2]] | f) < cosLeaning)
+      for (int k = 0; k < 3; ++k) leaningVertex[t[k]] = 1;
+  }
+  std::vector<char> look(surface.triangles.size(), 0);
+  bool any = false;
+  for (size_t i = 0; i < surface.triangles.size(); ++i) {
+    const auto& t = surface.triangles[i];
+    look[i] = leaningVertex[t[0]] || leaningVertex[t[1]] || leaningVertex[t[2]];
+    any = any || look[i];
+  }
+  if (!any) return r;
+  auto looked = [&](int node) {
+    const FabricNodeSupport& s = nodes[node];
+    return s.piece >= 0 && s.piece < int(surface.pieceTriangleOffset.size()) && look[surface.triangleOf(s.piece, s.face)];
+  };
+  std::vector<Tri> tris;
+  for (size_t m = 0; m < fabric.size(); ++m)
+    for (const auto& t : fabric[m].triangles) {
+      const Tri g{{nodeOffset[m] + t[0], nodeOffset[m] + t[1], nodeOffset[m] + t[2]}};
+      if (looked(g[0]) || looked(g[1]) || looked(g[2])) tris.push_back(g);
+    }
+  std::vector<int> all(tris.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  std::vector<Pair> found = crossings(tris, all, positions);
+  r.tested = static_cast<int>(tris.size());
+  r.found = r.left = static_cast<int>(found.size());
+  if (found.empty()) return r;
+
+  // A re-lifted node stays within |h| of its surface point, so within 2|h| of where the
+  // field put it, and moves only within the widest blend of a crossing. The fabric
+  // triangles it may run into there join the tested ones.
+  double hMax = 0;
+  std::vector<double> edges;
+  edges.reserve(3 * tris.size());
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) {
+      hMax = std::max(hMax, std::abs(nodes[t[k]].h));
+      edges.push_back((positions[t[k]] - positions[t[(k + 1) % 3]]).norm());
+    }
+  // Rings are counted in edges: their median, doubled for the longer ones.
+  std::nth_element(edges.begin(), edges.begin() + static_cast<std::ptrdiff_t>(edges.size() / 2), edges.end());
+  const double edge = 2 * edges[edges.size() / 2];
+  std::vector<double>().swap(edges);
+  const int widest = *std::max_element(options.blendRings.begin(), options.blendRings.end());
+  const double reach = (widest + 2) * edge + 4 * hMax;
+  {
+    Cells cells{std::max(reach, 1e-300)};
+    std::vector<std::uint64_t> near;
+    for (const auto& [a, b] : found)
+      for (int i : {a, b}) {
+        Box box = boxOf(tris[i], positions);
+        box.grow(reach);
+        cells.forEach(box, [&](std::uint64_t k) { near.push_back(k); });
+      }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    for (size_t m = 0; m < fabric.size(); ++m)
+      for (const auto& t : fabric[m].triangles) {
+        const Tri g{{nodeOffset[m] + t[0], nodeOffset[m] + t[1], nodeOffset[m] + t[2]}};
+        if (looked(g[0]) || looked(g[1]) || looked(g[2])) continue;  // tested already
+        bool meets = false;
+        cells.forEach(boxOf(g, positions), [&](std::uint64_t k) {
+          meets = meets || std::binary_search(near.begin(), near.end(), k);
+        });
+        if (meets) tris.push_back(g);
+      }
+    r.tested = static_cast<int>(tris.size());
+  }
+
+  // The tested triangles in a grid under their boxes grown by 2|h| of their nodes, so that
+  // a box query finds every triangle that can meet it wherever re-lifts put its nodes.
+  Cells grid{0};
+  std::vector<std::pair<std::uint64_t, int>> gridEntries;
+  {
+    std::vector<int> everyTri(tris.size());
+    for (size_t i = 0; i < tris.size(); ++i) everyTri[i] = static_cast<int>(i);
+    grid.size = std::max(cellFor(tris, everyTri, positions), 4 * hMax);
+    for (size_t i = 0; i < tris.size(); ++i) {
+      Box b = boxOf(tris[i], positions);
+      double hi = 0;
+      for (int k = 0; k < 3; ++k) hi = std::max(hi, std::abs(nodes[tris[i][k]].h));
+      b.grow(2 * hi);
+      grid.forEach(b, [&](std::uint64_t k) { gridEntries.push_back({k, static_cast<int>(i)}); });
+    }
+    std::sort(gridEntries.begin(), gridEntries.end());
+  }
+  std::vector<int> stamp(tris.size(), -1);
+  int query = 0;
+  auto trianglesMeeting = [&](const Box& box) {
+    std::vector<int> out;
+    ++query;
+    grid.forEach(box, [&](std::uint64_t key) {
+      for (auto it = std::lower_bound(gridEntries.begin(), gridEntries.end(), std::make_pair(key, -1));
+           it != gridEntries.end() && it->first == key; ++it)
+        if (stamp[it->second] != query) {
+          stamp[it->second] = query;
+          if (boxOf(tris[it->second], positions).meets(box)) out.push_back(it->second);
+        }
+    });
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+
+  // The field's direction at a node (Eq. 8's N, normalised), and its support face's normal.
+  auto fieldAt = [&](int node) {
+    const FabricNodeSupport& s = nodes[node];
+    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
+    const Vec3d v = s.bary[0] * normals[t[0]] + s.bary[1] * normals[t[1]] + s.bary[2] * normals[t[2]];
+    const double l = v.norm();
+    return l > 1e-12 ? Vec3d(v / l) : Vec3d(0, 0, 0);
+  };
+  auto faceAt = [&](int node) {
+    const FabricNodeSupport& s = nodes[node];
+    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
+    const Vec3d f = OpenMesh::cross(surface.points[t[1]] - surface.points[t[0]], surface.points[t[2]] - surface.points[t[0]]);
+    const double l = f.norm();
+    return l > 0 ? Vec3d(f / l) : Vec3d(0, 0, 0);
+  };
+  // Eq. 8 with direction d for N.
+  auto liftAlong = [&](int node, const Vec3d& d) {
+    const FabricNodeSupport& s = nodes[node];
+    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
+    return Vec3d(s.bary[0] * surface.points[t[0]] + s.bary[1] * surface.points[t[1]] + s.bary[2] * surface.points[t[2]] +
+                 s.h * d);
+  };
+
+  // The tested nodes, numbered locally, and their neighbours in the fabric.
+  std::vector<int> local(positions.size(), -1);
+  std::vector<int> ids;
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k)
+      if (local[t[k]] < 0) local[t[k]] = static_cast<int>(ids.size()), ids.push_back(t[k]);
+  std::vector<std::vector<int>> adj(ids.size());
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int u = local[t[k]], v = local[t[(k + 1) % 3]];
+      adj[u].push_back(v);
+      adj[v].push_back(u);
+    }
+  for (auto& a : adj) {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
+  // Breadth-first rings around `from` (local ids) out to `depth`; ringOf[v] is -1 beyond
+  // until clearRings.
+  std::vector<int> ringOf(ids.size(), -1);
+  auto ringsFrom = [&](const std::vector<int>& from, int depth) {
+    std::vector<int> reached;
+    for (int v : from)
+      if (ringOf[v] < 0) ringOf[v] = 0, reached.push_back(v);
+    for (size_t i = 0; i < reached.size(); ++i) {
+      const int v = reached[i];
+      if (ringOf[v] == depth) continue;
+      for (int w : adj[v])
+        if (ringOf[w] < 0) ringOf[w] = ringOf[v] + 1, reached.push_back(w);
+    }
+    return reached;
+  };
+  auto clearRings = [&](const std::vector<int>& reached) {
+    for (int v : reached) ringOf[v] = -1;
+  };
+
+  std::vector<Vec3d> lifted;  // where the field put the nodes moved so far, by movedIndex
+  std::vector<int> movedIndex(positions.size(), -1), movedNodes;
+  for (int round = 0; round < options.rounds && !found.empty(); ++round) {
+    std::vector<std::pair<int, Vec3d>> undo;  // the round's moves, to take back
+    std::vector<Box> changed;
+    // Places: the crossing triangles' nodes, joined when within two rings of each other.
+    std::vector<int> core;
+    for (const auto& [a, b] : found)
+      for (int k = 0; k < 3; ++k) core.push_back(local[tris[a][k]]), core.push_back(local[tris[b][k]]);
+    std::sort(core.begin(), core.end());
+    core.erase(std::unique(core.begin(), core.end()), core.end());
+    std::vector<char> isCore(ids.size(), 0), placed(ids.size(), 0);
+    for (int v : core) isCore[v] = 1;
+    for (int seed : core) {
+      if (placed[seed]) continue;
+      std::vector<int> place{seed};
+      placed[seed] = 1;
+      for (size_t i = 0; i < place.size(); ++i) {
+        const std::vector<int> around = ringsFrom({place[i]}, 2);
+        for (int w : around)
+          if (isCore[w] && !placed[w]) placed[w] = 1, place.push_back(w);
+        clearRings(around);
+      }
+      std::sort(place.begin(), place.end());
+      // One direction over the place, blended back into the field over the rings around
+      // it: along one direction the layers shear, they cannot fold onto each other where
+      // the surface under them is flat. The narrowest blend, and of the two directions
+      // (the field's mean over the place, its faces' mean normal) the first, that leaves
+      // the place fewest crossings is kept, if fewer than it had.
+      size_t best = 0;
+      std::vector<std::pair<int, Vec3d>> bestMoves;
+      Box bestBox;
+      for (int rings : options.blendRings) {
+        for (int how = 0; how < 2 && !(best == 0 && !bestMoves.empty()); ++how) {
+          const std::vector<int> reached = ringsFrom(place, rings + 1);
+          Vec3d dir(0, 0, 0);
+          for (int v : reached)
+            if (ringOf[v] <= 1) dir += how == 0 ? fieldAt(ids[v]) : faceAt(ids[v]);
+          std::vector<std::pair<int, Vec3d>> moves;
+          if (dir.norm() > 1e-12) {
+            dir /= dir.norm();
+            for (int v : reached) {
+              const int node = ids[v];
+              if (nodes[node].h == 0) continue;
+              const double w = ringOf[v] <= 1 ? 1.0 : 1.0 - double(ringOf[v] - 1) / double(rings + 1);
+              const Vec3d d = (1 - w) * fieldAt(node) + w * dir;
+              if (d.norm() > 1e-12) moves.push_back({node, liftAlong(node, d / d.norm())});
+            }
+          }
+          clearRings(reached);
+          if (moves.empty()) continue;
+          Box box;
+          for (const auto& [node, p] : moves) box.add(p), box.add(positions[node]);
+          const std::vector<int> there = trianglesMeeting(box);
+          const size_t before = crossings(tris, there, positions).size();
+          for (auto& [node, p] : moves) std::swap(positions[node], p);
+          const size_t after = crossings(tris, there, positions).size();
+          for (auto& [node, p] : moves) std::swap(positions[node], p);
+          if (after < (bestMoves.empty() ? before : best)) best = after, bestMoves = std::move(moves), bestBox = box;
+        }
+        if (best == 0 && !bestMoves.empty()) break;
+      }
+      if (bestMoves.empty()) continue;
+      for (auto& [node, p] : bestMoves) {
+        undo.push_back({node, positions[node]});
+        std::swap(positions[node], p);
+      }
+      changed.push_back(bestBox);
+    }
+    if (changed.empty()) break;
+    // The crossings now: the ones away from every changed place as they were, and those
+    // at the changed places counted again.
+    std::vector<Pair> now;
+    for (const auto& pr : found) {
+      bool away = true;
+      for (const Box& c : changed)
+        away = away && !boxOf(tris[pr.first], positions).meets(c) && !boxOf(tris[pr.second], positions).meets(c);
+      if (away) now.push_back(pr);
+    }
+    for (const Box& c : changed) {
+      const std::vector<Pair> here = crossings(tris, trianglesMeeting(c), positions);
+      now.insert(now.end(), here.begin(), here.end());
+    }
+    std::sort(now.begin(), now.end());
+    now.erase(std::unique(now.begin(), now.end()), now.end());
+    if (now.size() >= found.size()) {  // no better as a whole (places that overlap): undone
+      for (auto it = undo.rbegin(); it != undo.rend(); ++it) positions[it->first] = it->second;
+      break;
+    }
+    for (const auto& [node, before] : undo)  // the first of a node's moves has where the field put it
+      if (movedIndex[node] < 0) {
+        movedIndex[node] = static_cast<int>(movedNodes.size());
+        movedNodes.push_back(node);
+        lifted.push_back(before);
+      }
+    found = std::move(now);
+    ++r.rounds;
+    r.left = static_cast<int>(found.size());
+  }
+  for (size_t i = 0; i < movedNodes.size(); ++i) {
+    const Vec3d d = positions[movedNodes[i]] - lifted[i];
+    if (d.sqrnorm() == 0) continue;
+    r.moved.push_back({movedNodes[i], d});
+    r.largestMove = std::max(r.largestMove, d.norm());
+  }
+  std::sort(r.moved.begin(), r.moved.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return r;
+}
+
+}  // namespace lift
+}  // namespace trueseams
