@@ -236,7 +236,9 @@ TEST_CASE("a resolution beyond the node budget is refused before any work", "[pi
 }
 
 TEST_CASE("trueseams apply gives the same bytes on 1 thread and on 2", "[pipeline][cli]") {
-  for (const std::string fixture : {"t_shape --shape sphere-cap", "cad_skirt"}) {
+  // The shirt: its flat-packed armpit is lifted again (lift/layer_separation.h), the
+  // trial blends two at a time on 2 threads.
+  for (const std::string fixture : {"t_shape --shape sphere-cap", "cad_skirt", "shirt"}) {
     CAPTURE(fixture);
     const std::string dir = test::tempFolder("apply_threads");
     const auto made = test::runCli("fixture " + fixture + " -o " + dir);
@@ -253,6 +255,8 @@ TEST_CASE("trueseams apply gives the same bytes on 1 thread and on 2", "[pipelin
       CHECK_FALSE(one.empty());
       CHECK(one == test::slurp(dir + "/out2/" + file));
     }
+    if (name == "shirt")
+      CHECK(nlohmann::json::parse(test::slurp(dir + "/out2/report.json"))["layer_separation"]["nodes_relifted"].get<int>() > 0);
   }
 }
 

@@ -17,17 +17,19 @@ using Segment = K::Segment_3;
 
 Point toPoint(const Vec3d& p) { return Point(p[0], p[1], p[2]); }
 
-/// Whether all of q lies strictly on one side of the plane of t, decided in doubles with
-/// a margin far above their rounding (so never where the exact answer differs); false
-/// when unsure, for the exact predicates to decide.
-bool clearlyOneSide(const std::array<Vec3d, 3>& t, const std::array<Vec3d, 3>& q) {
+/// Whether the points q (all but those flagged in `skip`) lie strictly on one side of the
+/// plane of t, decided in doubles with a margin far above their rounding (so never where
+/// the exact answer differs); false when unsure, for the exact predicates to decide.
+bool clearlyOneSide(const std::array<Vec3d, 3>& t, const std::array<Vec3d, 3>& q, int skip = -1) {
   const Vec3d n = OpenMesh::cross(t[1] - t[0], t[2] - t[0]);
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo, reach = 0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  double reach = std::max((t[1] - t[0]).norm(), (t[2] - t[0]).norm());
   for (int k = 0; k < 3; ++k) {
+    if (k == skip) continue;
     const Vec3d d = q[k] - t[0];
     const double s = n | d;
     lo = std::min(lo, s), hi = std::max(hi, s);
-    reach = std::max({reach, d.norm(), (t[1] - t[0]).norm(), (t[2] - t[0]).norm()});
+    reach = std::max(reach, d.norm());
   }
   const double tol = 1e-9 * n.norm() * reach + 1e-300;
   return lo > tol || hi < -tol;
@@ -51,6 +53,14 @@ bool trianglesCross(const std::array<int, 3>& ta, const std::array<Vec3d, 3>& a,
       if (ahi < blo || bhi < alo) return false;
     }
     if (clearlyOneSide(a, b) || clearlyOneSide(b, a)) return false;
+  }
+  // One shared corner: the other two of one triangle clearly on one side of the other's
+  // plane (they meet at the corner only). Two: the far corner clearly off the plane (a
+  // fold, not an overlap).
+  if (shared == 1 && (clearlyOneSide(a, b, ib[0]) || clearlyOneSide(b, a, ia[0]))) return false;
+  if (shared == 2) {
+    const Vec3d& far = b[3 - ib[0] - ib[1]];
+    if (clearlyOneSide(a, {{far, far, far}})) return false;
   }
   const Point A[3] = {toPoint(a[0]), toPoint(a[1]), toPoint(a[2])};
   const Point B[3] = {toPoint(b[0]), toPoint(b[1]), toPoint(b[2])};

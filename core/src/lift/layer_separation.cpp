@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <thread>
 
 #include "trueseams/geometry/triangle_crossing.h"
 #include "trueseams/util/error.h"
+#include "trueseams/util/parallel.h"
 
 namespace trueseams {
 namespace lift {
@@ -26,7 +28,23 @@ struct Box {
 using Tri = std::array<int, 3>;
 using Pair = std::pair<int, int>;
 
-Box boxOf(const Tri& t, const std::vector<Vec3d>& positions) {
+/// Node positions, those in `over` (sorted by node) in place of `base`'s: a trial re-lift
+/// seen without writing it.
+struct PositionView {
+  PositionView(const std::vector<Vec3d>& b, const std::vector<std::pair<int, Vec3d>>* o = nullptr) : base(b), over(o) {}
+  const std::vector<Vec3d>& base;
+  const std::vector<std::pair<int, Vec3d>>* over;
+  const Vec3d& operator[](int node) const {
+    if (over) {
+      const auto it = std::lower_bound(over->begin(), over->end(), node,
+                                       [](const std::pair<int, Vec3d>& m, int n) { return m.first < n; });
+      if (it != over->end() && it->first == node) return it->second;
+    }
+    return base[node];
+  }
+};
+
+Box boxOf(const Tri& t, const PositionView& positions) {
   Box b;
   for (int k = 0; k < 3; ++k) b.add(positions[t[k]]);
   return b;
@@ -51,7 +69,7 @@ struct Cells {
 
 /// Twice the median of the boxes' largest extents: a grid cell a box of the set meets a
 /// few of.
-double cellFor(const std::vector<Tri>& tris, const std::vector<int>& subset, const std::vector<Vec3d>& positions) {
+double cellFor(const std::vector<Tri>& tris, const std::vector<int>& subset, const PositionView& positions) {
   std::vector<double> ext;
   ext.reserve(subset.size());
   for (int i : subset) {
@@ -67,18 +85,23 @@ double cellFor(const std::vector<Tri>& tris, const std::vector<int>& subset, con
 /// triangles `subset` at `positions`. Each pair of boxes that meet is tested once, in the
 /// cell of the low corner of their overlap.
 std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>& subset,
-                            const std::vector<Vec3d>& positions) {
+                            const PositionView& positions) {
   std::vector<Pair> out;
   if (subset.size() < 2) return out;
-  Cells cells{cellFor(tris, subset, positions)};
+  // Corners read once (a view with trial moves looks each up), boxes from them.
+  std::vector<std::array<Vec3d, 3>> corners(subset.size());
   std::vector<Box> boxes(subset.size());
-  std::vector<std::pair<std::uint64_t, int>> entries;
+  std::vector<double> ext(subset.size());
   for (size_t i = 0; i < subset.size(); ++i) {
-    boxes[i] = boxOf(tris[subset[i]], positions);
-    cells.forEach(boxes[i], [&](std::uint64_t k) { entries.push_back({k, static_cast<int>(i)}); });
+    for (int k = 0; k < 3; ++k) corners[i][k] = positions[tris[subset[i]][k]], boxes[i].add(corners[i][k]);
+    ext[i] = (boxes[i].hi - boxes[i].lo).max();
   }
+  std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(ext.size() / 2), ext.end());
+  const Cells cells{std::max(2 * ext[ext.size() / 2], 1e-300)};
+  std::vector<std::pair<std::uint64_t, int>> entries;
+  for (size_t i = 0; i < subset.size(); ++i)
+    cells.forEach(boxes[i], [&](std::uint64_t k) { entries.push_back({k, static_cast<int>(i)}); });
   std::sort(entries.begin(), entries.end());
-  auto corners = [&](const Tri& t) { return std::array<Vec3d, 3>{{positions[t[0]], positions[t[1]], positions[t[2]]}}; };
   for (size_t e0 = 0; e0 < entries.size();) {
     size_t e1 = e0;
     while (e1 < entries.size() && entries[e1].first == entries[e0].first) ++e1;
@@ -91,8 +114,7 @@ std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>
         if (Cells::key(cells.at(std::max(A.lo[0], B.lo[0])), cells.at(std::max(A.lo[1], B.lo[1])),
                        cells.at(std::max(A.lo[2], B.lo[2]))) != entries[e0].first)
           continue;
-        const Tri &ta = tris[subset[a]], &tb = tris[subset[b]];
-        if (geometry::trianglesCross(ta, corners(ta), tb, corners(tb)))
+        if (geometry::trianglesCross(tris[subset[a]], corners[a], tris[subset[b]], corners[b]))
           out.push_back({std::min(subset[a], subset[b]), std::max(subset[a], subset[b])});
       }
     e0 = e1;
@@ -207,17 +229,20 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     }
     std::sort(gridEntries.begin(), gridEntries.end());
   }
-  std::vector<int> stamp(tris.size(), -1);
-  int query = 0;
-  auto trianglesMeeting = [&](const Box& box) {
+  // The tested triangles that meet `box` (at `at`), in increasing order; any thread.
+  auto trianglesMeeting = [&](const Box& box, const PositionView& at) {
+    // Each thread marks what it has seen with a number of its own, never used twice.
+    thread_local std::vector<std::uint64_t> seen;
+    thread_local std::uint64_t mark = 0;
+    if (seen.size() < tris.size()) seen.resize(tris.size(), 0);
+    ++mark;
     std::vector<int> out;
-    ++query;
     grid.forEach(box, [&](std::uint64_t key) {
       for (auto it = std::lower_bound(gridEntries.begin(), gridEntries.end(), std::make_pair(key, -1));
            it != gridEntries.end() && it->first == key; ++it)
-        if (stamp[it->second] != query) {
-          stamp[it->second] = query;
-          if (boxOf(tris[it->second], positions).meets(box)) out.push_back(it->second);
+        if (seen[it->second] != mark) {
+          seen[it->second] = mark;
+          if (boxOf(tris[it->second], at).meets(box)) out.push_back(it->second);
         }
     });
     std::sort(out.begin(), out.end());
@@ -312,38 +337,69 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       // the surface under them is flat. The narrowest blend, and of the two directions
       // (the field's mean over the place, its faces' mean normal) the first, that leaves
       // the place fewest crossings is kept, if fewer than it had.
+      // A trial: the moves of one blend and direction, and the place's crossings before
+      // and after them. Trials run a batch at a time on the threads allowed, and are taken
+      // in order, as one thread would: the same choice on any number of threads.
+      struct Trial {
+        int rings = 0, how = 0;
+        std::vector<std::pair<int, Vec3d>> moves;  // sorted by node
+        size_t before = 0, after = 0;
+        Box box;
+      };
+      auto evaluate = [&](Trial& t) {
+        // Rings in a buffer of this thread's, cleared where it was written.
+        thread_local std::vector<int> ring;
+        if (ring.size() < ids.size()) ring.assign(ids.size(), -1);
+        std::vector<int> reached;
+        struct Clear {
+          std::vector<int>& ring;
+          std::vector<int>& reached;
+          ~Clear() {
+            for (int v : reached) ring[v] = -1;
+          }
+        } clear{ring, reached};
+        for (int v : place) ring[v] = 0, reached.push_back(v);
+        for (size_t i = 0; i < reached.size(); ++i) {
+          const int v = reached[i];
+          if (ring[v] == t.rings + 1) continue;
+          for (int w : adj[v])
+            if (ring[w] < 0) ring[w] = ring[v] + 1, reached.push_back(w);
+        }
+        Vec3d dir(0, 0, 0);
+        for (int v : reached)
+          if (ring[v] <= 1) dir += t.how == 0 ? fieldAt(ids[v]) : faceAt(ids[v]);
+        if (!(dir.norm() > 1e-12)) return;
+        dir /= dir.norm();
+        for (int v : reached) {
+          const int node = ids[v];
+          if (nodes[node].h == 0) continue;
+          const double w = ring[v] <= 1 ? 1.0 : 1.0 - double(ring[v] - 1) / double(t.rings + 1);
+          const Vec3d d = (1 - w) * fieldAt(node) + w * dir;
+          if (d.norm() > 1e-12) t.moves.push_back({node, liftAlong(node, d / d.norm())});
+        }
+        if (t.moves.empty()) return;
+        std::sort(t.moves.begin(), t.moves.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+        for (const auto& [node, p] : t.moves) t.box.add(p), t.box.add(positions[node]);
+        const PositionView now(positions), then(positions, &t.moves);
+        t.before = crossings(tris, trianglesMeeting(t.box, now), now).size();
+        t.after = crossings(tris, trianglesMeeting(t.box, then), then).size();
+      };
+      std::vector<Trial> trials;
+      for (int rings : options.blendRings)
+        for (int how = 0; how < 2; ++how) trials.push_back(Trial{rings, how, {}, 0, 0, {}});
+      const size_t batch = static_cast<size_t>(std::max(
+          1, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency())));
       size_t best = 0;
       std::vector<std::pair<int, Vec3d>> bestMoves;
       Box bestBox;
-      for (int rings : options.blendRings) {
-        for (int how = 0; how < 2 && !(best == 0 && !bestMoves.empty()); ++how) {
-          const std::vector<int> reached = ringsFrom(place, rings + 1);
-          Vec3d dir(0, 0, 0);
-          for (int v : reached)
-            if (ringOf[v] <= 1) dir += how == 0 ? fieldAt(ids[v]) : faceAt(ids[v]);
-          std::vector<std::pair<int, Vec3d>> moves;
-          if (dir.norm() > 1e-12) {
-            dir /= dir.norm();
-            for (int v : reached) {
-              const int node = ids[v];
-              if (nodes[node].h == 0) continue;
-              const double w = ringOf[v] <= 1 ? 1.0 : 1.0 - double(ringOf[v] - 1) / double(rings + 1);
-              const Vec3d d = (1 - w) * fieldAt(node) + w * dir;
-              if (d.norm() > 1e-12) moves.push_back({node, liftAlong(node, d / d.norm())});
-            }
-          }
-          clearRings(reached);
-          if (moves.empty()) continue;
-          Box box;
-          for (const auto& [node, p] : moves) box.add(p), box.add(positions[node]);
-          const std::vector<int> there = trianglesMeeting(box);
-          const size_t before = crossings(tris, there, positions).size();
-          for (auto& [node, p] : moves) std::swap(positions[node], p);
-          const size_t after = crossings(tris, there, positions).size();
-          for (auto& [node, p] : moves) std::swap(positions[node], p);
-          if (after < (bestMoves.empty() ? before : best)) best = after, bestMoves = std::move(moves), bestBox = box;
+      for (size_t k = 0; k < trials.size() && !(best == 0 && !bestMoves.empty()); k += batch) {
+        const size_t n = std::min(batch, trials.size() - k);
+        parallelFor(n, options.threads, [&](size_t i) { evaluate(trials[k + i]); });
+        for (size_t i = 0; i < n && !(best == 0 && !bestMoves.empty()); ++i) {
+          Trial& t = trials[k + i];
+          if (!t.moves.empty() && t.after < (bestMoves.empty() ? t.before : best))
+            best = t.after, bestMoves = std::move(t.moves), bestBox = t.box;
         }
-        if (best == 0 && !bestMoves.empty()) break;
       }
       if (bestMoves.empty()) continue;
       for (auto& [node, p] : bestMoves) {
@@ -363,7 +419,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       if (away) now.push_back(pr);
     }
     for (const Box& c : changed) {
-      const std::vector<Pair> here = crossings(tris, trianglesMeeting(c), positions);
+      const std::vector<Pair> here = crossings(tris, trianglesMeeting(c, positions), positions);
       now.insert(now.end(), here.begin(), here.end());
     }
     std::sort(now.begin(), now.end());

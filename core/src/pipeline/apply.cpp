@@ -346,8 +346,10 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
   out.positions = std::move(lr.positions);
   if (options.separateLayers) {
     Stopwatch sp;
+    lift::LayerSeparationOptions lo = options.layers;
+    lo.threads = options.threads;
     out.layers = lift::separateLayers(surface, out.normals.normals, prepared.nodes, prepared.fabric, prepared.nodeOffset,
-                                      out.positions, options.layers);
+                                      out.positions, lo);
     record(out.timings, options, {"layer separation", sp.seconds()});
   }
   if (!prepared.stitching.threads.empty()) {

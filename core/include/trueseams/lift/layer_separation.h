@@ -37,6 +37,8 @@ struct LayerSeparationOptions {
   std::vector<int> blendRings{2, 4, 8, 16, 32};
   /// Rounds of detection and re-lifting at most.
   int rounds = 4;
+  /// Threads for a place's trial blends (0 = every core); the result does not depend on it.
+  int threads = 1;
 };
 
 struct LayerSeparationResult {
