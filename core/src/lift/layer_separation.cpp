@@ -310,8 +310,10 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
 
   std::vector<Vec3d> lifted;  // where the field put the nodes moved so far, by movedIndex
   std::vector<int> movedIndex(positions.size(), -1), movedNodes;
+  std::vector<LayerBlend> blends;  // in the order kept: a node's last one stands
   for (int round = 0; round < options.rounds && !found.empty(); ++round) {
     std::vector<std::pair<int, Vec3d>> undo;  // the round's moves, to take back
+    std::vector<LayerBlend> roundBlends;
     std::vector<Box> changed;
     // Places: the crossing triangles' nodes, joined when within two rings of each other.
     std::vector<int> core;
@@ -343,6 +345,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       struct Trial {
         int rings = 0, how = 0;
         std::vector<std::pair<int, Vec3d>> moves;  // sorted by node
+        std::vector<LayerBlend> blend;             // every node reached, h 0 ones too
         size_t before = 0, after = 0;
         Box box;
       };
@@ -372,8 +375,9 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         dir /= dir.norm();
         for (int v : reached) {
           const int node = ids[v];
-          if (nodes[node].h == 0) continue;
           const double w = ring[v] <= 1 ? 1.0 : 1.0 - double(ring[v] - 1) / double(t.rings + 1);
+          t.blend.push_back({node, w, dir});
+          if (nodes[node].h == 0) continue;
           const Vec3d d = (1 - w) * fieldAt(node) + w * dir;
           if (d.norm() > 1e-12) t.moves.push_back({node, liftAlong(node, d / d.norm())});
         }
@@ -386,11 +390,12 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       };
       std::vector<Trial> trials;
       for (int rings : options.blendRings)
-        for (int how = 0; how < 2; ++how) trials.push_back(Trial{rings, how, {}, 0, 0, {}});
+        for (int how = 0; how < 2; ++how) trials.push_back(Trial{rings, how, {}, {}, 0, 0, {}});
       const size_t batch = static_cast<size_t>(std::max(
           1, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency())));
       size_t best = 0;
       std::vector<std::pair<int, Vec3d>> bestMoves;
+      std::vector<LayerBlend> bestBlend;
       Box bestBox;
       for (size_t k = 0; k < trials.size() && !(best == 0 && !bestMoves.empty()); k += batch) {
         const size_t n = std::min(batch, trials.size() - k);
@@ -398,7 +403,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         for (size_t i = 0; i < n && !(best == 0 && !bestMoves.empty()); ++i) {
           Trial& t = trials[k + i];
           if (!t.moves.empty() && t.after < (bestMoves.empty() ? t.before : best))
-            best = t.after, bestMoves = std::move(t.moves), bestBox = t.box;
+            best = t.after, bestMoves = std::move(t.moves), bestBlend = std::move(t.blend), bestBox = t.box;
         }
       }
       if (bestMoves.empty()) continue;
@@ -407,6 +412,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         std::swap(positions[node], p);
       }
       changed.push_back(bestBox);
+      roundBlends.insert(roundBlends.end(), bestBlend.begin(), bestBlend.end());
     }
     if (changed.empty()) break;
     // The crossings now: the ones away from every changed place as they were, and those
@@ -434,6 +440,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         movedNodes.push_back(node);
         lifted.push_back(before);
       }
+    blends.insert(blends.end(), roundBlends.begin(), roundBlends.end());
     found = std::move(now);
     ++r.rounds;
     r.left = static_cast<int>(found.size());
@@ -445,6 +452,9 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     r.largestMove = std::max(r.largestMove, d.norm());
   }
   std::sort(r.moved.begin(), r.moved.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(blends.begin(), blends.end(), [](const LayerBlend& a, const LayerBlend& b) { return a.node < b.node; });
+  for (size_t i = 0; i < blends.size(); ++i)
+    if (i + 1 == blends.size() || blends[i + 1].node != blends[i].node) r.blends.push_back(blends[i]);
   return r;
 }
 

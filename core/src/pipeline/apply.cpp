@@ -360,8 +360,8 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
       out.status = Status::failure(ExitCode::BadInput, "threads: a stitch node's support names no face of its piece");
       return out;
     }
-    stitch::moveThreadsWithFabric(prepared.stitching, prepared.threadSupports, surface, out.normals.normals, prepared.nodes,
-                                  prepared.fabric, prepared.nodeOffset, out.layers.moved, out.threads);
+    stitch::moveThreadsWithFabric(prepared.stitching, prepared.threadSupports, surface, out.normals.normals,
+                                  prepared.fabric, prepared.nodeOffset, out.layers.blends, out.threads);
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
     record(out.timings, options, {"threads", st.seconds()});
   }

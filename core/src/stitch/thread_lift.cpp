@@ -94,22 +94,13 @@ std::vector<std::vector<Vec3d>> liftThreadPoints(const StitchResult& result,
 
 void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::vector<lift::FabricNodeSupport>>& supports,
                            const lift::SeamedSurface& surface, const std::vector<Vec3d>& normals,
-                           const std::vector<lift::FabricNodeSupport>& nodes, const std::vector<FabricMesh>& fabric,
-                           const std::vector<int>& nodeOffset, const std::vector<std::pair<int, Vec3d>>& moved,
-                           std::vector<std::vector<Vec3d>>& world) {
-  if (moved.empty() || supports.size() != result.threads.size()) return;
-  auto fieldAt = [&](const lift::FabricNodeSupport& s) {
-    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
-    const Vec3d v = s.bary[0] * normals[t[0]] + s.bary[1] * normals[t[1]] + s.bary[2] * normals[t[2]];
-    const double l = v.norm();
-    return l > 1e-12 ? Vec3d(v / l) : Vec3d(0, 0, 0);
-  };
-  // How far a node's direction turned (its new unit direction minus the field's).
-  auto turn = [&](int node) {
-    const auto it = std::lower_bound(moved.begin(), moved.end(), node,
-                                     [](const std::pair<int, Vec3d>& m, int n) { return m.first < n; });
-    if (it == moved.end() || it->first != node || nodes[node].h == 0) return Vec3d(0, 0, 0);
-    return Vec3d(it->second / nodes[node].h);
+                           const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
+                           const std::vector<lift::LayerBlend>& blends, std::vector<std::vector<Vec3d>>& world) {
+  if (blends.empty() || supports.size() != result.threads.size()) return;
+  auto blendOf = [&](int node) -> const lift::LayerBlend* {
+    const auto it = std::lower_bound(blends.begin(), blends.end(), node,
+                                     [](const lift::LayerBlend& b, int n) { return b.node < n; });
+    return it != blends.end() && it->node == node ? &*it : nullptr;
   };
   for (size_t t = 0; t < result.threads.size(); ++t) {
     const auto& pts = result.threads[t].points;
@@ -119,14 +110,21 @@ void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::ve
       if (s.piece < 0 || s.h == 0) continue;
       const FabricAnchor& a = pts[i].anchor;
       const auto& tri = fabric[a.mesh].triangles[a.triangle];
-      Vec3d dt(0, 0, 0);
-      for (int k = 0; k < 3; ++k) dt += a.bary[k] * turn(nodeOffset[a.mesh] + tri[k]);
-      if (dt.sqrnorm() == 0) continue;
-      const Vec3d n = fieldAt(s);
-      Vec3d d = n + dt;
+      double w = 0;
+      Vec3d dir(0, 0, 0);
+      for (int k = 0; k < 3; ++k)
+        if (const lift::LayerBlend* b = blendOf(nodeOffset[a.mesh] + tri[k])) {
+          w += a.bary[k] * b->weight;
+          dir += a.bary[k] * b->weight * b->direction;
+        }
+      if (!(w > 0) || !(dir.norm() > 1e-12)) continue;
+      const auto& st = surface.triangles[surface.triangleOf(s.piece, s.face)];
+      Vec3d n = s.bary[0] * normals[st[0]] + s.bary[1] * normals[st[1]] + s.bary[2] * normals[st[2]];
+      if (!(n.norm() > 1e-12)) continue;
+      n /= n.norm();
+      Vec3d d = (1 - std::min(w, 1.0)) * n + std::min(w, 1.0) * (dir / dir.norm());
       if (!(d.norm() > 1e-12)) continue;
-      d /= d.norm();
-      world[t][i] += s.h * (d - n);  // Eq. 8 along d instead of the field
+      world[t][i] += s.h * (d / d.norm() - n);  // Eq. 8 along d instead of the field
     }
   }
 }

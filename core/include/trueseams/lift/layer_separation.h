@@ -41,6 +41,14 @@ struct LayerSeparationOptions {
   int threads = 1;
 };
 
+/// How a node is lifted after the separation: Eq. 8 along
+/// normalise((1 − weight)·N + weight·direction), N the field at its support.
+struct LayerBlend {
+  int node = -1;                  ///< node index (into the positions given)
+  double weight = 0;              ///< 1 over a place and its first ring, down to 0 at the blend's edge
+  Vec3d direction{0, 0, 0};       ///< the place's one direction, unit
+};
+
 struct LayerSeparationResult {
   int tested = 0;          ///< fabric triangles looked at
   int found = 0;           ///< crossing pairs among the leaning ones after the lift
@@ -49,6 +57,9 @@ struct LayerSeparationResult {
   double largestMove = 0;  ///< the largest move of a node from where the field lifted it, mm
   /// The nodes moved and by how much (world mm), in increasing node order.
   std::vector<std::pair<int, Vec3d>> moved;
+  /// Every node a kept re-lift reached, h 0 ones too (they do not move, what rides on them
+  /// does: thread points), in increasing node order.
+  std::vector<LayerBlend> blends;
 };
 
 /// Re-lifts the nodes around the crossing layers of the lifted fabric (see above).

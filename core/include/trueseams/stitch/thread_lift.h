@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "trueseams/garment/garment.h"
+#include "trueseams/lift/layer_separation.h"
 #include "trueseams/lift/lift.h"
 #include "trueseams/stitch/stitch.h"
 
@@ -38,16 +39,15 @@ std::vector<std::vector<Vec3d>> liftThreadPoints(const StitchResult& result,
 
 /// Re-lifts the thread points lifted by a support (piece >= 0 in `supports`) the way
 /// lift::separateLayers re-lifted the fabric under them, after liftThreadPoints: a point's
-/// direction turns by its anchor triangle's corners' turns (`moved`: node, displacement,
-/// as lift::LayerSeparationResult::moved gives them, sorted by node; a corner at h turned
-/// by displacement / h) weighted by the anchor's barycentric coordinates. `nodes`: the
-/// fabric nodes' supports; `surface`, `normals`: the lift's. Points kept on their anchor
-/// were evaluated on the moved fabric already.
+/// weight and direction are its anchor triangle's corners' (`blends`, sorted by node;
+/// a corner without one has weight 0) interpolated by the anchor's barycentric
+/// coordinates, its direction normalise((1 − weight)·N + weight·direction) for Eq. 8, N
+/// the field at its own support (`surface`, `normals`: the lift's). Points kept on their
+/// anchor were evaluated on the moved fabric already.
 void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::vector<lift::FabricNodeSupport>>& supports,
                            const lift::SeamedSurface& surface, const std::vector<Vec3d>& normals,
-                           const std::vector<lift::FabricNodeSupport>& nodes, const std::vector<FabricMesh>& fabric,
-                           const std::vector<int>& nodeOffset, const std::vector<std::pair<int, Vec3d>>& moved,
-                           std::vector<std::vector<Vec3d>>& world);
+                           const std::vector<FabricMesh>& fabric, const std::vector<int>& nodeOffset,
+                           const std::vector<lift::LayerBlend>& blends, std::vector<std::vector<Vec3d>>& world);
 
 }  // namespace stitch
 }  // namespace trueseams
