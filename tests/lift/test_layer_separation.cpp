@@ -47,6 +47,34 @@ LeaningCase leaning(double scale, double swing, double depth) {
   return c;
 }
 
+/// Adds a layer of one triangle across the whole strip at h = +5 mm (×scale): above the
+/// drape's layer, crossing nothing, over hundreds of the grid's cells.
+void addHugeTriangle(LeaningCase& c, double scale) {
+  const int n0 = static_cast<int>(c.nodes.size());
+  auto corner = [&](double x, double y) {
+    FabricNodeSupport best;
+    double bestD = 1e300;
+    for (size_t t = 0; t < c.surface.triangles.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const double d = (c.surface.points[c.surface.triangles[t][k]] - Vec3d(x, y, 0) * scale).norm();
+        if (d < bestD) {
+          bestD = d;
+          best.piece = c.surface.trianglePiece[t];
+          best.face = c.surface.triangleFace[t];
+          best.bary = {k == 0 ? 1.0 : 0.0, k == 1 ? 1.0 : 0.0, k == 2 ? 1.0 : 0.0};
+        }
+      }
+    best.h = 5 * scale;
+    return best;
+  };
+  for (const auto& [x, y] : {std::pair<double, double>{0, 0}, {40, 0}, {40, 4}}) c.nodes.push_back(corner(x, y));
+  FabricMesh m;
+  m.triangles = {{0, 1, 2}};
+  c.fabric.push_back(m);
+  c.offset.push_back(n0);
+  c.positions = liftNodes(c.surface, c.normals, c.nodes).positions;
+}
+
 bool crossing(const LeaningCase& c) {
   std::vector<std::array<int, 3>> tris;
   for (size_t m = 0; m < c.fabric.size(); ++m)
@@ -107,5 +135,25 @@ TEST_CASE("layer separation leaves a lift alone where it is clean: a field near 
     CHECK(r.moved.empty());
     CHECK(c.positions == lifted);
     if (swing < 1) CHECK(r.tested == 0);  // nothing leans: nothing even looked at
+  }
+}
+
+TEST_CASE("layer separation tests a triangle over hundreds of grid cells against every other, with the same result",
+          "[lift]") {
+  const double swing = 85 * M_PI / 180;
+  for (double s : {1e-3, 1.0, 1e3}) {
+    INFO("scale " << s);
+    LeaningCase plain = leaning(s, swing, 3), huge = leaning(s, swing, 3);
+    addHugeTriangle(huge, s);
+    REQUIRE(crossing(huge));
+    const LayerSeparationResult a =
+        separateLayers(plain.surface, plain.normals, plain.nodes, plain.fabric, plain.offset, plain.positions);
+    const LayerSeparationResult b =
+        separateLayers(huge.surface, huge.normals, huge.nodes, huge.fabric, huge.offset, huge.positions);
+    CHECK(b.found == a.found);
+    CHECK(b.left == 0);
+    CHECK_FALSE(crossing(huge));
+    CHECK(b.moved.size() == a.moved.size());
+    for (size_t i = 0; i < plain.positions.size(); ++i) CHECK(huge.positions[i] == plain.positions[i]);
   }
 }

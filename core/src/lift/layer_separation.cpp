@@ -55,6 +55,15 @@ Box boxOf(const Tri& t, const PositionView& positions) {
 struct Cells {
   double size = 1;
   long long at(double x) const { return static_cast<long long>(std::floor(x / size)); }
+  /// How many cells `b` covers (as a double: a garment-sized box in fine cells overflows).
+  double count(const Box& b) const {
+    double n = 1;
+    for (int d = 0; d < 3; ++d) n *= double(at(b.hi[d]) - at(b.lo[d]) + 1);
+    return n;
+  }
+  /// Boxes over more cells than this are kept apart and tested against every box: one
+  /// huge triangle (a coarse mesh beside fine seams) must not fill the grid.
+  static constexpr double kMaxCells = 512;
   static std::uint64_t key(long long x, long long y, long long z) {
     return static_cast<std::uint64_t>(x & 0x1fffff) | static_cast<std::uint64_t>(y & 0x1fffff) << 21 |
            static_cast<std::uint64_t>(z & 0x1fffff) << 42;
@@ -99,9 +108,20 @@ std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>
   std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(ext.size() / 2), ext.end());
   const Cells cells{std::max(2 * ext[ext.size() / 2], 1e-300)};
   std::vector<std::pair<std::uint64_t, int>> entries;
-  for (size_t i = 0; i < subset.size(); ++i)
+  std::vector<int> big;
+  for (size_t i = 0; i < subset.size(); ++i) {
+    if (cells.count(boxes[i]) > Cells::kMaxCells) {
+      big.push_back(static_cast<int>(i));
+      continue;
+    }
     cells.forEach(boxes[i], [&](std::uint64_t k) { entries.push_back({k, static_cast<int>(i)}); });
+  }
   std::sort(entries.begin(), entries.end());
+  for (int a : big)
+    for (size_t b = 0; b < subset.size(); ++b)
+      if (static_cast<int>(b) != a && boxes[a].meets(boxes[b]) &&
+          geometry::trianglesCross(tris[subset[a]], corners[a], tris[subset[b]], corners[b]))
+        out.push_back({std::min(subset[a], subset[b]), std::max(subset[a], subset[b])});
   for (size_t e0 = 0; e0 < entries.size();) {
     size_t e1 = e0;
     while (e1 < entries.size() && entries[e1].first == entries[e0].first) ++e1;
@@ -191,11 +211,13 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   {
     Cells cells{std::max(reach, 1e-300)};
     std::vector<std::uint64_t> near;
+    std::vector<Box> bigNear;  // grown boxes over too many cells, tested directly
     for (const auto& [a, b] : found)
       for (int i : {a, b}) {
         Box box = boxOf(tris[i], positions);
         box.grow(reach);
-        cells.forEach(box, [&](std::uint64_t k) { near.push_back(k); });
+        if (cells.count(box) > Cells::kMaxCells) bigNear.push_back(box);
+        else cells.forEach(box, [&](std::uint64_t k) { near.push_back(k); });
       }
     std::sort(near.begin(), near.end());
     near.erase(std::unique(near.begin(), near.end()), near.end());
@@ -203,10 +225,20 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       for (const auto& t : fabric[m].triangles) {
         const Tri g{{nodeOffset[m] + t[0], nodeOffset[m] + t[1], nodeOffset[m] + t[2]}};
         if (looked(g[0]) || looked(g[1]) || looked(g[2])) continue;  // tested already
+        const Box gb = boxOf(g, positions);
         bool meets = false;
-        cells.forEach(boxOf(g, positions), [&](std::uint64_t k) {
-          meets = meets || std::binary_search(near.begin(), near.end(), k);
-        });
+        for (const Box& b : bigNear) meets = meets || b.meets(gb);
+        if (!meets && cells.count(gb) > Cells::kMaxCells) {
+          // Too big to look up cell by cell: near if it meets any grown box.
+          for (const auto& [a, b] : found)
+            for (int i : {a, b}) {
+              Box box = boxOf(tris[i], positions);
+              box.grow(reach);
+              meets = meets || box.meets(gb);
+            }
+        } else if (!meets) {
+          cells.forEach(gb, [&](std::uint64_t k) { meets = meets || std::binary_search(near.begin(), near.end(), k); });
+        }
         if (meets) tris.push_back(g);
       }
     r.tested = static_cast<int>(tris.size());
@@ -216,6 +248,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   // a box query finds every triangle that can meet it wherever re-lifts put its nodes.
   Cells grid{0};
   std::vector<std::pair<std::uint64_t, int>> gridEntries;
+  std::vector<int> bigTris;  // over too many grid cells: every query looks at them
   {
     std::vector<int> everyTri(tris.size());
     for (size_t i = 0; i < tris.size(); ++i) everyTri[i] = static_cast<int>(i);
@@ -225,7 +258,8 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       double hi = 0;
       for (int k = 0; k < 3; ++k) hi = std::max(hi, std::abs(nodes[tris[i][k]].h));
       b.grow(2 * hi);
-      grid.forEach(b, [&](std::uint64_t k) { gridEntries.push_back({k, static_cast<int>(i)}); });
+      if (grid.count(b) > Cells::kMaxCells) bigTris.push_back(static_cast<int>(i));
+      else grid.forEach(b, [&](std::uint64_t k) { gridEntries.push_back({k, static_cast<int>(i)}); });
     }
     std::sort(gridEntries.begin(), gridEntries.end());
   }
@@ -237,6 +271,13 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     if (seen.size() < tris.size()) seen.resize(tris.size(), 0);
     ++mark;
     std::vector<int> out;
+    if (grid.count(box) > double(tris.size())) {  // a query over more cells than triangles: scan them
+      for (size_t i = 0; i < tris.size(); ++i)
+        if (boxOf(tris[i], at).meets(box)) out.push_back(static_cast<int>(i));
+      return out;
+    }
+    for (int i : bigTris)
+      if (boxOf(tris[i], at).meets(box)) seen[i] = mark, out.push_back(i);
     grid.forEach(box, [&](std::uint64_t key) {
       for (auto it = std::lower_bound(gridEntries.begin(), gridEntries.end(), std::make_pair(key, -1));
            it != gridEntries.end() && it->first == key; ++it)
