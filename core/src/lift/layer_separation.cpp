@@ -78,16 +78,30 @@ struct Cells {
 
 /// Twice the median of the boxes' largest extents: a grid cell a box of the set meets a
 /// few of.
-double cellFor(const std::vector<Tri>& tris, const std::vector<int>& subset, const PositionView& positions) {
+double cellFor(const std::vector<Box>& boxes) {
   std::vector<double> ext;
-  ext.reserve(subset.size());
-  for (int i : subset) {
-    const Box b = boxOf(tris[i], positions);
-    ext.push_back((b.hi - b.lo).max());
-  }
+  ext.reserve(boxes.size());
+  for (const Box& b : boxes) ext.push_back((b.hi - b.lo).max());
   if (ext.empty()) return 1;
   std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(ext.size() / 2), ext.end());
   return std::max(2 * ext[ext.size() / 2], 1e-300);
+}
+
+/// Breadth-first rings over `adj` around `from` out to `depth`: ring[v] is set for every
+/// node reached (`ring` holds -1 for every node on entry), which are returned nearest
+/// first; the caller puts -1 back.
+std::vector<int> ringsAround(const std::vector<std::vector<int>>& adj, const std::vector<int>& from, int depth,
+                             std::vector<int>& ring) {
+  std::vector<int> reached;
+  for (int v : from)
+    if (ring[v] < 0) ring[v] = 0, reached.push_back(v);
+  for (size_t i = 0; i < reached.size(); ++i) {
+    const int v = reached[i];
+    if (ring[v] == depth) continue;
+    for (int w : adj[v])
+      if (ring[w] < 0) ring[w] = ring[v] + 1, reached.push_back(w);
+  }
+  return reached;
 }
 
 /// The crossing pairs (indices into `tris`, first < second, in increasing order) among the
@@ -100,13 +114,9 @@ std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>
   // Corners read once (a view with trial moves looks each up), boxes from them.
   std::vector<std::array<Vec3d, 3>> corners(subset.size());
   std::vector<Box> boxes(subset.size());
-  std::vector<double> ext(subset.size());
-  for (size_t i = 0; i < subset.size(); ++i) {
+  for (size_t i = 0; i < subset.size(); ++i)
     for (int k = 0; k < 3; ++k) corners[i][k] = positions[tris[subset[i]][k]], boxes[i].add(corners[i][k]);
-    ext[i] = (boxes[i].hi - boxes[i].lo).max();
-  }
-  std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(ext.size() / 2), ext.end());
-  const Cells cells{std::max(2 * ext[ext.size() / 2], 1e-300)};
+  const Cells cells{cellFor(boxes)};
   std::vector<std::pair<std::uint64_t, int>> entries;
   std::vector<int> big;
   for (size_t i = 0; i < subset.size(); ++i) {
@@ -250,11 +260,11 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   std::vector<std::pair<std::uint64_t, int>> gridEntries;
   std::vector<int> bigTris;  // over too many grid cells: every query looks at them
   {
-    std::vector<int> everyTri(tris.size());
-    for (size_t i = 0; i < tris.size(); ++i) everyTri[i] = static_cast<int>(i);
-    grid.size = std::max(cellFor(tris, everyTri, positions), 4 * hMax);
+    std::vector<Box> boxes(tris.size());
+    for (size_t i = 0; i < tris.size(); ++i) boxes[i] = boxOf(tris[i], positions);
+    grid.size = std::max(cellFor(boxes), 4 * hMax);
     for (size_t i = 0; i < tris.size(); ++i) {
-      Box b = boxOf(tris[i], positions);
+      Box b = boxes[i];
       double hi = 0;
       for (int k = 0; k < 3; ++k) hi = std::max(hi, std::abs(nodes[tris[i][k]].h));
       b.grow(2 * hi);
@@ -291,13 +301,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   };
 
   // The field's direction at a node (Eq. 8's N, normalised), and its support face's normal.
-  auto fieldAt = [&](int node) {
-    const FabricNodeSupport& s = nodes[node];
-    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
-    const Vec3d v = s.bary[0] * normals[t[0]] + s.bary[1] * normals[t[1]] + s.bary[2] * normals[t[2]];
-    const double l = v.norm();
-    return l > 1e-12 ? Vec3d(v / l) : Vec3d(0, 0, 0);
-  };
+  auto fieldAt = [&](int node) { return fieldDirection(surface, normals, nodes[node]); };
   auto faceAt = [&](int node) {
     const FabricNodeSupport& s = nodes[node];
     const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
@@ -306,12 +310,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     return l > 0 ? Vec3d(f / l) : Vec3d(0, 0, 0);
   };
   // Eq. 8 with direction d for N.
-  auto liftAlong = [&](int node, const Vec3d& d) {
-    const FabricNodeSupport& s = nodes[node];
-    const auto& t = surface.triangles[surface.triangleOf(s.piece, s.face)];
-    return Vec3d(s.bary[0] * surface.points[t[0]] + s.bary[1] * surface.points[t[1]] + s.bary[2] * surface.points[t[2]] +
-                 s.h * d);
-  };
+  auto liftAlong = [&](int node, const Vec3d& d) { return Vec3d(supportPoint(surface, nodes[node]) + nodes[node].h * d); };
 
   // The tested nodes, numbered locally, and their neighbours in the fabric.
   std::vector<int> local(positions.size(), -1);
@@ -330,24 +329,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     std::sort(a.begin(), a.end());
     a.erase(std::unique(a.begin(), a.end()), a.end());
   }
-  // Breadth-first rings around `from` (local ids) out to `depth`; ringOf[v] is -1 beyond
-  // until clearRings.
   std::vector<int> ringOf(ids.size(), -1);
-  auto ringsFrom = [&](const std::vector<int>& from, int depth) {
-    std::vector<int> reached;
-    for (int v : from)
-      if (ringOf[v] < 0) ringOf[v] = 0, reached.push_back(v);
-    for (size_t i = 0; i < reached.size(); ++i) {
-      const int v = reached[i];
-      if (ringOf[v] == depth) continue;
-      for (int w : adj[v])
-        if (ringOf[w] < 0) ringOf[w] = ringOf[v] + 1, reached.push_back(w);
-    }
-    return reached;
-  };
-  auto clearRings = [&](const std::vector<int>& reached) {
-    for (int v : reached) ringOf[v] = -1;
-  };
 
   std::vector<Vec3d> lifted;  // where the field put the nodes moved so far, by movedIndex
   std::vector<int> movedIndex(positions.size(), -1), movedNodes;
@@ -369,10 +351,11 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       std::vector<int> place{seed};
       placed[seed] = 1;
       for (size_t i = 0; i < place.size(); ++i) {
-        const std::vector<int> around = ringsFrom({place[i]}, 2);
-        for (int w : around)
+        const std::vector<int> around = ringsAround(adj, {place[i]}, 2, ringOf);
+        for (int w : around) {
           if (isCore[w] && !placed[w]) placed[w] = 1, place.push_back(w);
-        clearRings(around);
+          ringOf[w] = -1;
+        }
       }
       std::sort(place.begin(), place.end());
       // One direction over the place, blended back into the field over the rings around
@@ -394,21 +377,14 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         // Rings in a buffer of this thread's, cleared where it was written.
         thread_local std::vector<int> ring;
         if (ring.size() < ids.size()) ring.assign(ids.size(), -1);
-        std::vector<int> reached;
         struct Clear {
           std::vector<int>& ring;
-          std::vector<int>& reached;
+          std::vector<int> reached;
           ~Clear() {
             for (int v : reached) ring[v] = -1;
           }
-        } clear{ring, reached};
-        for (int v : place) ring[v] = 0, reached.push_back(v);
-        for (size_t i = 0; i < reached.size(); ++i) {
-          const int v = reached[i];
-          if (ring[v] == t.rings + 1) continue;
-          for (int w : adj[v])
-            if (ring[w] < 0) ring[w] = ring[v] + 1, reached.push_back(w);
-        }
+        } clear{ring, ringsAround(adj, place, t.rings + 1, ring)};
+        const std::vector<int>& reached = clear.reached;
         Vec3d dir(0, 0, 0);
         for (int v : reached)
           if (ring[v] <= 1) dir += t.how == 0 ? fieldAt(ids[v]) : faceAt(ids[v]);

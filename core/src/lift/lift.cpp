@@ -18,6 +18,18 @@ bool validSupport(const SeamedSurface& s, const FabricNodeSupport& n) {
 }
 }  // namespace
 
+Vec3d supportPoint(const SeamedSurface& surface, const FabricNodeSupport& n) {
+  const auto& t = surface.triangles[surface.triangleOf(n.piece, n.face)];
+  return n.bary[0] * surface.points[t[0]] + n.bary[1] * surface.points[t[1]] + n.bary[2] * surface.points[t[2]];
+}
+
+Vec3d fieldDirection(const SeamedSurface& surface, const std::vector<Vec3d>& normals, const FabricNodeSupport& n) {
+  const auto& t = surface.triangles[surface.triangleOf(n.piece, n.face)];
+  const Vec3d v = n.bary[0] * normals[t[0]] + n.bary[1] * normals[t[1]] + n.bary[2] * normals[t[2]];
+  const double l = v.norm();
+  return l > 1e-12 ? Vec3d(v / l) : Vec3d(0, 0, 0);
+}
+
 LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
                      const std::vector<FabricNodeSupport>& nodes) {
   LiftResult r;
@@ -37,10 +49,9 @@ LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& nor
     if (!std::isfinite(n.bary[0]) || !std::isfinite(n.bary[1]) || !std::isfinite(n.bary[2]) ||
         !std::isfinite(n.h))
       return fail("non-finite barycentric coordinates or height");
-    const auto& tri = surface.triangles[surface.triangleOf(n.piece, n.face)];
-    Vec3d p = n.bary[0] * surface.points[tri[0]] + n.bary[1] * surface.points[tri[1]] +
-              n.bary[2] * surface.points[tri[2]];
+    Vec3d p = supportPoint(surface, n);
     if (n.h != 0) {
+      const auto& tri = surface.triangles[surface.triangleOf(n.piece, n.face)];
       const Vec3d nn = n.bary[0] * normals[tri[0]] + n.bary[1] * normals[tri[1]] +
                        n.bary[2] * normals[tri[2]];
       const double l = nn.norm();

@@ -118,10 +118,8 @@ void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::ve
           dir += a.bary[k] * b->weight * b->direction;
         }
       if (!(w > 0) || !(dir.norm() > 1e-12)) continue;
-      const auto& st = surface.triangles[surface.triangleOf(s.piece, s.face)];
-      Vec3d n = s.bary[0] * normals[st[0]] + s.bary[1] * normals[st[1]] + s.bary[2] * normals[st[2]];
-      if (!(n.norm() > 1e-12)) continue;
-      n /= n.norm();
+      const Vec3d n = lift::fieldDirection(surface, normals, s);
+      if (n.sqrnorm() == 0) continue;
       Vec3d d = (1 - std::min(w, 1.0)) * n + std::min(w, 1.0) * (dir / dir.norm());
       if (!(d.norm() > 1e-12)) continue;
       world[t][i] += s.h * (d / d.norm() - n);  // Eq. 8 along d instead of the field

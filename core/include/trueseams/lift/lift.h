@@ -30,6 +30,15 @@ struct LiftResult {
   Status status;                 ///< BadInput naming the first bad node
 };
 
+/// The point of `surface` under support `n` (Eq. 8's p_surf): the barycentric combination
+/// of its triangle's world corners. Precondition: `n` names a face of the surface.
+Vec3d supportPoint(const SeamedSurface& surface, const FabricNodeSupport& n);
+
+/// Eq. 8's N at support `n`: the barycentric combination of `normals` (one per surface
+/// vertex) at its triangle's corners, normalised; (0, 0, 0) where it vanishes.
+/// Precondition: `n` names a face of the surface.
+Vec3d fieldDirection(const SeamedSurface& surface, const std::vector<Vec3d>& normals, const FabricNodeSupport& n);
+
 /// Lifts `nodes` onto `surface` (Eq. 8): p_surf is the barycentric combination of the
 /// triangle's world corners; N is the barycentric combination of `normals` at them,
 /// normalised. A node with h == 0 lands exactly on p_surf (no normal is evaluated).
