@@ -23,8 +23,10 @@ struct Audit {
 /// pierce from a face of a stack-through type, no layer lies beyond that face on the needle
 /// line. For every thread segment: it meets fabric only at a stitch node of its thread.
 /// `bent`: later operations folded the threads, so a strand's layers are counted along the
-/// strand itself, and a layer may lie `place` mm from its stitch node.
-Audit audit(const StitchedCase& sc, bool wholeStack, bool bent = false, double place = 0.01) {
+/// strand itself, and a layer may lie `place` mm from its stitch node. A crossing within
+/// `reach` mm of a stitch node of its thread is that node's (trueseams-validate allows a
+/// fabric thickness).
+Audit audit(const StitchedCase& sc, bool wholeStack, bool bent = false, double place = 0.01, double reach = 0.01) {
   Audit a;
   const auto& st = sc.st();
   for (const auto& pc : st.pierces) {
@@ -62,7 +64,7 @@ Audit audit(const StitchedCase& sc, bool wholeStack, bool bent = false, double p
       for (const auto& x : sc.tree->hits(w[i], w[i + 1])) {
         double best = 1e9;
         for (const auto& n : nodes) best = std::min(best, (n - x).norm());
-        if (best > 0.01) ++a.strayCrossings;
+        if (best > reach) ++a.strayCrossings;
       }
   }
   return a;
@@ -350,4 +352,53 @@ TEST_CASE("a 301 on a plain seam is sewn on thin fabric too, pressed open or to 
       CHECK(a.strayCrossings == 0);
     }
   }
+}
+
+TEST_CASE("a seam pressed open sews across the turned allowances of one pressed open before it", "[stitch]") {
+  // Where seam 2's crease holds seam 1's allowances, one side turns two layers (1.5 mm
+  // high at 0.5 mm) and the other one: a needle line across at the middle of the nearest
+  // fabric met one side only, or the lockstitch's bobbin lines a quarter millimetre either
+  // side of it did, and the repeat was dropped. Measured before the needle went where both
+  // turns are: the T shape's seam 2 dropped 9 of 75 repeats at 0.5 mm, 5 at 1 and 2 mm;
+  // the collar 79 of 195 at 0.5 mm, 156 at 0.3 mm. Now 1, 2, 0 and 0, 1 (flat and on a
+  // cylinder alike); at 0.3 mm the T shape's turns leave the lockstitch no room and 8 stay.
+  struct Case {
+    std::string fixture;
+    double thickness;
+    int skippedAtMost;
+  };
+  for (const Case& k : {Case{"t_shape", 0.5, 1}, Case{"t_shape", 1.0, 2}, Case{"t_shape", 2.0, 0}, Case{"collar", 0.3, 1},
+                        Case{"collar", 0.5, 0}}) {
+    for (const FixtureShape shape : {FixtureShape::Flat, FixtureShape::Cylinder}) {
+      CAPTURE(k.fixture, k.thickness, static_cast<int>(shape));
+      FoldCase c;
+      c.fixture = k.fixture;
+      c.shape = shape;
+      c.thickness = k.thickness;
+      auto sc = stitchCase(c, 301);
+      const auto& ops = sc->st().operations;
+      REQUIRE(!ops.empty());
+      int skipped = 0, repeats = 0;
+      for (const auto& fig : ops) skipped += fig.skipped, repeats += fig.repeats;
+      CHECK(skipped <= k.skippedAtMost);
+      CHECK(repeats > 80);
+      // The threads sewn there cross fabric only at their stitch nodes, after the later
+      // folds too, within trueseams-validate's tolerance of a fabric thickness (the turns
+      // bend a strand through a crease: most such crossings lie 0.01-0.06 mm from the
+      // node). A strand's layers are its stitch nodes but at a few pierces a later fold
+      // bent (measured 0-3; 0-2 before, on fewer repeats).
+      const Audit a = audit(*sc, true, true, 0.05, k.thickness);
+      CHECK(a.strayCrossings == 0);
+      CHECK(a.wrongLayers <= 3);
+    }
+  }
+  // The same at a thousandth of the size (the plan refuses fabric a thousand times thicker).
+  FoldCase c;
+  c.fixture = "t_shape";
+  c.scale = 1e-3;
+  auto sc = stitchCase(c, 301);
+  int skipped = 0;
+  for (const auto& fig : sc->st().operations) skipped += fig.skipped;
+  CHECK(skipped <= 1);
+  CHECK(audit(*sc, true, true, 0.05e-3, 0.5e-3).strayCrossings == 0);
 }

@@ -121,6 +121,30 @@ bool FoldedStack::creaseHeight(double sigma, double mu, double window, double ba
   return true;
 }
 
+bool FoldedStack::creaseSpans(double sigma, double mu, double window, double band, std::array<Vec2d, 2>& span) const {
+  if (sigma < lo_ - window || sigma > hi_ + window) return false;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::array<double, 2> best{{inf, inf}};
+  std::vector<const Vec3d*> near;
+  for (int c = cell(sigma - window); c <= cell(sigma + window); ++c)
+    for (int i : nodeCells_[c]) {
+      const Vec3d& p = nodes_[i];
+      if (std::abs(p[0] - sigma) > window || p[1] == mu) continue;
+      double& b = best[p[1] < mu ? 0 : 1];
+      b = std::min(b, std::abs(p[1] - mu));
+      near.push_back(&p);
+    }
+  if (!std::isfinite(best[0]) || !std::isfinite(best[1])) return false;
+  span = {Vec2d(inf, -inf), Vec2d(inf, -inf)};
+  for (const Vec3d* p : near) {
+    const int side = (*p)[1] < mu ? 0 : 1;
+    if (std::abs((*p)[1] - mu) > best[side] + band) continue;
+    span[side][0] = std::min(span[side][0], (*p)[2]);
+    span[side][1] = std::max(span[side][1], (*p)[2]);
+  }
+  return true;
+}
+
 namespace {
 
 /// Möller–Trumbore: the line o + s·dir meets triangle (a, b, c) at s, barycentric (u, v) of

@@ -1,6 +1,7 @@
 #include "trueseams/stitch/stitch.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,6 +30,9 @@ struct Frame {
   bool edge = false;
   double edgeOffset = 0;     ///< distance from the row to the raw edge along acrossDir, mm
   double blockLo = -kInf, blockHi = kInf;  ///< the block's layers along the axis (s), mm
+  /// Across a crease whose two sides turn to different heights (see frame()): the needle
+  /// line was moved to where a line across meets both, and the threads interlock on it.
+  bool unevenCrease = false;
 };
 
 /// A thread point before it is attached: where, on which layer, and what it is.
@@ -166,8 +170,9 @@ class OperationStitcher {
   }
 
   /// The needle frame at σ for row μ; false (with `why`) when the needle finds no fabric
-  /// there, or an overedge type no raw edge within `reach`.
-  bool frame(double sigma, double mu, bool wrapsEdge, double reach, Frame& f, std::string& why) {
+  /// there, or an overedge type no raw edge within `reach`. `halfWidth`: how far the
+  /// table's anchors lie across the needle line at most, mm.
+  bool frame(double sigma, double mu, bool wrapsEdge, double reach, double halfWidth, Frame& f, std::string& why) {
     f = Frame{};
     f.sigma = sigma;
     f.base = Vec3d(sigma, mu, 0);
@@ -186,6 +191,38 @@ class OperationStitcher {
       f.acrossDir = Vec3d(0, 0, 1);
       f.acrossAxis = true;
       layers = stack_.cast(f.base, f.axis);
+      // The nearest fabric's middle height is both sides' turns' when they are alike. Where
+      // an earlier seam's allowances turn inside one side (an armhole over the side seam:
+      // the body and its side allowance turn together, 1.8 mm high, the sleeve alone,
+      // 0.65 mm) the needle line, or the table's columns `halfWidth` across it, miss the
+      // lower turn there: then they go through the middle of the heights where a line
+      // across meets both sides.
+      auto meetsBoth = [&](double hh) {
+        const auto L = stack_.cast(Vec3d(sigma, mu, hh), f.axis);
+        return !L.empty() && L.front().s < 0 && L.back().s > 0;
+      };
+      std::array<Vec2d, 2> span;
+      if (!(meetsBoth(h) && meetsBoth(h - halfWidth) && meetsBoth(h + halfWidth)) &&
+          stack_.creaseSpans(sigma, mu, std::max(res_, 1.0), t_, span)) {
+        const double lo = std::min(span[0][0], span[1][0]), hi = std::max(span[0][1], span[1][1]);
+        const int steps = 48;
+        const double dh = (hi - lo) / steps;
+        // The longest run of heights, `dh` apart, whose lines meet both sides.
+        int bestFirst = -1, bestCount = 0, first = -1;
+        for (int j = 0; j <= steps + 1; ++j) {
+          const bool ok = j <= steps && dh > 0 && meetsBoth(lo + j * dh);
+          if (ok && first < 0) first = j;
+          if (!ok && first >= 0) {
+            if (j - first > bestCount) bestFirst = first, bestCount = j - first;
+            first = -1;
+          }
+        }
+        if (bestCount > 0) {
+          f.base[2] = lo + (bestFirst + 0.5 * (bestCount - 1)) * dh;
+          f.unevenCrease = true;
+          layers = stack_.cast(f.base, f.axis);
+        }
+      }
       if (layers.empty()) {
         why = "no fabric under the needle";
         return false;
@@ -260,6 +297,10 @@ class OperationStitcher {
     /// bottom of its lowest), so that the loops of one repeat, and the threads through
     /// them, keep their shape where the stack changes under them.
     double freeTop = -kInf, freeBottom = kInf;
+    /// Across an uneven crease: the layers on the needle line itself, in whose gap the
+    /// repeat's threads interlock (the lines across it meet the turns at other depths where
+    /// one side turns more layers than the other).
+    std::vector<LayerCrossing> needleLine;
   };
 
   /// The columns of every anchor of one repeat. False (with `why`) when one finds no fabric.
@@ -270,6 +311,7 @@ class OperationStitcher {
     rc.base.resize(pat.threads.size());
     rc.layers.resize(pat.threads.size());
     rc.cover.resize(pat.threads.size());
+    if (f.unevenCrease) rc.needleLine = column(f, f.base);
     for (size_t k = 0; k < pat.threads.size(); ++k) {
       const auto& path = pat.threads[k].path;
       for (size_t i = 0; i < path.size(); ++i) {
@@ -334,11 +376,30 @@ class OperationStitcher {
           break;
         case AnchorKind::Interlock: {
           // Between the two middle layers (§8: "when two or more threads interlock"); under a
-          // single layer, just beneath it.
-          const int m = static_cast<int>(L.size());
-          const int u = m - m / 2;  // first layer of the upper half
-          s[i] = m >= 2 ? 0.5 * (L[u - 1].s + L[u].s) + lift : onBottom(bot, 0) + lift;
-          ref[i] = m >= 2 ? L[u] : bot;
+          // single layer, just beneath it. Across an uneven crease the plies meet in its
+          // gap, between the two sides' turns (side B's at s < 0), however many layers each
+          // side turns: at the gap's middle on the needle line, or on the anchor's own line
+          // where that middle lies outside the gap there (a turn slants across the crease).
+          auto gap = [](const std::vector<LayerCrossing>& X) {
+            int k = 0;
+            while (k < static_cast<int>(X.size()) && X[k].s < 0) ++k;
+            return k > 0 && k < static_cast<int>(X.size()) ? k : -1;
+          };
+          const std::vector<LayerCrossing>* M = &L;
+          int u = static_cast<int>(L.size()) - static_cast<int>(L.size()) / 2;  // first layer of the upper half
+          if (f.unevenCrease) {
+            const int g = gap(rc.needleLine), own = gap(L);
+            if (g > 0) {
+              const double mid = 0.5 * (rc.needleLine[g - 1].s + rc.needleLine[g].s);
+              if (own < 0 || (mid + lift > L[own - 1].s && mid + lift < L[own].s)) M = &rc.needleLine, u = g;
+              else u = own;
+            } else if (own > 0) {
+              u = own;
+            }
+          }
+          const int m = static_cast<int>(M->size());
+          s[i] = m >= 2 ? 0.5 * ((*M)[u - 1].s + (*M)[u].s) + lift : onBottom(bot, 0) + lift;
+          ref[i] = m >= 2 ? (*M)[u] : bot;
           break;
         }
         case AnchorKind::Edge:
@@ -583,6 +644,9 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
       for (const auto& a : pat.threads[k].path)
         av[k].push_back({a.along.evaluate(vals.data()), a.across.evaluate(vals.data()), a.lift.evaluate(vals.data()),
                          a.beyond.evaluate(vals.data())});
+    double halfWidth = 0;  // the table's widest reach across the needle line
+    for (const auto& a : av)
+      for (const auto& v : a) halfWidth = std::max(halfWidth, std::abs(v.across));
     if (!(repeat > 0) || !std::isfinite(repeat)) {
       out.status = Status::failure(ExitCode::BadInput, pop.jsonPath + ": stitch type " + std::to_string(st->code) +
                                                            ": its repeat is not > 0 mm for this stitch length");
@@ -627,7 +691,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
         const double sigma = sigma0 + k * repeat;
         const std::vector<double> mus = rowsAt(sigma);
         if (r >= static_cast<int>(mus.size())) continue;
-        valid[k - kLo] = sewer.frame(sigma, mus[r], pat.wrapsEdge, reach, frames[k - kLo], why[k - kLo]);
+        valid[k - kLo] = sewer.frame(sigma, mus[r], pat.wrapsEdge, reach, halfWidth, frames[k - kLo], why[k - kLo]);
       }
       for (int k = -1; k >= kLo; --k)
         if (!valid[k - kLo] || !valid[k + 1 - kLo]) valid[k - kLo] = 0;

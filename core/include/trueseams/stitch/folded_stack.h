@@ -6,6 +6,7 @@
 // line through the stack; `cast` returns every layer it crosses, with the fabric point there.
 // This is the paper's ray casting "around the puncturing coordinates": the folded geometry
 // of both sides is one continuum in seamline space, so no layer bookkeeping is needed.
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -50,6 +51,12 @@ class FoldedStack {
   /// `window` mm of σ, those at most `band` mm further from the line than the nearest one;
   /// the middle of their heights (a crease's turn: its centre). False when there is none.
   bool creaseHeight(double sigma, double mu, double window, double band, double& h) const;
+
+  /// The same per side of the line μ = `mu` (0: μ < mu, side A's; 1: μ > mu): the heights
+  /// (lowest, highest) of the side's captured nodes within `window` of σ at most `band`
+  /// further from the line than its nearest one: the span of that side's turn. False when a
+  /// side has none.
+  bool creaseSpans(double sigma, double mu, double window, double band, std::array<Vec2d, 2>& span) const;
 
   /// σ of side A at (segment, α) of side `side` (§4.1 partner map for side B).
   double sigmaOf(int side, const seamline::SeamlineCoordinates& at) const;
