@@ -31,7 +31,8 @@ struct Frame {
   double edgeOffset = 0;     ///< distance from the row to the raw edge along acrossDir, mm
   double blockLo = -kInf, blockHi = kInf;  ///< the block's layers along the axis (s), mm
   /// Across a crease whose two sides turn to different heights (see frame()): the needle
-  /// line was moved to where a line across meets both, and the threads interlock on it.
+  /// line was moved to where a line across meets both, and the threads interlock in the
+  /// gap between the two sides' turns (placeRepeat).
   bool unevenCrease = false;
 };
 
