@@ -562,6 +562,40 @@ TEST_CASE("the shirt's threads lifted as the fabric nodes they are cross its fab
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armhole pulls their layers apart",
+          "[stitch][validate][slow]") {
+  // A seam is sewn to the cut edge: the side seams' last repeats run into the armhole
+  // allowance and join the front's and the back's corners there. The GarmentCode-layout
+  // armholes leave the side seam at 129° on the front and 160° on the back, so the armhole's
+  // fold moves the two corners differently, and a bobbin spanned 6-15 mm between its layers.
+  // Stitching (§8) now drops a repeat that a later fold pulls more than twice as far apart as
+  // sewn and two resolutions further, in that fold's own seamline space. Measured on this
+  // shirt before and after: thread-fabric crossings 12 -> 8, thread-thread 40 -> 29, lifted
+  // thread segments longer than 5 mm 16 -> 11 (the right armpit's torn layers stay close in
+  // the armhole's folded frame and part only in the lift: its chords remain).
+  const std::string dir = tempFolder("shirt_later_tear");
+  const Job job = shirtJob(dir);
+  FoldedCase f{job, prepareFabric(job, {}), {}};
+  INFO(f.prepared.status.message);
+  REQUIRE(f.prepared.status.ok());
+  bool said = false;
+  for (const auto& op : f.prepared.stitching.operations)
+    for (const auto& w : op.warnings) said = said || w.find("sewn later, would pull its layers") != std::string::npos;
+  CHECK(said);
+  f.lifted = liftFabric(f.prepared);
+  REQUIRE(f.lifted.status.ok());
+  std::size_t chords = 0;
+  for (const auto& w : f.lifted.threads)
+    for (std::size_t i = 0; i + 1 < w.size(); ++i) chords += (w[i + 1] - w[i]).norm() > 5.0;
+  CHECK(chords <= 11);
+  const validate::ValidationResult r = validateOutput(f, job.plan.fabrics.at(0).thickness, 20, true);
+  REQUIRE(r.status.ok());
+  CHECK(r.intersectingPairs == 0);
+  CHECK(r.threadFabricCrossings <= 8);
+  CHECK(r.threadThreadCrossings <= 29);
+  std::filesystem::remove_all(dir);
+}
+
 namespace {
 
 /// The folded stack before the lift (§5): every node at its support's pattern place and

@@ -7,11 +7,21 @@
 namespace trueseams {
 namespace stitch {
 
-double FoldedStack::sigmaOf(int side, const seamline::SeamlineCoordinates& at) const {
-  if (side == 0) return op_.seamline.sides[0].arcLength(at.segment, at.alpha);
-  const auto p = op_.seamline.partner(side, at);
-  return op_.seamline.sides[0].arcLength(p.segment, p.alpha);
+namespace {
+
+double sigmaOnSideA(const fold::SewnOperation& op, int side, const seamline::SeamlineCoordinates& at) {
+  if (side == 0) return op.seamline.sides[0].arcLength(at.segment, at.alpha);
+  const auto p = op.seamline.partner(side, at);
+  return op.seamline.sides[0].arcLength(p.segment, p.alpha);
 }
+
+}  // namespace
+
+Vec3d foldedPoint(const fold::SewnOperation& op, const fold::CapturedNode& c) {
+  return Vec3d(sigmaOnSideA(op, c.side, c.at), c.side == 0 ? c.folded[0] : -c.folded[0], c.folded[1]);
+}
+
+double FoldedStack::sigmaOf(int side, const seamline::SeamlineCoordinates& at) const { return sigmaOnSideA(op_, side, at); }
 
 FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperation& op,
                          const std::vector<FabricMesh>& fabric, const std::vector<double>& thickness, double bucket)
@@ -25,8 +35,7 @@ FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperatio
   for (size_t k = 0; k < op.captured.size(); ++k) {
     const auto& c = op.captured[k];
     local[c.node] = static_cast<int>(k);
-    const double mu = c.side == 0 ? c.folded[0] : -c.folded[0];
-    nodes_.push_back(Vec3d(sigmaOf(c.side, c.at), mu, c.folded[1]));
+    nodes_.push_back(foldedPoint(op, c));
   }
   lo_ = std::numeric_limits<double>::infinity();
   hi_ = -lo_;

@@ -109,6 +109,76 @@ double segmentDistance(const Vec3d& a0, const Vec3d& a1, const Vec3d& b0, const 
   return ((a0 + s * d1) - (b0 + t * d2)).norm();
 }
 
+/// Where the operations after one fold the fabric it sews: per global node, the operations
+/// that captured it and its folded point there (CSR over nodes, operations ascending), to
+/// find a repeat whose layers a later fold pulls apart.
+class LaterFolds {
+ public:
+  LaterFolds(const fold::SewResult& sewing, const std::vector<FabricMesh>& fabric) : sewing_(sewing), fabric_(fabric) {
+    const size_t nodes = sewing.nodeMesh.size();
+    gid_.resize(fabric.size());
+    for (size_t m = 0; m < fabric.size(); ++m) gid_[m].assign(fabric[m].positions.size(), -1);
+    for (size_t g = 0; g < nodes; ++g) gid_[sewing.nodeMesh[g]][sewing.nodeLocal[g]] = static_cast<int>(g);
+    start_.assign(nodes + 1, 0);
+    for (const auto& op : sewing.operations)
+      for (const auto& c : op.captured) ++start_[c.node + 1];
+    for (size_t g = 0; g < nodes; ++g) start_[g + 1] += start_[g];
+    at_.resize(start_[nodes]);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    halfRange_.assign(sewing.operations.size(), 0.0);
+    for (size_t k = 0; k < sewing.operations.size(); ++k) {
+      double lo = kInf, hi = -kInf;
+      for (const auto& c : sewing.operations[k].captured) {
+        const Vec3d x = foldedPoint(sewing.operations[k], c);
+        at_[fill[c.node]++] = {static_cast<int>(k), x};
+        lo = std::min(lo, x[0]);
+        hi = std::max(hi, x[0]);
+      }
+      if (hi > lo) halfRange_[k] = 0.5 * (hi - lo);
+    }
+  }
+
+  /// `anchor` where every operation after `after` that captured its triangle whole folded
+  /// it, in that operation's seamline space: (operation, point), operations ascending.
+  std::vector<std::pair<int, Vec3d>> points(const FabricAnchor& anchor, int after) const {
+    std::vector<std::pair<int, Vec3d>> out;
+    const auto& tri = fabric_[anchor.mesh].triangles[anchor.triangle];
+    std::array<int, 3> g;
+    for (int k = 0; k < 3; ++k)
+      if ((g[k] = gid_[anchor.mesh][tri[k]]) < 0) return out;
+    // The three corners' lists ascend by operation: walk them together.
+    std::array<int, 3> i{{start_[g[0]], start_[g[1]], start_[g[2]]}};
+    while (i[0] < start_[g[0] + 1] && i[1] < start_[g[1] + 1] && i[2] < start_[g[2] + 1]) {
+      const int op = std::max({at_[i[0]].first, at_[i[1]].first, at_[i[2]].first});
+      bool all = true;
+      for (int k = 0; k < 3; ++k) {
+        while (i[k] < start_[g[k] + 1] && at_[i[k]].first < op) ++i[k];
+        all = all && i[k] < start_[g[k] + 1] && at_[i[k]].first == op;
+      }
+      if (!all) continue;
+      if (op > after) {
+        const Vec3d &p0 = at_[i[0]].second, &p1 = at_[i[1]].second, &p2 = at_[i[2]].second;
+        // The seamline frame is mirrored: the right side is −rightNormal (folded_stack.h).
+        out.push_back({op, anchor.bary[0] * p0 + anchor.bary[1] * p1 + anchor.bary[2] * p2 - anchor.offset * rightNormal(p0, p1, p2)});
+      }
+      for (int k = 0; k < 3; ++k) ++i[k];
+    }
+    return out;
+  }
+
+  /// Half the σ range of operation `op`'s captured nodes: two points farther apart lie
+  /// either side of a cyclic side's closing point (FoldedStack::spansJoin).
+  double halfRange(int op) const { return halfRange_[op]; }
+
+ private:
+  const fold::SewResult& sewing_;
+  const std::vector<FabricMesh>& fabric_;
+  std::vector<std::vector<int>> gid_;
+  std::vector<int> start_;
+  std::vector<std::pair<int, Vec3d>> at_;
+  std::vector<double> halfRange_;
+};
+
 struct AnchorValues {
   double along = 0, across = 0, lift = 0, beyond = 0;
 };
@@ -611,6 +681,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
     thickness[m] = fabrics[fi].thickness;
   }
   const double spacing = options.sampleSpacing > 0 ? options.sampleSpacing : 0.2 * resolution;
+  const LaterFolds later(sewing, fabric);
   for (size_t oi = 0; oi < sewing.operations.size(); ++oi) {
     reportProgress(options.onProgress, "stitching", oi, sewing.operations.size());  // oi done
     const auto ts = std::chrono::steady_clock::now();
@@ -747,6 +818,39 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
         }
         pts.clear();
       };
+      // Why a repeat's threads would not hold together through a later operation, or "": a
+      // later fold pulls two consecutive points of a thread more than twice as far apart as
+      // sewn and two resolutions further (the layers it joins turned about other creases:
+      // the shirt's side seam sewn into the armhole allowance, whose front and back corners
+      // the armhole folds 7.5 and 3 mm from their seamlines, where the front and back
+      // armholes leave the side seam at 129° and 160°; the bobbin spanned 6-15 mm).
+      auto laterTear = [&](const std::vector<std::vector<Placed>>& add) -> std::string {
+        for (size_t tk = 0; tk < add.size(); ++tk) {
+          const Placed* prev = nullptr;
+          std::vector<std::pair<int, Vec3d>> before;
+          auto step = [&](const Placed& q) -> std::string {
+            if (q.mesh < 0) return "";
+            std::vector<std::pair<int, Vec3d>> now = later.points(sewer.attach(q).anchor, static_cast<int>(oi));
+            if (prev) {
+              const double sewn = (q.x - prev->x).norm();
+              for (const auto& [j, pb] : now)
+                for (const auto& [i, pa] : before) {
+                  if (i != j || std::abs(pb[0] - pa[0]) > later.halfRange(j)) continue;
+                  const double apart = (pb - pa).norm();
+                  if (apart > 2 * sewn + 2 * resolution)
+                    return sewing.operations[j].name + ", sewn later, would pull its layers " + mm(apart) + " mm apart";
+                }
+            }
+            prev = &q;
+            before = std::move(now);
+            return "";
+          };
+          if (!current[tk].empty()) step(current[tk].back());
+          for (const auto& q : add[tk])
+            if (std::string why = step(q); !why.empty()) return why;
+        }
+        return "";
+      };
       for (int k = kLo; k < kHi; ++k) {
         const int i = k - kLo;
         bool ok = valid[i];
@@ -806,6 +910,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
           }
         }
         std::string conflict = sewer.conflict(segs, lastSegs, earlier);
+        if (conflict.empty()) conflict = laterTear(add);
         if (!conflict.empty()) {
           skip(conflict);
           continue;

@@ -17,6 +17,10 @@
 namespace trueseams {
 namespace stitch {
 
+/// Where operation `op`'s fold put a node it captured, in its seamline space: (σ on side A,
+/// common-frame μ, folded height h'), mm — the stack's coordinates of that node.
+Vec3d foldedPoint(const fold::SewnOperation& op, const fold::CapturedNode& c);
+
 /// One layer a needle line crosses.
 struct LayerCrossing {
   double s = 0;      ///< position along the needle axis from the line's base point, mm
