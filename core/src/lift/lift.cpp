@@ -51,12 +51,9 @@ LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& nor
       return fail("non-finite barycentric coordinates or height");
     Vec3d p = supportPoint(surface, n);
     if (n.h != 0) {
-      const auto& tri = surface.triangles[surface.triangleOf(n.piece, n.face)];
-      const Vec3d nn = n.bary[0] * normals[tri[0]] + n.bary[1] * normals[tri[1]] +
-                       n.bary[2] * normals[tri[2]];
-      const double l = nn.norm();
-      if (!(l > 1e-12)) return fail("interpolated normal vanishes");
-      p += (n.h / l) * nn;  // Eq. 8
+      const Vec3d N = fieldDirection(surface, normals, n);
+      if (N.sqrnorm() == 0) return fail("interpolated normal vanishes");
+      p += n.h * N;  // Eq. 8
     }
     out.push_back(p);
   }

@@ -108,50 +108,37 @@ bool FoldedStack::corners(int mesh, int triangle, Vec3d& a, Vec3d& b, Vec3d& c) 
   return true;
 }
 
-bool FoldedStack::creaseHeight(double sigma, double mu, double window, double band, double& h) const {
+bool FoldedStack::heightSpan(double sigma, double mu, double window, double band, int side, Vec2d& span) const {
   if (sigma < lo_ - window || sigma > hi_ + window) return false;
+  auto onSide = [&](const Vec3d& p) { return side < 0 || (side == 0 ? p[1] < mu : p[1] > mu); };
   double best = std::numeric_limits<double>::infinity();
   std::vector<const Vec3d*> near;
   for (int c = cell(sigma - window); c <= cell(sigma + window); ++c)
     for (int i : nodeCells_[c]) {
       const Vec3d& p = nodes_[i];
-      if (std::abs(p[0] - sigma) > window) continue;
+      if (std::abs(p[0] - sigma) > window || !onSide(p)) continue;
       best = std::min(best, std::abs(p[1] - mu));
       near.push_back(&p);
     }
   if (!std::isfinite(best)) return false;
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  span = Vec2d(std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity());
   for (const Vec3d* p : near)
     if (std::abs((*p)[1] - mu) <= best + band) {
-      lo = std::min(lo, (*p)[2]);
-      hi = std::max(hi, (*p)[2]);
+      span[0] = std::min(span[0], (*p)[2]);
+      span[1] = std::max(span[1], (*p)[2]);
     }
-  h = 0.5 * (lo + hi);
+  return true;
+}
+
+bool FoldedStack::creaseHeight(double sigma, double mu, double window, double band, double& h) const {
+  Vec2d span;
+  if (!heightSpan(sigma, mu, window, band, -1, span)) return false;
+  h = 0.5 * (span[0] + span[1]);
   return true;
 }
 
 bool FoldedStack::creaseSpans(double sigma, double mu, double window, double band, std::array<Vec2d, 2>& span) const {
-  if (sigma < lo_ - window || sigma > hi_ + window) return false;
-  const double inf = std::numeric_limits<double>::infinity();
-  std::array<double, 2> best{{inf, inf}};
-  std::vector<const Vec3d*> near;
-  for (int c = cell(sigma - window); c <= cell(sigma + window); ++c)
-    for (int i : nodeCells_[c]) {
-      const Vec3d& p = nodes_[i];
-      if (std::abs(p[0] - sigma) > window || p[1] == mu) continue;
-      double& b = best[p[1] < mu ? 0 : 1];
-      b = std::min(b, std::abs(p[1] - mu));
-      near.push_back(&p);
-    }
-  if (!std::isfinite(best[0]) || !std::isfinite(best[1])) return false;
-  span = {Vec2d(inf, -inf), Vec2d(inf, -inf)};
-  for (const Vec3d* p : near) {
-    const int side = (*p)[1] < mu ? 0 : 1;
-    if (std::abs((*p)[1] - mu) > best[side] + band) continue;
-    span[side][0] = std::min(span[side][0], (*p)[2]);
-    span[side][1] = std::max(span[side][1], (*p)[2]);
-  }
-  return true;
+  return heightSpan(sigma, mu, window, band, 0, span[0]) && heightSpan(sigma, mu, window, band, 1, span[1]);
 }
 
 namespace {

@@ -90,6 +90,10 @@ class FoldedStack {
   std::vector<std::vector<int>> triIndex_;  // per mesh, per triangle: index into tris_ or -1
   double bucket_ = 1, lo_ = 0, hi_ = 0;
   int cell(double sigma) const;
+  /// Heights (lowest, highest) of the captured nodes within `window` of σ on `side` of the
+  /// line μ = `mu` (−1: both, 0: μ < mu, 1: μ > mu) at most `band` further from it than the
+  /// nearest of them; false when there is none.
+  bool heightSpan(double sigma, double mu, double window, double band, int side, Vec2d& span) const;
 };
 
 }  // namespace stitch
