@@ -346,12 +346,15 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     made.threads.name = made.threadsLayerName;
     for (size_t t = 0; t < lf.threads.size() && t < pf.stitching.threads.size(); ++t) {
       const std::array<unsigned char, 3> colour = rgb(pf.stitching.threads[t].colour);
-      const int first = static_cast<int>(made.threads.positions.size());
-      for (const Vec3d& p : lf.threads[t]) {
-        made.threads.positions.push_back({p[0], p[1], p[2]});
-        made.threads.vertexColor.push_back(colour);
+      for (const auto& [from, to] : stitch::keptRuns(lf.threadClearance.kept, t, lf.threads[t].size())) {
+        const int first = static_cast<int>(made.threads.positions.size());
+        for (int i = from; i < to; ++i) {
+          const Vec3d& p = lf.threads[t][i];
+          made.threads.positions.push_back({p[0], p[1], p[2]});
+          made.threads.vertexColor.push_back(colour);
+        }
+        for (int k = first + 1; k < static_cast<int>(made.threads.positions.size()); ++k) made.threads.edges.push_back({k - 1, k});
       }
-      for (int k = first + 1; k < static_cast<int>(made.threads.positions.size()); ++k) made.threads.edges.push_back({k - 1, k});
     }
     result.lines.push_back("wrote " + request.outDir + "/fabric.ply, fabric.obj, rest_angles.txt, report.json: " +
                            std::to_string(made.pieces) + " pieces, " + std::to_string(made.nodes) + " fabric nodes");

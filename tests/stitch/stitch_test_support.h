@@ -70,6 +70,26 @@ class FabricTree {
   Tree tree_;
 };
 
+/// Fabric of flat quads (two triangles each), one mesh a quad, in world coordinates.
+struct Sheets {
+  std::vector<FabricMesh> meshes;
+  std::vector<int> offset;
+  std::vector<Vec3d> positions;
+  std::vector<std::array<int, 3>> all;  // every triangle, global node indices
+
+  void quad(const Vec3d& a, const Vec3d& b, const Vec3d& c, const Vec3d& d) {
+    FabricMesh m;
+    m.piece = static_cast<int>(meshes.size());
+    m.positions = {Vec2d(0, 0), Vec2d(1, 0), Vec2d(1, 1), Vec2d(0, 1)};
+    m.triangles = {{{0, 1, 2}}, {{0, 2, 3}}};
+    const int o = static_cast<int>(positions.size());
+    offset.push_back(o);
+    for (const Vec3d& p : {a, b, c, d}) positions.push_back(p);
+    for (const auto& t : m.triangles) all.push_back({{o + t[0], o + t[1], o + t[2]}});
+    meshes.push_back(std::move(m));
+  }
+};
+
 /// A sewn case with its output as a tree.
 struct StitchedCase {
   FoldedCase f;

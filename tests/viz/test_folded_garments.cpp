@@ -549,6 +549,7 @@ TEST_CASE("the shirt's threads lifted as the fabric nodes they are cross its fab
   auto crossings = [&]() {
     f.lifted = liftFabric(f.prepared, ao);
     REQUIRE(f.lifted.status.ok());
+    f.lifted.threadClearance = {};  // the lift's own crossings, every repeat in
     const validate::ValidationResult r = validateOutput(f, job.plan.fabrics.at(0).thickness, 20, true);
     REQUIRE(r.status.ok());
     return r.threadFabricCrossings;
@@ -562,7 +563,8 @@ TEST_CASE("the shirt's threads lifted as the fabric nodes they are cross its fab
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armhole pulls their layers apart",
+TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armhole pulls their layers apart, "
+          "and its threads validate clean",
           "[stitch][validate][slow]") {
   // A seam is sewn to the cut edge: the side seams' last repeats run into the armhole
   // allowance and join the front's and the back's corners there. The GarmentCode-layout
@@ -572,7 +574,10 @@ TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armho
   // sewn and two resolutions further, in that fold's own seamline space. Measured on this
   // shirt before and after: thread-fabric crossings 12 -> 8, thread-thread 40 -> 29, lifted
   // thread segments longer than 5 mm 16 -> 11 (the right armpit's torn layers stay close in
-  // the armhole's folded frame and part only in the lift: its chords remain).
+  // the armhole's folded frame and part only in the lift: its chords remain). On the lifted
+  // garment the repeats whose threads still cross fabric or each other are then left out
+  // (stitch/thread_clearance.h): 13 of the shirt's 1,047, and the threads written validate
+  // clean, which they do not with those repeats in.
   const std::string dir = tempFolder("shirt_later_tear");
   const Job job = shirtJob(dir);
   FoldedCase f{job, prepareFabric(job, {}), {}};
@@ -588,11 +593,24 @@ TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armho
   for (const auto& w : f.lifted.threads)
     for (std::size_t i = 0; i + 1 < w.size(); ++i) chords += (w[i + 1] - w[i]).norm() > 5.0;
   CHECK(chords <= 11);
-  const validate::ValidationResult r = validateOutput(f, job.plan.fabrics.at(0).thickness, 20, true);
+  const double thickness = job.plan.fabrics.at(0).thickness;
+  const validate::ValidationResult r = validateOutput(f, thickness, 20, true);
   REQUIRE(r.status.ok());
   CHECK(r.intersectingPairs == 0);
-  CHECK(r.threadFabricCrossings <= 8);
-  CHECK(r.threadThreadCrossings <= 29);
+  CHECK(r.threadFabricCrossings == 0);
+  CHECK(r.threadThreadCrossings == 0);
+  const int out = f.lifted.threadClearance.removedTotal;
+  CHECK(out > 0);
+  CHECK(out <= 20);
+  CHECK(f.lifted.threadClearance.left == 0);
+  int counted = 0;
+  for (int n : f.lifted.threadClearance.removed) counted += n;
+  CHECK(counted == out);
+  // Every repeat in: the crossings the clearance took out are there.
+  f.lifted.threadClearance = {};
+  const validate::ValidationResult all = validateOutput(f, thickness, 20, true);
+  REQUIRE(all.status.ok());
+  CHECK(all.threadFabricCrossings + all.threadThreadCrossings > 0);
   std::filesystem::remove_all(dir);
 }
 

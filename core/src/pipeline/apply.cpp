@@ -19,6 +19,7 @@
 #include "trueseams/fabric/support.h"
 #include "trueseams/fold/capture_widths.h"
 #include "trueseams/seamline/build_seamline.h"
+#include "trueseams/stitch/thread_clearance.h"
 #include "trueseams/stitch/thread_lift.h"
 #include "trueseams/stitch/thread_output.h"
 #include "trueseams/util/atomic_file.h"
@@ -363,6 +364,12 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
     stitch::moveThreadsWithFabric(prepared.stitching, prepared.threadSupports, surface, out.normals.normals,
                                   prepared.fabric, prepared.nodeOffset, out.layers.blends, out.threads);
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
+    std::vector<std::string> opNames;
+    for (const auto& op : prepared.sewing.operations) opNames.push_back(op.name);
+    stitch::ThreadClearanceOptions co;
+    co.threads = options.threads;
+    out.threadClearance = stitch::clearThreads(prepared.stitching, out.threads, prepared.fabric, prepared.nodeOffset,
+                                               out.positions, opNames, co);
     record(out.timings, options, {"threads", st.seconds()});
   }
   out.restAnglesComputed = options.restAngles;
@@ -419,6 +426,15 @@ std::vector<std::string> liftWarnings(const LiftedFabric& lf) {
                   lf.layers.left, lf.layers.found, lf.layers.moved.size(), lf.layers.largestMove);
     out.push_back(buf);
   }
+  if (lf.threadClearance.removedTotal > 0) {
+    out.push_back("threads: " + std::to_string(lf.threadClearance.removedTotal) +
+                  " stitch repeats left out of the lifted garment, where the later folds and the lift carried their "
+                  "threads into fabric or into other threads (report.json: repeats_left_out_after_lift)");
+    for (const auto& w : lf.threadClearance.warnings) out.push_back(w);
+  }
+  if (lf.threadClearance.left > 0)
+    out.push_back("threads: " + std::to_string(lf.threadClearance.left) +
+                  " thread crossings still left after the last removal pass");
   return out;
 }
 
@@ -631,9 +647,11 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   if (files.fabricObj) jobs.push_back({"fabric.obj", [&](AtomicFileWriter& out) { fabricObj(job, pf, lf, out); }});
   if (withAngles) jobs.push_back({"rest_angles.txt", [&](AtomicFileWriter& out) { restAnglesText(lf, out); }});
   if (withThreads) {
-    jobs.push_back({"threads.obj", whole([&] { return stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl"); })});
+    const auto& kept = lf.threadClearance.kept;
+    jobs.push_back({"threads.obj", whole([&] { return stitch::threadsObj(pf.stitching, lf.threads, opNames, "threads.mtl", kept); })});
     jobs.push_back({"threads.mtl", whole([&] { return stitch::threadsMtl(pf.stitching); })});
-    if (threadTubes) jobs.push_back({"threads_tubes.ply", whole([&] { return stitch::threadTubesPly(pf.stitching, lf.threads); })});
+    if (threadTubes)
+      jobs.push_back({"threads_tubes.ply", whole([&] { return stitch::threadTubesPly(pf.stitching, lf.threads, 8, kept); })});
   }
   const std::string dir = fs::path(outDir).string();
   std::vector<Status> wrote(jobs.size());
@@ -686,6 +704,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                  {"rest_angle_edges", lf.restAnglesComputed ? nlohmann::ordered_json(lf.restAngles.size()) : nlohmann::ordered_json()},
                  {"threads", pf.stitching.threads.size()},
                  {"thread_pairs_slid_apart", lf.threadsSeparated},
+                 {"repeats_left_out_after_lift", lf.threadClearance.removedTotal},
                  {"stitch_nodes", [&] {
                     size_t n = 0;
                     for (const auto& so : pf.stitching.operations) n += so.stitchNodes;
@@ -733,6 +752,9 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                      {"rows", so.rows},
                      {"repeats", so.repeats},
                      {"repeats_not_sewn", so.skipped},
+                     {"repeats_left_out_after_lift", lf.threadClearance.removed.empty()
+                                                         ? 0
+                                                         : lf.threadClearance.removed[&so - pf.stitching.operations.data()]},
                      {"repeats_across_crease", so.acrossAxis},
                      {"stitch_nodes", so.stitchNodes},
                      {"thread_points", so.threadPoints},

@@ -342,7 +342,7 @@ void serialize(A& a, fold::SewResult& x) {
 template <class A>
 void serialize(A& a, stitch::FabricAnchor& x) { fields(a, x.mesh, x.triangle, x.bary, x.offset); }
 template <class A>
-void serialize(A& a, stitch::ThreadPoint& x) { fields(a, x.anchor, x.kind, x.face, x.seam, x.pierce); }
+void serialize(A& a, stitch::ThreadPoint& x) { fields(a, x.anchor, x.kind, x.face, x.seam, x.pierce, x.repeat); }
 template <class A>
 void serialize(A& a, stitch::Pierce& x) { fields(a, x.thread, x.repeat, x.base, x.axis, x.first, x.layers); }
 template <class A>

@@ -46,6 +46,7 @@ struct Placed {
   Vec3d axis{0, 0, 1};
   double lift = 0;        ///< offset from the face beyond the thread's resting place, mm
   int pierce = -1;        ///< local pierce index (Puncture points)
+  int repeat = kNoRepeat;  ///< the repeat along its row
 };
 
 /// A thread segment of a repeat, for the checks before it is sewn.
@@ -806,6 +807,7 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
             }
             if (p.mesh < 0) continue;  // an empty pierce
             ThreadPoint tp = sewer.attach(p);
+            tp.repeat = p.repeat;
             if (p.kind == ThreadPointKind::Puncture) {
               tp.pierce = pierceIndex[p.pierce];
               ++out.pierces[tp.pierce].layers;
@@ -917,8 +919,10 @@ StitchResult stitchGarment(const Garment& garment, const ResolvedPlan& plan, con
         }
         ++fig.repeats;
         if (frames[i].acrossAxis) ++fig.acrossAxis;
-        for (size_t tk = 0; tk < pat.threads.size(); ++tk)
+        for (size_t tk = 0; tk < pat.threads.size(); ++tk) {
+          for (auto& p : add[tk]) p.repeat = k;
           current[tk].insert(current[tk].end(), add[tk].begin(), add[tk].end());
+        }
         for (const auto& sg : segs) arcEnd[sg.thread] = std::max(arcEnd[sg.thread], sg.s1);
         lastSegs = std::move(segs);
         pierceCounter += placedPierces;

@@ -12,6 +12,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "trueseams/geometry/segment_closest.h"
+#include "trueseams/stitch/thread_clearance.h"
 #include "trueseams/util/error.h"
 
 namespace trueseams {
@@ -477,15 +479,9 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           if (Cell{std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2])} != cell) continue;
           const Vec3d &a0 = world[u.thread][u.index], &a1 = world[u.thread][u.index + 1];
           const Vec3d &b0 = world[v.thread][v.index], &b1 = world[v.thread][v.index + 1];
-          // Closest points (clamped), as the validator measures.
-          const Vec3d d1 = a1 - a0, d2 = b1 - b0, r = a0 - b0;
-          const double aa = d1 | d1, ee = d2 | d2, ff = d2 | r, cc = d1 | r, bb = d1 | d2;
-          const double den = aa * ee - bb * bb;
-          double sa = den > 1e-18 ? std::clamp((bb * ff - cc * ee) / den, 0.0, 1.0) : 0.0;
-          double tb = ee > 1e-18 ? (bb * sa + ff) / ee : 0.0;
-          if (tb < 0) tb = 0, sa = aa > 1e-18 ? std::clamp(-cc / aa, 0.0, 1.0) : 0.0;
-          else if (tb > 1) tb = 1, sa = aa > 1e-18 ? std::clamp((bb - cc) / aa, 0.0, 1.0) : 0.0;
-          const Vec3d gap = (a0 + sa * d1) - (b0 + tb * d2);
+          const geometry::SegmentClosest cp = geometry::closestPoints(a0, a1, b0, b1);
+          const double sa = cp.s, tb = cp.t;
+          const Vec3d gap = cp.gap;
           const double dist = gap.norm();
           if (dist >= d || dist < 1e-12) continue;
           // Each side takes half the shortfall at its closest point, its ends in proportion to
@@ -559,7 +555,8 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
 }
 
 std::string threadsObj(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world,
-                       const std::vector<std::string>& operationNames, const std::string& mtlName) {
+                       const std::vector<std::string>& operationNames, const std::string& mtlName,
+                       const std::vector<std::vector<char>>& kept) {
   std::string s =
       "# TrueSeams threads (paper §8), world positions in millimetres. One group per operation, needle row and\n"
       "# thread; 'p' names the thread's stitch nodes (where it crosses fabric layers); colours in " + mtlName + ".\n"
@@ -567,25 +564,34 @@ std::string threadsObj(const StitchResult& result, const std::vector<std::vector
   size_t base = 1;
   for (size_t k = 0; k < result.threads.size(); ++k) {
     const Thread& t = result.threads[k];
+    const auto runs = keptRuns(kept, k, world[k].size());
+    if (runs.empty()) continue;
     s += "g " + groupName(operationNames.at(t.operation), t.row, t.name) + "\n";
     s += "usemtl thread_" + hex(t.colour) + "\n";
-    for (const auto& p : world[k]) {
-      s += "v ";
-      number(s, p[0]);
-      s += ' ';
-      number(s, p[1]);
-      s += ' ';
-      number(s, p[2]);
-      s += '\n';
-    }
-    s += 'l';
-    for (size_t i = 0; i < world[k].size(); ++i) s += ' ' + std::to_string(base + i);
-    s += '\n';
+    for (const auto& [a, b] : runs)
+      for (int i = a; i < b; ++i) {
+        const Vec3d& p = world[k][i];
+        s += "v ";
+        number(s, p[0]);
+        s += ' ';
+        number(s, p[1]);
+        s += ' ';
+        number(s, p[2]);
+        s += '\n';
+      }
     std::string p;
-    for (size_t i = 0; i < t.points.size(); ++i)
-      if (t.points[i].kind == ThreadPointKind::Puncture) p += ' ' + std::to_string(base + i);
+    size_t at = base;
+    for (const auto& [a, b] : runs) {
+      s += 'l';
+      for (int i = a; i < b; ++i) {
+        s += ' ' + std::to_string(at + (i - a));
+        if (t.points[i].kind == ThreadPointKind::Puncture) p += ' ' + std::to_string(at + (i - a));
+      }
+      s += '\n';
+      at += b - a;
+    }
     if (!p.empty()) s += "p" + p + "\n";
-    base += world[k].size();
+    base = at;
   }
   return s;
 }
@@ -603,17 +609,20 @@ std::string threadsMtl(const StitchResult& result) {
   return s;
 }
 
-std::string threadTubesPly(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world, int sides) {
+std::string threadTubesPly(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world, int sides,
+                           const std::vector<std::vector<char>>& kept) {
   sides = std::max(3, sides);
   std::vector<float> verts;                  // x y z
   std::vector<std::array<std::uint8_t, 3>> colours;
   std::vector<std::array<std::int32_t, 3>> faces;
-  for (size_t k = 0; k < result.threads.size(); ++k) {
-    const auto& pts = world[k];
+  for (size_t k = 0; k < result.threads.size(); ++k)
+   for (const auto& [from, to] : keptRuns(kept, k, world[k].size())) {
     // Drop repeated points: a tube needs a direction at every ring.
     std::vector<Vec3d> p;
-    for (const auto& q : pts)
+    for (int i = from; i < to; ++i) {
+      const Vec3d& q = world[k][i];
       if (p.empty() || (q - p.back()).norm() > 1e-9) p.push_back(q);
+    }
     if (p.size() < 2) continue;
     const double r = 0.5 * result.threads[k].thickness;
     const Color& c = result.threads[k].colour;

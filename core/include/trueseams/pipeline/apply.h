@@ -25,6 +25,7 @@
 #include "trueseams/pattern/pattern_optimization.h"
 #include "trueseams/plan/load_job.h"
 #include "trueseams/stitch/stitch.h"
+#include "trueseams/stitch/thread_clearance.h"
 #include "trueseams/util/progress.h"
 
 namespace trueseams {
@@ -151,6 +152,10 @@ struct LiftedFabric {
   /// Thread segment pairs later folds had pressed closer than a thread thickness, slid
   /// apart on the lifted garment (stitch/thread_output.h separateThreads).
   int threadsSeparated = 0;
+  /// The stitch repeats left out of the output where, after that, their threads still
+  /// crossed fabric or each other (stitch/thread_clearance.h); its `kept` masks `threads`
+  /// for every writer.
+  stitch::ThreadClearance threadClearance;
   /// Crossing layers pushed apart after the lift (lift/layer_separation.h).
   lift::LayerSeparationResult layers;
   std::vector<StageTiming> timings;

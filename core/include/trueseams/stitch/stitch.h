@@ -13,6 +13,7 @@
 // Built after sewing from SewResult, which keeps every operation's folded coordinates of
 // every node it captured, the refinement's new nodes included: the stack each operation
 // saw is the final fabric's triangles at that operation's fold.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct StitchOptions {
   ProgressCallback onProgress;
 };
 
+/// ThreadPoint::repeat of a point sewn in no repeat.
+constexpr int kNoRepeat = std::numeric_limits<int>::min();
+
 /// What a thread point is.
 enum class ThreadPointKind {
   Face,       ///< on the top or bottom face of the stack (a table anchor or a sample of a run)
@@ -58,6 +62,9 @@ struct ThreadPoint {
   int face = 0;
   Vec3d seam{0, 0, 0};  ///< (σ, μ, h) in its operation's folded frame when it was sewn, mm
   int pierce = -1;      ///< Puncture: index of its needle puncture in StitchResult::pierces
+  /// The repeat along its row it was sewn in (Pierce::repeat's numbering, < 0 before the
+  /// seamline's start; the run joining it to the repeat before is its own); kNoRepeat: none.
+  int repeat = kNoRepeat;
 };
 
 /// One needle puncture of one thread: a line through the stack and the layers it took.

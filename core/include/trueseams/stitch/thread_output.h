@@ -38,16 +38,20 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
 /// threads.obj: `mtllib <mtlName>`, then per thread `g <operation>/row<k>/<thread>`,
 /// `usemtl thread_<rrggbb>`, its `v` lines, one `l` over them and one `p` naming its stitch
 /// nodes (where it crosses fabric). `operationNames[i]` names SewResult operation i.
+/// `kept` (stitch/thread_clearance.h ThreadClearance::kept; empty: every point): only the
+/// points it keeps are written, one `l` per kept run; a thread with none has no group.
 std::string threadsObj(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world,
-                       const std::vector<std::string>& operationNames, const std::string& mtlName);
+                       const std::vector<std::string>& operationNames, const std::string& mtlName,
+                       const std::vector<std::vector<char>>& kept = {});
 
 /// threads.mtl: one material `thread_<rrggbb>` (Kd = the colour) per colour in use.
 std::string threadsMtl(const StitchResult& result);
 
 /// threads_tubes.ply (binary): every thread as a tube of its thickness, `sides` vertices
 /// around (>= 3), rings at its points, frames carried along by parallel transport, ends
-/// capped; vertex colours.
-std::string threadTubesPly(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world, int sides = 8);
+/// capped; vertex colours. `kept` as for threadsObj: a tube per kept run.
+std::string threadTubesPly(const StitchResult& result, const std::vector<std::vector<Vec3d>>& world, int sides = 8,
+                           const std::vector<std::vector<char>>& kept = {});
 
 }  // namespace stitch
 }  // namespace trueseams
