@@ -52,8 +52,8 @@ std::vector<TypeCase> typeCases(bool allVariations) {
 
 /// The GarmentCode shirt fixture (fixtures/shirt.h) written to `dir` and its three-line
 /// plan loaded, as a user's files would be.
-Job shirtJob(const std::string& dir) {
-  REQUIRE(writeExportedGarment(makeShirt(), dir).ok());
+Job shirtJob(const std::string& dir, const ShirtOptions& options = {}) {
+  REQUIRE(writeExportedGarment(makeShirt(options), dir).ok());
   JobLoadResult jr = loadJob(dir + "/shirt.json");
   INFO(jr.status.message);
   REQUIRE(jr.status.ok());
@@ -731,5 +731,41 @@ TEST_CASE("a double-turned neckline hem across the shirt's shoulder seams folds 
                           << " read at the distance");
   CHECK(pairs[1] == 0);
   CHECK(pairs[0] > 50);  // the fixture shows the fault: measured 591 (613 at 5 mm triangles)
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("at the 5 mm shirt's shoulder points the layer separation squeezes the stack where no direction has room "
+          "for it",
+          "[lift][validate][slow]") {
+  // The 5 mm GarmentCode-layout shirt's sleeve seams end at the shoulder points, where the
+  // flat pack's drape turns about itself more sharply than the stack there is thick: the
+  // turned allowances on the inside of the turn meet whatever one direction they are lifted
+  // along. Measured: 63 crossing pairs after the lift; 21 left by the directions alone, 14
+  // with the means over the whole blend too, 4 with the stack squeezed to half its height
+  // (the 4 at the left armpit).
+  const std::string dir = tempFolder("shirt5_squeeze");
+  ShirtOptions so;
+  so.edgeLength = 5;
+  const Job job = shirtJob(dir, so);
+  ApplyOptions ao;
+  FoldedCase f{job, prepareFabric(job, ao), {}};
+  INFO(f.prepared.status.message);
+  REQUIRE(f.prepared.status.ok());
+  const double thickness = job.plan.fabrics.at(0).thickness;
+  std::array<std::size_t, 2> pairs{};
+  for (int squeeze = 0; squeeze < 2; ++squeeze) {
+    ao.layers.squeeze = squeeze ? 0.5 : 1.0;
+    f.lifted = liftFabric(f.prepared, ao);
+    REQUIRE(f.lifted.status.ok());
+    const validate::ValidationResult r = validateOutput(f, thickness, 20, true);
+    REQUIRE(r.status.ok());
+    pairs[squeeze] = r.intersectingPairs;
+    CHECK(static_cast<std::size_t>(f.lifted.layers.left) == r.intersectingPairs);
+    CHECK(r.threadFabricCrossings == 0);
+    CHECK(r.threadThreadCrossings == 0);
+  }
+  WARN("5 mm shirt, intersecting pairs: without the squeeze " << pairs[0] << ", with it " << pairs[1]);
+  CHECK(pairs[1] <= 4);
+  CHECK(pairs[0] >= pairs[1] + 8);
   std::filesystem::remove_all(dir);
 }

@@ -309,8 +309,10 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     const double l = f.norm();
     return l > 0 ? Vec3d(f / l) : Vec3d(0, 0, 0);
   };
-  // Eq. 8 with direction d for N.
-  auto liftAlong = [&](int node, const Vec3d& d) { return Vec3d(supportPoint(surface, nodes[node]) + nodes[node].h * d); };
+  // Eq. 8 with direction d for N, h scaled by `squeeze`.
+  auto liftAlong = [&](int node, const Vec3d& d, double squeeze) {
+    return Vec3d(supportPoint(surface, nodes[node]) + squeeze * nodes[node].h * d);
+  };
 
   // The tested nodes, numbered locally, and their neighbours in the fabric.
   std::vector<int> local(positions.size(), -1);
@@ -360,14 +362,21 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       std::sort(place.begin(), place.end());
       // One direction over the place, blended back into the field over the rings around
       // it: along one direction the layers shear, they cannot fold onto each other where
-      // the surface under them is flat. The narrowest blend, and of the two directions
-      // (the field's mean over the place, its faces' mean normal) the first, that leaves
-      // the place fewest crossings is kept, if fewer than it had.
+      // the surface under them is flat. The directions tried, for each blend width from
+      // the narrowest: the field's mean and the faces' mean normal over the place, then the
+      // same over the whole blend (a wider turn's middle), then those two again with the
+      // stack squeezed to options.squeeze of its height over the place (the inside of a
+      // turn sharper than the stack is thick, the 5 mm shirts' shoulder points, has room
+      // for no direction). The first trial that leaves the place fewest crossings is kept,
+      // if fewer than it had.
       // A trial: the moves of one blend and direction, and the place's crossings before
       // and after them. Trials run a batch at a time on the threads allowed, and are taken
       // in order, as one thread would: the same choice on any number of threads.
       struct Trial {
-        int rings = 0, how = 0;
+        int rings = 0;
+        bool face = false;     // the faces' mean normal, not the field's mean
+        bool wide = false;     // the mean over the whole blend, not the place
+        double squeeze = 1.0;  // height kept over the place
         std::vector<std::pair<int, Vec3d>> moves;  // sorted by node
         std::vector<LayerBlend> blend;             // every node reached, h 0 ones too
         size_t before = 0, after = 0;
@@ -387,16 +396,17 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         const std::vector<int>& reached = clear.reached;
         Vec3d dir(0, 0, 0);
         for (int v : reached)
-          if (ring[v] <= 1) dir += t.how == 0 ? fieldAt(ids[v]) : faceAt(ids[v]);
+          if (ring[v] <= 1 || t.wide) dir += t.face ? faceAt(ids[v]) : fieldAt(ids[v]);
         if (!(dir.norm() > 1e-12)) return;
         dir /= dir.norm();
         for (int v : reached) {
           const int node = ids[v];
           const double w = ring[v] <= 1 ? 1.0 : 1.0 - double(ring[v] - 1) / double(t.rings + 1);
-          t.blend.push_back({node, w, dir});
+          const double squeeze = 1 - w * (1 - t.squeeze);
+          t.blend.push_back({node, w, dir, squeeze});
           if (nodes[node].h == 0) continue;
           const Vec3d d = (1 - w) * fieldAt(node) + w * dir;
-          if (d.norm() > 1e-12) t.moves.push_back({node, liftAlong(node, d / d.norm())});
+          if (d.norm() > 1e-12) t.moves.push_back({node, liftAlong(node, d / d.norm(), squeeze)});
         }
         if (t.moves.empty()) return;
         std::sort(t.moves.begin(), t.moves.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -407,7 +417,15 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       };
       std::vector<Trial> trials;
       for (int rings : options.blendRings)
-        for (int how = 0; how < 2; ++how) trials.push_back(Trial{rings, how, {}, {}, 0, 0, {}});
+        for (const auto& [wide, squeeze] : {std::pair<bool, double>{false, 1.0}, {true, 1.0}, {true, options.squeeze}})
+          for (bool face : {false, true}) {
+            Trial t;
+            t.rings = rings;
+            t.face = face;
+            t.wide = wide;
+            t.squeeze = squeeze;
+            trials.push_back(std::move(t));
+          }
       const size_t batch = static_cast<size_t>(std::max(
           1, options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency())));
       size_t best = 0;

@@ -110,19 +110,22 @@ void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::ve
       if (s.piece < 0 || s.h == 0) continue;
       const FabricAnchor& a = pts[i].anchor;
       const auto& tri = fabric[a.mesh].triangles[a.triangle];
-      double w = 0;
+      double w = 0, squeeze = 0;
       Vec3d dir(0, 0, 0);
       for (int k = 0; k < 3; ++k)
         if (const lift::LayerBlend* b = blendOf(nodeOffset[a.mesh] + tri[k])) {
           w += a.bary[k] * b->weight;
           dir += a.bary[k] * b->weight * b->direction;
+          squeeze += a.bary[k] * b->squeeze;
+        } else {
+          squeeze += a.bary[k];
         }
       if (!(w > 0) || !(dir.norm() > 1e-12)) continue;
       const Vec3d n = lift::fieldDirection(surface, normals, s);
       if (n.sqrnorm() == 0) continue;
       Vec3d d = (1 - std::min(w, 1.0)) * n + std::min(w, 1.0) * (dir / dir.norm());
       if (!(d.norm() > 1e-12)) continue;
-      world[t][i] += s.h * (d / d.norm() - n);  // Eq. 8 along d instead of the field
+      world[t][i] += s.h * (squeeze * d / d.norm() - n);  // Eq. 8 along d instead of the field
     }
   }
 }

@@ -17,7 +17,10 @@
 // trueseams-validate counts, geometry/triangle_crossing.h). Around each place that has
 // some, the nodes are lifted again along one direction, blended back into the field over
 // a few rings of neighbours: along one direction the layers shear, and cannot fold onto
-// each other. A place is changed only if that leaves it fewer crossings.
+// each other. Where the drape turns more sharply than the stack is thick (the inside of a
+// flat pack's shoulder point), no direction has room for the stack, and it is squeezed
+// there (h scaled, LayerSeparationOptions::squeeze). A place is changed only if that
+// leaves it fewer crossings.
 #include <utility>
 #include <vector>
 
@@ -37,16 +40,22 @@ struct LayerSeparationOptions {
   std::vector<int> blendRings{2, 4, 8, 16, 32};
   /// Rounds of detection and re-lifting at most.
   int rounds = 4;
+  /// Where no direction alone separates a place's layers, the share of the stack's height
+  /// (Eq. 8's h) the last trials keep over the place (in (0, 1]), blended back to all of
+  /// it over the rings around: the inside of a turn of the drape sharper than the stack is
+  /// thick has no room for it.
+  double squeeze = 0.5;
   /// Threads for a place's trial blends (0 = every core); the result does not depend on it.
   int threads = 1;
 };
 
-/// How a node is lifted after the separation: Eq. 8 along
+/// How a node is lifted after the separation: Eq. 8 with squeeze·h along
 /// normalise((1 − weight)·N + weight·direction), N the field at its support.
 struct LayerBlend {
   int node = -1;                  ///< node index (into the positions given)
   double weight = 0;              ///< 1 over a place and its first ring, down to 0 at the blend's edge
   Vec3d direction{0, 0, 0};       ///< the place's one direction, unit
+  double squeeze = 1;             ///< share of h kept: 1 − weight·(1 − the place's squeeze)
 };
 
 struct LayerSeparationResult {

@@ -42,7 +42,8 @@ std::vector<std::vector<Vec3d>> liftThreadPoints(const StitchResult& result,
 /// weight and direction are its anchor triangle's corners' (`blends`, sorted by node;
 /// a corner without one has weight 0) interpolated by the anchor's barycentric
 /// coordinates, its direction normalise((1 − weight)·N + weight·direction) for Eq. 8, N
-/// the field at its own support (`surface`, `normals`: the lift's). Points kept on their
+/// the field at its own support (`surface`, `normals`: the lift's), and its height scaled by
+/// the corners' squeeze so interpolated (1 at a corner without one). Points kept on their
 /// anchor were evaluated on the moved fabric already.
 void moveThreadsWithFabric(const StitchResult& result, const std::vector<std::vector<lift::FabricNodeSupport>>& supports,
                            const lift::SeamedSurface& surface, const std::vector<Vec3d>& normals,
