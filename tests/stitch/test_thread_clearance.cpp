@@ -188,3 +188,22 @@ TEST_CASE("a crossing left without its stitch node by a removal is found on the 
     CHECK(wallCrossings(c, cl) == 0);
   }
 }
+
+TEST_CASE("a long chord a later fold pulled across the layers is checked like any segment", "[stitch][clearance]") {
+  for (double k : {1e-3, 1.0, 1e3}) {
+    CAPTURE(k);
+    // A long thread of operation 0 (100 repeats along y = 0) and operation 1's one-segment
+    // chord from (2, -8, -8) to (18, 8, 8): far longer than the grid's cells, it passes
+    // through the floor at (10, 0, 0), operation 0's stitch node there, with no stitch node
+    // of its own.
+    Case c(k, 200);
+    c.thread(0, 0, 0, 100, 0.1);
+    c.custom(1, "bobbin", 0.1, {{2, -8, -8, false, 0}, {18, 8, 8, false, 0}});
+    const stitch::ThreadClearance cl = c.clear();
+    CHECK(cl.left == 0);
+    CHECK(cl.removedTotal == 1);
+    CHECK(cl.removed == std::vector<int>{0, 1});
+    CHECK(stitch::keptRuns(cl.kept, 0, 200) == std::vector<std::pair<int, int>>{{0, 200}});
+    CHECK(stitch::keptRuns(cl.kept, 1, 2).empty());
+  }
+}

@@ -240,9 +240,11 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
   std::vector<Box> boxes;
   double thickest = 0, length = 0;
   for (size_t t = 0; t < nt; ++t) thickest = std::max(thickest, result.threads[t].thickness);
+  auto finite = [](const Vec3d& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); };
   for (size_t t = 0; t < nt; ++t)
     for (size_t i = 0; i + 1 < world[t].size(); ++i) {
       const Vec3d &a = world[t][i], &b = world[t][i + 1];
+      if (!finite(a) || !finite(b)) continue;  // a lift that failed there: nothing to place
       Box bx{a, a};
       bx.lo.minimize(b);
       bx.hi.maximize(b);
@@ -287,7 +289,7 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
       const Vec3d &p0 = positions[o + tri[0]], &p1 = positions[o + tri[1]], &p2 = positions[o + tri[2]];
       Box tb{p0, p0};
       tb.lo.minimize(p1), tb.lo.minimize(p2), tb.hi.maximize(p1), tb.hi.maximize(p2);
-      if (!overlap(tb, all)) continue;
+      if (!overlap(tb, all) || !finite(tb.lo) || !finite(tb.hi)) continue;
       auto near = [&](int k) {
         if (overlap(tb, boxes[k])) test(k, p0, p1, p2);
       };
@@ -316,12 +318,20 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
     const double dist = c.gap.norm();
     if (dist < d) touches.push_back({u, v, a0 + c.s * (a1 - a0) - 0.5 * c.gap, dist});
   };
+  // Short against short in the fine cells, each long one against the short ones its box
+  // meets there, long against long in the coarse cells, and a giant against every long one.
   fine.pairs(pair);
-  for (size_t k = 0; k < segs.size(); ++k) {  // the long ones against every other
-    if (fine.filed(static_cast<int>(k))) continue;
-    for (size_t j = 0; j < segs.size(); ++j)
-      if (j != k && (fine.filed(static_cast<int>(j)) || j > k)) pair(static_cast<int>(std::min(j, k)), static_cast<int>(std::max(j, k)));
+  coarse.pairs(pair);
+  for (size_t k = 0; k < segs.size(); ++k) {
+    const int ki = static_cast<int>(k);
+    if (fine.filed(ki)) continue;
+    fine.visit(fine.cell(boxes[k].lo), fine.cell(boxes[k].hi), [&](int j) { pair(std::min(j, ki), std::max(j, ki)); });
   }
+  for (int k : giant)
+    for (size_t j = 0; j < segs.size(); ++j) {
+      const int ji = static_cast<int>(j);
+      if (ji != k && !fine.filed(ji) && (coarse.filed(ji) || ji > k)) pair(std::min(ji, k), std::max(ji, k));
+    }
   std::sort(touches.begin(), touches.end(), [](const Touch& a, const Touch& b) { return std::tie(a.u, a.v) < std::tie(b.u, b.v); });
 
   // Arc length along each thread, for the exemption of a run's near neighbours.
