@@ -631,7 +631,11 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   Stopwatch sw;
   std::vector<std::string> opNames;
   for (const auto& op : pf.sewing.operations) opNames.push_back(op.name);
-  const bool withThreads = files.threads && !pf.stitching.threads.empty();
+  // A garment whose every repeat was left out after the lift has no polyline to write.
+  bool anyThread = lf.threadClearance.kept.empty() && !pf.stitching.threads.empty();
+  for (size_t t = 0; t < lf.threadClearance.kept.size() && !anyThread; ++t)
+    anyThread = !stitch::keptRuns(lf.threadClearance.kept, t, lf.threads.at(t).size()).empty();
+  const bool withThreads = files.threads && anyThread;
   const bool withAngles = files.restAngles && lf.restAnglesComputed;
   // Each file formatted and written by one task, a megabyte at a time: the large ones are
   // never held whole (the skirt's fabric.obj is 134 MB).
@@ -838,6 +842,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
     for (const auto& op : pf.sewing.operations) warnings.insert(warnings.end(), op.warnings.begin(), op.warnings.end());
     for (const auto& so : pf.stitching.operations) warnings.insert(warnings.end(), so.warnings.begin(), so.warnings.end());
     if (!pf.patternOptimization.status.ok()) warnings.push_back(pf.patternOptimization.status.message);
+    for (const auto& w : liftWarnings(lf)) warnings.push_back(w);  // this drape's: the layers, the threads left out
     r["warnings"] = warnings;
   }
 
