@@ -186,6 +186,12 @@ TEST_CASE("inspect on the exported fixtures: how pieces were found, mirrored pie
   REQUIRE(runCli("fixture cad_skirt -o " + dir).exitCode == 0);
   REQUIRE(runCli("fixture shirt -o " + dir).exitCode == 0);
   CHECK(runCli("fixture shirt --shape cylinder -o " + dir).exitCode == 2);
+  for (const char* given : {"--thickness 1", "--allowance 15", "--stitch 401"}) {  // never silently dropped
+    const auto r = runCli(std::string("fixture shirt ") + given + " -o " + dir + "/given");
+    CHECK(r.exitCode == 2);
+    CHECK(r.err.find("are for the built-in garments") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(dir + "/given"));
+  }
   CHECK(runCli("fixture tube --named-groups -o " + dir).exitCode == 2);
   const auto cad = runCli("inspect --json " + dir + "/cad_skirt.json");
   INFO(cad.err);

@@ -40,9 +40,6 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 int runExported(const FixtureArgs& a, const std::string& dir) {
-  if (a.shape != "flat" || a.layout != "welded" || a.scale != 1.0 || a.radius != 0.0)
-    return fail(2, a.name + ": --shape, --layout, --scale and --radius are for the built-in garments (" +
-                       joined(fixtureNames()) + ")");
   ExportOptions eo;
   eo.edgeLength = a.edgeLength;
   eo.namedGroups = a.namedGroups;
@@ -79,6 +76,17 @@ int run(const FixtureArgs& a) {
   if (a.laterSeam && a.name != "asymmetric_curved") return fail(2, "--later-seam is for asymmetric_curved");
   if (!isExported && (a.namedGroups || a.noMirror))
     return fail(2, "--named-groups and --no-mirror are for the exported garments (" + joined(exported) + ")");
+  if (isExported) {  // refused before anything is written
+    if (a.shape != "flat" || a.layout != "welded" || a.scale != 1.0 || a.radius != 0.0)
+      return fail(2, a.name + ": --shape, --layout, --scale and --radius are for the built-in garments (" +
+                         joined(fixtureNames()) + ")");
+    // These garments come with the plan their users write, three lines: a thickness, an
+    // allowance or a stitch goes into that plan, not silently nowhere.
+    if (a.thickness != 0.5 || a.allowance != 10.0 || a.stitch != "301")
+      return fail(2, a.name + ": --thickness, --allowance and --stitch are for the built-in garments (" +
+                         joined(fixtureNames()) + "); this one's plan takes them (\"fabrics\": [{\"thickness\": ...}], "
+                         "the seam's \"allowance\" and \"stitch\", docs/plan-format.md)");
+  }
   io::GarmentLayout layout;
   if (a.layout == "welded") layout = io::GarmentLayout::Welded;
   else if (a.layout == "pieces") layout = io::GarmentLayout::Pieces;
@@ -126,9 +134,9 @@ CommandRegistration reg("fixture", [](CLI::App& app, int& exitCode) {
   sub->add_option("--scale", args->scale, "Scale factor on every length")->capture_default_str();
   sub->add_option("--radius", args->radius, "Bend radius for cylinder / sphere-cap, mm (0 = automatic)")->capture_default_str();
   sub->add_option("--layout", args->layout, "OBJ layout: welded (GarmentCode-like) or pieces (CLO3D-like)")->capture_default_str();
-  sub->add_option("--stitch", args->stitch, "ISO 4915 stitch type for every seam")->capture_default_str();
-  sub->add_option("--allowance", args->allowance, "Seam allowance, mm")->capture_default_str();
-  sub->add_option("--thickness", args->thickness, "Fabric thickness, mm")->capture_default_str();
+  sub->add_option("--stitch", args->stitch, "ISO 4915 stitch type for every seam (built-in garments; the exported ones' plans take their own)")->capture_default_str();
+  sub->add_option("--allowance", args->allowance, "Seam allowance, mm (built-in garments)")->capture_default_str();
+  sub->add_option("--thickness", args->thickness, "Fabric thickness, mm (built-in garments)")->capture_default_str();
   sub->add_flag("--named-groups", args->namedGroups, "cad_skirt: name its groups (default: empty names, as CLO3D writes them)");
   sub->add_flag("--no-mirror", args->noMirror, "cad_skirt, shirt, sweatshirt: write no mirrored pieces / vt islands");
   sub->add_flag("--hems", args->hems, "shirt: the plan also hems the body, the cuffs and the neckline (by GarmentCode panel edge)");
