@@ -183,6 +183,15 @@ TEST_CASE("a crossing left without its stitch node by a removal is found on the 
     const stitch::ThreadClearance cl = c.clear();
     CHECK(cl.left == 0);
     CHECK(cl.removedTotal == 2);
+    CHECK(cl.warnings.size() == 2);
+    stitch::ThreadClearanceOptions terse;
+    terse.warningsInAll = 1;  // the second place only counted
+    const stitch::ThreadClearance said = stitch::clearThreads(c.result, c.world, c.s.meshes, c.s.offset, c.s.positions,
+                                                               {"first seam", "second seam"}, terse);
+    REQUIRE(said.warnings.size() == 2);
+    CHECK(said.warnings[0] == cl.warnings[0]);
+    CHECK(said.warnings[1].find("and 1 more repeat left out") != std::string::npos);
+    CHECK(said.removedTotal == 2);
     CHECK(stitch::keptRuns(cl.kept, 0, 5) == std::vector<std::pair<int, int>>{{0, 2}});
     CHECK(stitch::keptRuns(cl.kept, 1, 2) == std::vector<std::pair<int, int>>{{0, 2}});
     CHECK(wallCrossings(c, cl) == 0);

@@ -443,6 +443,7 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
       auto it = stitched.find(th.operation);
       if (it == stitched.end()) continue;
       if (out.removed[it->second]++ < options.warningsPerOperation) {
+        if (static_cast<int>(out.warnings.size()) >= options.warningsInAll) continue;
         const OperationStitching& os = result.operations[it->second];
         out.warnings.push_back(operationNames.at(th.operation) + ": stitch " + std::to_string(os.stitchType) + ", row " +
                                std::to_string(th.row) + ": a repeat at " + mm(sigma) +
@@ -450,6 +451,10 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
       }
     }
   }
+  const int unsaid = out.removedTotal - static_cast<int>(out.warnings.size());
+  if (unsaid > 0)
+    out.warnings.push_back("... and " + std::to_string(unsaid) + (unsaid == 1 ? " more repeat" : " more repeats") +
+                           " left out (report.json: each operation's repeats_left_out_after_lift)");
   if (out.removedTotal > 0) out.kept = std::move(kept);
   return out;
 }

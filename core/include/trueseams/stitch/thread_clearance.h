@@ -21,8 +21,11 @@ struct ThreadClearanceOptions {
   /// Find-and-remove passes (>= 1). A repeat taken out takes its stitch nodes with it, and a
   /// neighbour's crossing that lay within a needle hole of one of them no longer does.
   int rounds = 8;
-  /// Warnings kept per operation (the counts are whole).
+  /// Warnings kept per operation, and in all (the counts are whole, and a last line says
+  /// how many repeats left out went unsaid): a sweatshirt's 28 operations would otherwise
+  /// say some 80 lines.
   int warningsPerOperation = 3;
+  int warningsInAll = 10;
   /// Pieces tested on up to this many threads (0 = every core); the result is the same.
   int threads = 0;
 };
