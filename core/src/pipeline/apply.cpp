@@ -323,6 +323,14 @@ LiftSetup setupOn(const PreparedFabric& prepared, const Garment& drape) {
 }
 
 /// The lift on `surface` (a drape of prepared.garment) with its problem prepared.
+/// The name of every sewn operation, in construction order (threads.obj's groups, the
+/// thread clearance's warnings).
+std::vector<std::string> operationNames(const fold::SewResult& sewing) {
+  std::vector<std::string> names;
+  for (const auto& op : sewing.operations) names.push_back(op.name);
+  return names;
+}
+
 LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& surface,
                     const lift::NormalFieldProblem& problem, double setupSeconds, const ApplyOptions& options) {
   LiftedFabric out;
@@ -364,12 +372,10 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
     stitch::moveThreadsWithFabric(prepared.stitching, prepared.threadSupports, surface, out.normals.normals,
                                   prepared.fabric, prepared.nodeOffset, out.layers.blends, out.threads);
     out.threadsSeparated = stitch::separateThreads(prepared.stitching, prepared.fabric, prepared.nodeOffset, out.positions, out.threads);
-    std::vector<std::string> opNames;
-    for (const auto& op : prepared.sewing.operations) opNames.push_back(op.name);
     stitch::ThreadClearanceOptions co;
     co.threads = options.threads;
     out.threadClearance = stitch::clearThreads(prepared.stitching, out.threads, prepared.fabric, prepared.nodeOffset,
-                                               out.positions, opNames, co);
+                                               out.positions, operationNames(prepared.sewing), co);
     record(out.timings, options, {"threads", st.seconds()});
   }
   out.restAnglesComputed = options.restAngles;
@@ -428,7 +434,7 @@ std::vector<std::string> liftWarnings(const LiftedFabric& lf) {
   }
   if (lf.threadClearance.removedTotal > 0) {
     out.push_back("threads: " + std::to_string(lf.threadClearance.removedTotal) +
-                  " stitch repeats left out of the lifted garment, where the later folds and the lift carried their "
+                  (lf.threadClearance.removedTotal == 1 ? " stitch repeat" : " stitch repeats") + " left out of the lifted garment, where the later folds and the lift carried their "
                   "threads into fabric or into other threads (report.json: repeats_left_out_after_lift)");
     for (const auto& w : lf.threadClearance.warnings) out.push_back(w);
   }
@@ -629,8 +635,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
   if (ec) return Status::failure(ExitCode::WriteFailed, formatLocated(outDir, "", "cannot create folder: " + ec.message()));
 
   Stopwatch sw;
-  std::vector<std::string> opNames;
-  for (const auto& op : pf.sewing.operations) opNames.push_back(op.name);
+  const std::vector<std::string> opNames = operationNames(pf.sewing);
   // A garment whose every repeat was left out after the lift has no polyline to write.
   bool anyThread = lf.threadClearance.kept.empty() && !pf.stitching.threads.empty();
   for (size_t t = 0; t < lf.threadClearance.kept.size() && !anyThread; ++t)
