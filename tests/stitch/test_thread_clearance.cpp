@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "stitch/stitch_test_support.h"
@@ -215,4 +216,53 @@ TEST_CASE("a long chord a later fold pulled across the layers is checked like an
     CHECK(stitch::keptRuns(cl.kept, 0, 200) == std::vector<std::pair<int, int>>{{0, 200}});
     CHECK(stitch::keptRuns(cl.kept, 1, 2).empty());
   }
+}
+
+TEST_CASE("two threads apart by less than threads.obj's rounding touch", "[stitch][clearance]") {
+  // threads.obj keeps five decimals (mm). Operation 0's thread runs along x at (y, z) =
+  // (-4.9e-6, -4.9e-6), written (0, 0); operation 1's at (0.1414249, 0.1414249), written
+  // (0.14142, 0.14142). Apart by 0.2000126 mm here, 0.199995 as written: 0.2 mm threads that
+  // trueseams-validate would see touch. Absolute mm, so at scale 1 only.
+  auto lay = [](Case& c) {
+    std::vector<Case::Point> a, b;
+    for (int r = 0; r < 6; ++r) {
+      a.push_back({1.0 + r, -4.9e-6, -4.9e-6, r % 2 == 0, r / 2});
+      b.push_back({1.0 + r, 0.1414249, 0.1414249, r % 2 == 0, r / 2});
+    }
+    c.custom(0, "needle", 0.1, a);
+    c.custom(1, "needle", 0.1, b);
+  };
+  // The least distance between the two threads' written points (the lines are parallel).
+  auto writtenGap = [](const Case& c, const stitch::ThreadClearance& cl) {
+    const std::string obj = stitch::threadsObj(c.result, c.world, {"first seam", "second seam"}, "t.mtl", cl.kept);
+    std::vector<std::pair<double, double>> first, second;
+    bool inSecond = false;
+    size_t at = 0;
+    while (at < obj.size()) {
+      const size_t end = obj.find('\n', at);
+      const std::string line = obj.substr(at, end - at);
+      at = end == std::string::npos ? obj.size() : end + 1;
+      if (line.rfind("g ", 0) == 0) inSecond = line.find("second_seam") != std::string::npos;  // spaces written as _
+      double x, y, z;
+      if (std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) (inSecond ? second : first).push_back({y, z});
+    }
+    double gap = 1e9;
+    for (const auto& p : first)
+      for (const auto& q : second) gap = std::min(gap, std::hypot(p.first - q.first, p.second - q.second));
+    return gap;
+  };
+  Case c(1.0, 200);
+  lay(c);
+  stitch::ThreadClearanceOptions exact;
+  exact.writtenSlack = 0;
+  const stitch::ThreadClearance kept =
+      stitch::clearThreads(c.result, c.world, c.s.meshes, c.s.offset, c.s.positions, {"first seam", "second seam"}, exact);
+  CHECK(kept.removedTotal == 0);
+  CHECK(writtenGap(c, kept) < 0.2);  // what the slack is for
+  const stitch::ThreadClearance cl = c.clear();
+  CHECK(cl.left == 0);
+  CHECK(cl.removedTotal == 3);  // operation 1's every repeat: each lies beside operation 0's
+  CHECK(cl.removed == std::vector<int>{0, 3});
+  CHECK(stitch::keptRuns(cl.kept, 0, 6) == std::vector<std::pair<int, int>>{{0, 6}});
+  CHECK(writtenGap(c, cl) == 1e9);  // nothing of operation 1 is written
 }

@@ -231,8 +231,8 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
   for (size_t t = 0; t < nt; ++t)
     TRUESEAMS_ASSERT(world[t].size() == result.threads[t].points.size(), "one world point per thread point");
 
-  // Every segment, its box grown by half the thickest thread (two segments closer than a
-  // thread share a cell).
+  // Every segment, its box grown by half the thickest thread and the slack (two segments
+  // that touch share a cell).
   struct Seg {
     int thread, index;
   };
@@ -240,6 +240,7 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
   std::vector<Box> boxes;
   double thickest = 0, length = 0;
   for (size_t t = 0; t < nt; ++t) thickest = std::max(thickest, result.threads[t].thickness);
+  const double grow = 0.5 * (thickest + std::max(options.writtenSlack, 0.0));
   auto finite = [](const Vec3d& p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); };
   for (size_t t = 0; t < nt; ++t)
     for (size_t i = 0; i + 1 < world[t].size(); ++i) {
@@ -248,8 +249,8 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
       Box bx{a, a};
       bx.lo.minimize(b);
       bx.hi.maximize(b);
-      bx.lo -= Vec3d(0.5 * thickest);
-      bx.hi += Vec3d(0.5 * thickest);
+      bx.lo -= Vec3d(grow);
+      bx.hi += Vec3d(grow);
       segs.push_back({static_cast<int>(t), static_cast<int>(i)});
       boxes.push_back(bx);
       length += (b - a).norm();
@@ -301,7 +302,8 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
   std::vector<Crossing> crossings;
   for (const auto& v : perMesh) crossings.insert(crossings.end(), v.begin(), v.end());
 
-  // Every two segments closer than their threads' mean thickness, but those sharing a point.
+  // Every two segments closer than their threads' mean thickness (as written), but those
+  // sharing a point.
   struct Touch {
     int u, v;
     Vec3d x;
@@ -312,7 +314,7 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
     const Seg &a = segs[u], &b = segs[v];
     if (a.thread == b.thread && std::abs(a.index - b.index) <= 1) return;
     if (!overlap(boxes[u], boxes[v])) return;
-    const double d = 0.5 * (result.threads[a.thread].thickness + result.threads[b.thread].thickness);
+    const double d = 0.5 * (result.threads[a.thread].thickness + result.threads[b.thread].thickness) + std::max(options.writtenSlack, 0.0);
     const Vec3d &a0 = world[a.thread][a.index], &a1 = world[a.thread][a.index + 1];
     const geometry::SegmentClosest c = geometry::closestPoints(a0, a1, world[b.thread][b.index], world[b.thread][b.index + 1]);
     const double dist = c.gap.norm();

@@ -28,6 +28,11 @@ struct ThreadClearanceOptions {
   int warningsInAll = 10;
   /// Pieces tested on up to this many threads (0 = every core); the result is the same.
   int threads = 0;
+  /// mm (negative counts as 0): two segments closer than their mean thickness plus this touch. threads.obj
+  /// keeps five decimals, which move a distance by up to 1.7e-5 mm, so a pair just apart
+  /// here could touch as trueseams-validate reads it back (the 20 mm shirt had one, 0.199996
+  /// mm apart at 0.2 mm threads).
+  double writtenSlack = 2e-5;
 };
 
 /// What clearThreads found and left out.
@@ -52,7 +57,7 @@ std::vector<std::pair<int, int>> keptRuns(const std::vector<std::vector<char>>& 
 /// Finds, on the lifted garment, the thread segments (of the runs `kept` so far) that meet
 /// a fabric triangle farther than a needle hole (Thread::layerThickness, or its thickness
 /// where it has none) from every stitch node of their run, and the segment pairs closer
-/// than the mean of their two thicknesses (two segments of one run exempt when less than
+/// than the mean of their two thicknesses plus options.writtenSlack (two segments of one run exempt when less than
 /// two thicknesses of thread apart along it), as trueseams-validate --threads measures
 /// them; and leaves out the repeat (ThreadPoint::repeat; every thread of its operation and
 /// row) each such segment ends in: of a pair, the one sewn later. Then again, up to
