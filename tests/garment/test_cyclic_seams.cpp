@@ -7,6 +7,7 @@
 #include <set>
 #include <tuple>
 
+#include "fixtures/read_exported.h"
 #include "trueseams/fixtures/fixtures.h"
 #include "trueseams/fixtures/shirt.h"
 #include "trueseams/garment/cyclic_seams.h"
@@ -102,20 +103,15 @@ Plan defaultPlan() {
 Garment readShirt(bool sweatshirt = false) {
   ShirtOptions so;
   so.sweatshirt = sweatshirt;
-  const ExportedGarment x = makeShirt(so);
-  io::GarmentReadOptions ro;
-  ro.unit = x.meshUnit;
-  io::GarmentReadResult r = io::readGarmentFromMemory(x.mesh, x.name + ".obj", ro);
-  INFO(r.status.message);
-  REQUIRE(r.status.ok());
+  Garment g = test::readExported(makeShirt(so));
   // The reader names the pieces piece_<k>; matching the pattern would give them the panel
   // names, in this order (fixtures/shirt.h).
   const char* panels[] = {"front", "back", "rfsleeve", "rbsleeve", "lfsleeve", "lbsleeve",
                           "rfcuff", "rbcuff", "lfcuff", "lbcuff", "fcollar", "bcollar"};
   const size_t n = sweatshirt ? 12 : 6;
-  REQUIRE(r.garment.pieces.size() == n);
-  for (size_t p = 0; p < n; ++p) r.garment.pieces[p].name = panels[p];
-  return r.garment;
+  REQUIRE(g.pieces.size() == n);
+  for (size_t p = 0; p < n; ++p) g.pieces[p].name = panels[p];
+  return g;
 }
 
 }  // namespace

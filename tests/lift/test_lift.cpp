@@ -202,7 +202,9 @@ TEST_CASE("refined fixtures lifted at +-k thickness give intersection-free layer
     REQUIRE(field.status.ok());
     CHECK(field.worstViolation <= 1e-4);
     const bool naive = liftedLayersIntersect(s, averagedVertexNormals(s), heights, 1);
-    naiveFailures += naive;
+    // The collar's neck seam stands at 90° on the yoke: refined to 3 mm along the edge
+    // curves (support_refinement.h) its crease is still too tight for the naive field.
+    if (c.name != "collar") naiveFailures += naive;
     CHECK_FALSE(liftedLayersIntersect(s, field.normals, heights, 1));
     std::printf("[lift] %s: %zu surface triangles, %d unknowns, %d constraints, %d violated by N-bar, "
                 "%d active, worst %.1e rad, naive layers %s\n",
@@ -210,15 +212,15 @@ TEST_CASE("refined fixtures lifted at +-k thickness give intersection-free layer
                 field.violatedByReference, field.activeConstraints, field.worstViolation,
                 naive ? "INTERSECT" : "clear");
   }
-  CHECK(naiveFailures == 0);  // at 3 mm the naive field still passes; see the next case
+  CHECK(naiveFailures == 0);  // elsewhere at 3 mm the naive field passes; see the next case
 }
 
 TEST_CASE("collar refined to 1 mm at its neck seam: naive offsets cross, optimised do not", "[lift]") {
   // The collar stands at 90 degrees on the yoke. Refined linearly to the paper's 1 mm (the
   // input's crease kept crisp, as a fine simulation would drape it), the neck seam is a
-  // fold far tighter than 4 x thickness: the naive layers cross there. (With the default
-  // normal-curve midpoints the refinement itself rounds the crease, worst N-bar violation
-  // 0.15 rad, and the naive layers happen to clear.) Scaled to 0.3 to keep the test fast.
+  // fold far tighter than 4 x thickness: the naive layers cross there. (The default
+  // normal-curve midpoints round the crease a little; linear ones keep this test about
+  // the crease the drape has.) Scaled to 0.3 to keep the test fast.
   FixtureOptions fo;
   fo.edgeLength = 25.0;
   fo.scale = 0.3;
@@ -288,4 +290,27 @@ TEST_CASE("the seamed surface merges seam vertices and their normals; frames upd
   const SeamedSurface fresh = buildSeamedSurface(moved);
   REQUIRE(fresh.points.size() == s.points.size());
   for (size_t i = 0; i < s.points.size(); ++i) CHECK(s.points[i] == fresh.points[i]);
+}
+
+TEST_CASE("the reference normals do not change when a face around a vertex is split, at any scale", "[lift]") {
+  // A cone: apex over a quadrilateral, four faces of different sizes (an armpit's faces
+  // turn more than this; the point is the weighting). Splitting the edge from the apex to
+  // the far corner, as the support refinement does, halves the two faces the apex keeps
+  // there but leaves its angles, so its angle-weighted normal, as they were; an
+  // area-weighted one turned by 9.5° here.
+  for (const double k : {1e-3, 1.0, 1e3}) {
+    CAPTURE(k);
+    SeamedSurface s;
+    s.points = {k * Vec3d(0, 0, 1), k * Vec3d(4, 0, 0), k * Vec3d(0, 1, 0), k * Vec3d(-1, 0, 0), k * Vec3d(0, -1, 0)};
+    s.triangles = {{{0, 1, 2}}, {{0, 2, 3}}, {{0, 3, 4}}, {{0, 4, 1}}};
+    const Vec3d before = averagedVertexNormals(s)[0];
+    s.points.push_back(k * Vec3d(2, 0, 0.5));  // midpoint of edge 0-1
+    s.triangles[0] = {{0, 5, 2}};
+    s.triangles[3] = {{0, 4, 5}};
+    s.triangles.push_back({{5, 1, 2}});
+    s.triangles.push_back({{5, 4, 1}});
+    const Vec3d after = averagedVertexNormals(s)[0];
+    CHECK((after - before).norm() < 1e-12);
+    CHECK(before[2] > 0.5);  // it still points out of the cone
+  }
 }

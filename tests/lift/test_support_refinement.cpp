@@ -3,8 +3,10 @@
 #include <cstdio>
 #include <set>
 
+#include "fixtures/read_exported.h"
 #include "lift/lift_test_support.h"
 #include "trueseams/fixtures/fixtures.h"
+#include "trueseams/fixtures/shirt.h"
 #include "trueseams/lift/support_refinement.h"
 
 using namespace trueseams;
@@ -278,4 +280,56 @@ TEST_CASE("support refinement replayed on another drape: the refined garment's o
   const ReplayedRefinement other = replayOn(prepareReplay(bigIn, r.record), small, o);
   CHECK(other.status.code == ExitCode::BadInput);
   CHECK(other.positions.empty());
+}
+
+namespace {
+
+/// The largest bend (degrees) between two faces of one piece that share an edge: the
+/// surface's own turn, seams apart.
+double largestBendInPieces(const Garment& g) {
+  double worst = 0;
+  for (const Piece& p : g.pieces) {
+    const TriMesh& m = p.mesh;
+    for (auto e : m.edges()) {
+      if (m.is_boundary(e)) continue;
+      Vec3d n[2];
+      bool ok = true;
+      for (int k = 0; k < 2; ++k) {
+        Vec3d c[3];
+        int i = 0;
+        for (auto v : m.fv_range(m.face_handle(m.halfedge_handle(e, k)))) c[i++] = m.point(v);
+        n[k] = OpenMesh::cross(c[1] - c[0], c[2] - c[0]);
+        ok = ok && n[k].norm() > 0;
+        if (ok) n[k] /= n[k].norm();
+      }
+      if (ok) worst = std::max(worst, std::acos(std::max(-1.0, std::min(1.0, double(n[0] | n[1])))) * 180 / M_PI);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("support refinement at a flat-packed shirt's armpits (cones of the drape) stays as smooth as the input",
+          "[lift]") {
+  // Around an armpit vertex the drape's faces turn through more than a half sphere; its
+  // normal leans 70-80 degrees from some of them. Refining the seams' bands there with
+  // each round's normals summed over the facets the last round made bent them further
+  // round by round: at 40 and 45 mm two refined faces of one piece met at 94 and 112
+  // degrees (the input's largest bends inside a piece are 35 and 41), and the shirts
+  // lifted with 177 and 427 crossing pairs. From the edge curves' own normals: 46 and 66.
+  for (const double edge : {40.0, 45.0}) {
+    CAPTURE(edge);
+    ShirtOptions so;
+    so.edgeLength = edge;
+    Garment g = test::readExported(makeShirt(so));
+    const double before = largestBendInPieces(g);
+    SupportRefinementOptions o;
+    o.targetEdgeLength = 2.0;
+    const auto r = refineSupports(g, seamBands(g, 6.0), o);
+    REQUIRE(r.status.ok());
+    const double after = largestBendInPieces(g);
+    std::printf("[lift] shirt at %.0f mm refined: largest bend inside a piece %.1f -> %.1f deg\n", edge, before, after);
+    CHECK(after < 80);
+  }
 }

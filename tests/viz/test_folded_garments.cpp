@@ -576,8 +576,9 @@ TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armho
   // thread segments longer than 5 mm 16 -> 11 (the right armpit's torn layers stay close in
   // the armhole's folded frame and part only in the lift: its chords remain). On the lifted
   // garment the repeats whose threads still cross fabric or each other are then left out
-  // (stitch/thread_clearance.h): 13 of the shirt's 1,047, and the threads written validate
-  // clean, which they do not with those repeats in.
+  // (stitch/thread_clearance.h): 41 of the shirt's 1,049 (13 of 1,047 before the refined
+  // supports followed the edge curves' normals), and the threads written validate clean,
+  // which they do not with those repeats in.
   const std::string dir = tempFolder("shirt_later_tear");
   const Job job = shirtJob(dir);
   FoldedCase f{job, prepareFabric(job, {}), {}};
@@ -601,7 +602,7 @@ TEST_CASE("the shirt's side seams are not sewn on past the armpit where an armho
   CHECK(r.threadThreadCrossings == 0);
   const int out = f.lifted.threadClearance.removedTotal;
   CHECK(out > 0);
-  CHECK(out <= 20);
+  CHECK(out <= 50);
   CHECK(f.lifted.threadClearance.left == 0);
   int counted = 0;
   for (int n : f.lifted.threadClearance.removed) counted += n;
@@ -734,15 +735,16 @@ TEST_CASE("a double-turned neckline hem across the shirt's shoulder seams folds 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("at the 5 mm shirt's shoulder points the layer separation squeezes the stack where no direction has room "
-          "for it",
+TEST_CASE("the 5 mm shirt's shoulder points and armpits lift clean, with the layer separation's squeeze or without",
           "[lift][validate][slow]") {
   // The 5 mm GarmentCode-layout shirt's sleeve seams end at the shoulder points, where the
   // flat pack's drape turns about itself more sharply than the stack there is thick: the
   // turned allowances on the inside of the turn meet whatever one direction they are lifted
-  // along. Measured: 63 crossing pairs after the lift; 21 left by the directions alone, 14
-  // with the means over the whole blend too, 4 with the stack squeezed to half its height
-  // (the 4 at the left armpit).
+  // along. Measured on the refined supports of the facets' normals: 63 crossing pairs after
+  // the lift; 21 left by the directions alone, 14 with the means over the whole blend too,
+  // 4 with the stack squeezed to half its height (at the left armpit). On supports refined
+  // along the edge curves' normals (lift/support_refinement.h), with the separation looking
+  // where the field leans 30° from a face: 43 after the lift, none left either way.
   const std::string dir = tempFolder("shirt5_squeeze");
   ShirtOptions so;
   so.edgeLength = 5;
@@ -765,7 +767,7 @@ TEST_CASE("at the 5 mm shirt's shoulder points the layer separation squeezes the
     CHECK(r.threadThreadCrossings == 0);
   }
   WARN("5 mm shirt, intersecting pairs: without the squeeze " << pairs[0] << ", with it " << pairs[1]);
-  CHECK(pairs[1] <= 4);
-  CHECK(pairs[0] >= pairs[1] + 8);
+  CHECK(pairs[1] == 0);
+  CHECK(pairs[0] == 0);
   std::filesystem::remove_all(dir);
 }

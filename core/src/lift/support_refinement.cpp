@@ -115,67 +115,99 @@ struct Instance {
 };
 
 
-/// An edge to split, by its end points on one piece.
-struct EdgeEnds {
-  int piece;
-  VertexHandle a, b;
-};
 
-/// World positions of a round's new vertices, from the round's starting state: the
-/// midpoint of the cubic edge curve that the end points' normals define (PN triangles'
-/// edge curve), normal part only. Normals are the merged surface's (summed over every
-/// piece sharing a world id), so a seam edge bends the same way from both sides. Shared by
-/// refinement and its replay on another drape, so both compute bit for bit alike.
-std::vector<Vec3d> splitPositions(const Garment& g, const std::vector<EdgeEnds>& edges, bool smooth) {
-  const int np = static_cast<int>(g.pieces.size());
-  std::unordered_map<int, Vec3d> worldNormal;
-  std::vector<std::vector<Vec3d>> localNormal(np);
-  if (smooth) {
-    for (int p = 0; p < np; ++p) {
-      const TriMesh& m = g.pieces[p].mesh;
-      auto& ln = localNormal[p];
-      ln.assign(m.n_vertices(), Vec3d(0, 0, 0));
-      for (auto f : m.faces()) {
-        Vec3d c[3];
-        int vi[3], k = 0;
-        for (auto v : m.fv_range(f)) { c[k] = m.point(v); vi[k++] = v.idx(); }
-        const Vec3d n = OpenMesh::cross(c[1] - c[0], c[2] - c[0]);
-        for (int i = 0; i < 3; ++i) ln[vi[i]] += n;
-      }
-      for (auto v : m.vertices()) {
-        const int id = g.pieces[p].worldId(v);
-        if (id < 0) continue;
-        auto it = worldNormal.find(id);
-        if (it == worldNormal.end()) worldNormal.emplace(id, ln[v.idx()]);
-        else it->second += ln[v.idx()];
-      }
+/// Vertex normals of an unrefined garment, per piece and vertex: the incident faces'
+/// cross products summed, over every piece sharing a world id (so that a seam edge bends
+/// the same way from both sides), normalised ((0, 0, 0) where they cancel). Plain arrays,
+/// so that refinement and its replay on another drape sum in the same order, to the bit.
+std::vector<std::vector<Vec3d>> vertexNormals(const std::vector<std::vector<Vec3d>>& positions,
+                                              const std::vector<std::vector<std::array<int, 3>>>& faces,
+                                              const std::vector<std::vector<int>>& worldIds) {
+  const size_t np = positions.size();
+  std::vector<std::vector<Vec3d>> local(np);
+  std::unordered_map<int, Vec3d> world;
+  for (size_t p = 0; p < np; ++p) {
+    auto& ln = local[p];
+    ln.assign(positions[p].size(), Vec3d(0, 0, 0));
+    for (const auto& t : faces[p]) {
+      const Vec3d n = OpenMesh::cross(positions[p][t[1]] - positions[p][t[0]], positions[p][t[2]] - positions[p][t[0]]);
+      for (int i = 0; i < 3; ++i) ln[t[i]] += n;
+    }
+    for (size_t v = 0; v < ln.size(); ++v) {
+      const int id = worldIds[p][v];
+      if (id < 0) continue;
+      auto it = world.find(id);
+      if (it == world.end()) world.emplace(id, ln[v]);
+      else it->second += ln[v];
     }
   }
-  auto vertexNormal = [&](int p, VertexHandle v) {
-    const int id = g.pieces[p].worldId(v);
-    Vec3d n = id >= 0 ? worldNormal[id] : localNormal[p][v.idx()];
-    const double l = n.norm();
-    return l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
-  };
-  std::vector<Vec3d> out;
-  out.reserve(edges.size());
-  for (const EdgeEnds& e : edges) {
-    const TriMesh& m = g.pieces[e.piece].mesh;
-    const Vec3d a = m.point(e.a), b = m.point(e.b);
-    const Vec3d mid = 0.5 * (a + b);
-    out.push_back(mid);
-    if (!smooth) continue;
-    const Vec3d na = vertexNormal(e.piece, e.a), nb = vertexNormal(e.piece, e.b);
-    Vec3d n = na + nb;
-    const double nl = n.norm();
-    if (!(nl > 1e-6)) continue;  // opposite normals: a fold back onto itself, keep linear
-    n /= nl;
-    // Cubic Bézier with control points (2a + b − ((b−a)·n_a) n_a)/3 and its mirror: its
-    // midpoint is mid − ((b−a)·n_a n_a + (a−b)·n_b n_b)/8.
-    const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
-    out.back() = mid + OpenMesh::dot(pn - mid, n) * n;
+  for (size_t p = 0; p < np; ++p)
+    for (size_t v = 0; v < local[p].size(); ++v) {
+      const int id = worldIds[p][v];
+      Vec3d n = id >= 0 ? world[id] : local[p][v];
+      const double l = n.norm();
+      local[p][v] = l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
+    }
+  return local;
+}
+
+/// The arrays vertexNormals reads, of a garment as it is.
+std::vector<std::vector<Vec3d>> vertexNormals(const Garment& g) {
+  const size_t np = g.pieces.size();
+  std::vector<std::vector<Vec3d>> positions(np);
+  std::vector<std::vector<std::array<int, 3>>> faces(np);
+  std::vector<std::vector<int>> ids(np);
+  for (size_t p = 0; p < np; ++p) {
+    const TriMesh& m = g.pieces[p].mesh;
+    for (auto v : m.vertices()) positions[p].push_back(m.point(v)), ids[p].push_back(g.pieces[p].worldId(v));
+    for (auto f : m.faces()) {
+      std::array<int, 3> t{};
+      int k = 0;
+      for (auto v : m.fv_range(f)) t[k++] = v.idx();
+      faces[p].push_back(t);
+    }
   }
-  return out;
+  return vertexNormals(positions, faces, ids);
+}
+
+/// A new vertex on edge a-b whose ends have unit normals na, nb.
+struct SplitPoint {
+  Vec3d position;  ///< the midpoint of the PN triangles' cubic edge curve, normal part only
+  Vec3d normal;    ///< PN's quadratic normal there, unit; (0, 0, 0) where na = -nb
+};
+
+/// Where a split puts its vertex, and the normal later rounds take there. The normal is the
+/// edge curve's own, not one summed over the refined faces: those follow the facets the
+/// earlier rounds made, and at a cone of the drape (a flat-packed shirt's armpit, where the
+/// faces around one vertex turn through more than a half sphere) each round's bulges
+/// bent the next round's normals further, until refined triangles faced 160° away from
+/// the field (the shirt meshed at 33-48 mm: 130-455 crossing pairs at an armpit).
+SplitPoint splitPoint(const Vec3d& a, const Vec3d& b, const Vec3d& na, const Vec3d& nb, bool smooth) {
+  const Vec3d mid = 0.5 * (a + b);
+  SplitPoint s{mid, Vec3d(0, 0, 0)};
+  Vec3d n = na + nb;
+  const double nl = n.norm();
+  if (!(nl > 1e-6)) return s;  // opposite normals: a fold back onto itself, keep linear
+  n /= nl;
+  s.normal = n;
+  if (!smooth) return s;
+  // Cubic Bezier with control points (2a + b - ((b-a).n_a) n_a)/3 and its mirror: its
+  // midpoint is mid - ((b-a).n_a n_a + (a-b).n_b n_b)/8.
+  const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
+  s.position = mid + OpenMesh::dot(pn - mid, n) * n;
+  // PN's quadratic normal at the edge's middle: (n_a + n_110 + n_b)/4, n_110 the ends' sum
+  // mirrored in the plane normal to the edge, unit (Vlachos et al. 2001).
+  const Vec3d e = b - a;
+  const double ee = OpenMesh::dot(e, e);
+  if (ee > 0) {
+    Vec3d n110 = na + nb - (2 * OpenMesh::dot(e, na + nb) / ee) * e;
+    const double l = n110.norm();
+    if (l > 0) {
+      const Vec3d q = 0.25 * (na + n110 / l + nb);
+      if (q.norm() > 1e-12) s.normal = q / q.norm();
+    }
+  }
+  return s;
 }
 
 }  // namespace
@@ -256,6 +288,8 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
   };
   std::vector<BandGrid> grids;
   for (int p = 0; p < np; ++p) grids.push_back(bandGrid(segs[p]));
+  // Per piece and vertex, the normal the edge curves start from (new vertices append theirs).
+  std::vector<std::vector<Vec3d>> normal = vertexNormals(g);
   bool converged = false;
   for (int round = 0; round < o.maxRounds; ++round) {
     // Surface edges by world id pair: the copies of one seam edge on every piece.
@@ -273,7 +307,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
     struct Group {
       std::vector<Instance> inst;
       double length;
-      Vec3d world;
+      Vec3d world, normal;
     };
     std::vector<Group> groups;
     std::unordered_map<long long, char> taken;
@@ -312,15 +346,14 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
       break;
     }
     r.rounds = round + 1;
-    {
-      std::vector<EdgeEnds> ends;
-      for (const auto& grp : groups) {
-        const TriMesh& m = g.pieces[grp.inst[0].piece].mesh;
-        const auto h0 = m.halfedge_handle(grp.inst[0].edge, 0);
-        ends.push_back({grp.inst[0].piece, m.from_vertex_handle(h0), m.to_vertex_handle(h0)});
-      }
-      const std::vector<Vec3d> world = splitPositions(g, ends, o.smooth);
-      for (size_t k = 0; k < groups.size(); ++k) groups[k].world = world[k];
+    for (auto& grp : groups) {  // from the round's starting state
+      const int p = grp.inst[0].piece;
+      const TriMesh& m = g.pieces[p].mesh;
+      const auto h0 = m.halfedge_handle(grp.inst[0].edge, 0);
+      const VertexHandle a = m.from_vertex_handle(h0), b = m.to_vertex_handle(h0);
+      const SplitPoint sp = splitPoint(m.point(a), m.point(b), normal[p][a.idx()], normal[p][b.idx()], o.smooth);
+      grp.world = sp.position;
+      grp.normal = sp.normal;
     }
     std::stable_sort(groups.begin(), groups.end(),
                      [](const Group& x, const Group& y) { return x.length > y.length; });
@@ -337,6 +370,8 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
         const Vec2d uv = 0.5 * (piece.pattern(piece.mesh.from_vertex_handle(h)) +
                                 piece.pattern(piece.mesh.to_vertex_handle(h)));
         const VertexHandle v = piece.addVertex(grp.world, uv);
+        TRUESEAMS_ASSERT(normal[in.piece].size() == static_cast<size_t>(v.idx()), "one normal per refined vertex");
+        normal[in.piece].push_back(grp.normal);
         piece.setWorldId(v, id);
         piece.mesh.split_edge(in.edge, v);
         ++r.splits;
@@ -438,23 +473,23 @@ RefinementReplay prepareReplay(const Garment& unrefined, const RefinementRecord&
   int nextId = 0;
   for (const auto& piece : g.pieces)
     for (auto v : piece.mesh.vertices()) nextId = std::max(nextId, piece.worldId(v) + 1);
+  r.faces.resize(np);
+  r.worldIds.resize(np);
+  for (int p = 0; p < np; ++p) {
+    const TriMesh& m = g.pieces[p].mesh;
+    r.faces[p].reserve(m.n_faces());
+    for (auto f : m.faces()) {
+      std::array<int, 3> t{};
+      int k = 0;
+      for (auto v : m.fv_range(f)) t[k++] = v.idx();
+      r.faces[p].push_back(t);
+    }
+    r.worldIds[p].reserve(m.n_vertices());
+    for (auto v : m.vertices()) r.worldIds[p].push_back(g.pieces[p].worldId(v));
+  }
   for (size_t round = 0; round < record.rounds.size(); ++round) {
     const auto& groups = record.rounds[round];
     RefinementReplay::Round& out = r.rounds.emplace_back();
-    out.faces.resize(np);
-    out.worldIds.resize(np);
-    for (int p = 0; p < np; ++p) {
-      const TriMesh& m = g.pieces[p].mesh;
-      out.faces[p].reserve(m.n_faces());
-      for (auto f : m.faces()) {
-        std::array<int, 3> t{};
-        int k = 0;
-        for (auto v : m.fv_range(f)) t[k++] = v.idx();
-        out.faces[p].push_back(t);
-      }
-      out.worldIds[p].reserve(m.n_vertices());
-      for (auto v : m.vertices()) out.worldIds[p].push_back(g.pieces[p].worldId(v));
-    }
     std::vector<std::vector<HalfedgeHandle>> halfedges(groups.size());
     for (size_t k = 0; k < groups.size(); ++k)
       for (const auto& sp : groups[k]) {
@@ -489,7 +524,6 @@ RefinementReplay prepareReplay(const Garment& unrefined, const RefinementRecord&
       }
     }
   }
-  r.worldIds = nextId;
   return r;
 }
 
@@ -515,53 +549,20 @@ ReplayedRefinement replayOn(const RefinementReplay& replay, const Garment& drape
     }
     for (auto v : m.vertices()) pos[p].push_back(m.point(v));
   }
-  // splitPositions over arrays: the same sums in the same order, so the same bits.
-  std::vector<std::vector<Vec3d>> local(np);
-  std::vector<Vec3d> world(static_cast<size_t>(std::max(replay.worldIds, 0)));
-  std::vector<char> seen(world.size());
+  // The normals refineSupports starts from, by the same function, and each round's new
+  // vertices from the round's starting state by the same one: the same bits.
+  std::vector<std::vector<Vec3d>> normal = vertexNormals(pos, replay.faces, replay.worldIds);
+  std::vector<SplitPoint> fresh;
   for (const auto& round : replay.rounds) {
-    if (options.smooth) {
-      std::fill(seen.begin(), seen.end(), 0);
-      for (int p = 0; p < np; ++p) {
-        auto& ln = local[p];
-        ln.assign(pos[p].size(), Vec3d(0, 0, 0));
-        for (const auto& t : round.faces[p]) {
-          const Vec3d n = OpenMesh::cross(pos[p][t[1]] - pos[p][t[0]], pos[p][t[2]] - pos[p][t[0]]);
-          for (int i = 0; i < 3; ++i) ln[t[i]] += n;
-        }
-        const auto& ids = round.worldIds[p];
-        for (size_t v = 0; v < ids.size(); ++v) {
-          const int id = ids[v];
-          if (id < 0) continue;
-          if (!seen[id]) world[id] = ln[v], seen[id] = 1;
-          else world[id] += ln[v];
-        }
-      }
-    }
-    auto vertexNormal = [&](int p, int v) {
-      const int id = round.worldIds[p][v];
-      Vec3d n = id >= 0 ? (seen[id] ? world[id] : Vec3d(0, 0, 0)) : local[p][v];
-      const double l = n.norm();
-      return l > 0 ? Vec3d(n / l) : Vec3d(0, 0, 0);
-    };
-    // Every new vertex's position from the round's starting positions, then appended.
-    std::vector<Vec3d> fresh;
-    fresh.reserve(round.groups.size());
-    for (const auto& grp : round.groups) {
-      const Vec3d a = pos[grp.piece][grp.a], b = pos[grp.piece][grp.b];
-      const Vec3d mid = 0.5 * (a + b);
-      fresh.push_back(mid);
-      if (!options.smooth) continue;
-      const Vec3d na = vertexNormal(grp.piece, grp.a), nb = vertexNormal(grp.piece, grp.b);
-      Vec3d n = na + nb;
-      const double nl = n.norm();
-      if (!(nl > 1e-6)) continue;
-      n /= nl;
-      const Vec3d pn = mid - (OpenMesh::dot(b - a, na) * na + OpenMesh::dot(a - b, nb) * nb) / 8.0;
-      fresh.back() = mid + OpenMesh::dot(pn - mid, n) * n;
-    }
+    fresh.clear();
+    for (const auto& grp : round.groups)
+      fresh.push_back(splitPoint(pos[grp.piece][grp.a], pos[grp.piece][grp.b], normal[grp.piece][grp.a],
+                                 normal[grp.piece][grp.b], options.smooth));
     for (size_t k = 0; k < round.groups.size(); ++k)
-      for (int piece : round.groups[k].pieces) pos[piece].push_back(fresh[k]);
+      for (int piece : round.groups[k].pieces) {
+        pos[piece].push_back(fresh[k].position);
+        normal[piece].push_back(fresh[k].normal);
+      }
   }
   return r;
 }

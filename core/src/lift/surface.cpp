@@ -81,8 +81,14 @@ void updateSurfacePositions(SeamedSurface& s, const Garment& garment) {
 std::vector<Vec3d> averagedVertexNormals(const SeamedSurface& s) {
   std::vector<Vec3d> n(s.points.size(), Vec3d(0, 0, 0));
   for (const auto& t : s.triangles) {
-    const Vec3d c = OpenMesh::cross(s.points[t[1]] - s.points[t[0]], s.points[t[2]] - s.points[t[0]]);
-    for (int k = 0; k < 3; ++k) n[t[k]] += c;
+    Vec3d c = OpenMesh::cross(s.points[t[1]] - s.points[t[0]], s.points[t[2]] - s.points[t[0]]);
+    const double l = c.norm();
+    if (!(l > 0)) continue;
+    c /= l;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3d a = s.points[t[(k + 1) % 3]] - s.points[t[k]], b = s.points[t[(k + 2) % 3]] - s.points[t[k]];
+      n[t[k]] += std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b)) * c;
+    }
   }
   for (auto& v : n) {
     const double l = v.norm();

@@ -18,7 +18,9 @@
 //   h = 0 nodes must stay on it), and a new vertex is the edge midpoint displaced along
 //   the normal onto the cubic edge curve that the end points' vertex normals define (the
 //   edge curve of PN triangles, Vlachos et al. 2001), with normals taken on the merged
-//   surface so that both sides of a seam agree. This is an interpolating scheme, not
+//   surface so that both sides of a seam agree: the input's vertex normals, and at a new
+//   vertex the PN quadratic normal of the edge it split (not one of the refined facets,
+//   which would feed each round's bulges into the next). This is an interpolating scheme, not
 //   Loop's: measured on a 10 mm-faceted cylinder of radius 40 mm, Loop's edge stencil
 //   alone (3/8, 3/8, 1/8, 1/8, without its vertex rule) leaves the new vertices on the
 //   chords (radial error 0.32 mm, like the linear midpoint's 0.31 mm) because Loop is an
@@ -108,14 +110,16 @@ ReplayedRefinement replayRefinement(const Garment& unrefined, const RefinementRe
                                     const SupportRefinementOptions& options = {});
 
 /// A record's splits as plain data, for replaying it on many drapes (animation frames):
-/// per round, the faces and world ids the split positions' normals are taken from, and
+/// the unrefined faces and world ids the edge curves' normals start from, and per round
 /// each new vertex's edge. The connectivity a replay builds is the same on every drape;
 /// only its positions differ, so a drape's replay is a few passes over arrays instead of
 /// a garment copied and split again.
 struct RefinementReplay {
+  /// The unrefined garment's faces (per piece, in mesh order, face-vertex order) and world
+  /// ids (per piece, per vertex): the normals the edge curves start from.
+  std::vector<std::vector<std::array<int, 3>>> faces;
+  std::vector<std::vector<int>> worldIds;
   struct Round {
-    std::vector<std::vector<std::array<int, 3>>> faces;  ///< per piece, in mesh order, face-vertex order
-    std::vector<std::vector<int>> worldIds;              ///< per piece, per vertex at the round's start
     struct Group {
       int piece = -1, a = -1, b = -1;  ///< the edge the new vertex's position is taken from
       std::vector<int> pieces;         ///< each piece's copy of the new vertex, appended in this order
@@ -124,7 +128,6 @@ struct RefinementReplay {
   };
   std::vector<Round> rounds;
   std::vector<int> unrefinedVertices;  ///< per piece: vertex count before the first round
-  int worldIds = 0;                    ///< world ids in use after the last round (ids are < this)
   Status status;  ///< BadInput when a recorded edge is missing: not the garment refined
 };
 

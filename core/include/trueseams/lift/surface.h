@@ -52,10 +52,13 @@ SeamedSurface buildSeamedSurface(const Garment& garment);
 /// vertices and faces.
 void updateSurfacePositions(SeamedSurface& surface, const Garment& garment);
 
-/// Reference vertex normals N̄ of §7.1: the normalised sum of the incident triangles'
-/// area-weighted normals (the cross products), over the merged surface so that a seam
-/// vertex gets one normal from both pieces. A vertex with no non-degenerate incident
-/// triangle gets (0, 0, 1).
+/// Reference vertex normals N̄ of §7.1: the normalised sum of the incident triangles' unit
+/// normals weighted by their angles at the vertex, over the merged surface so that a seam
+/// vertex gets one normal from both pieces. Angles, not areas: at a cone of the drape (a
+/// flat-packed shirt's armpit, whose faces turn through more than a half sphere) the
+/// area-weighted normal followed whichever incident face the support refinement split
+/// least, 160° from another. A vertex with no non-degenerate incident triangle gets
+/// (0, 0, 1).
 std::vector<Vec3d> averagedVertexNormals(const SeamedSurface& surface);
 
 /// Smallest distance from a vertex to the line through its opposite edge, i.e. the
