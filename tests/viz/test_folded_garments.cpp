@@ -771,3 +771,28 @@ TEST_CASE("the 5 mm shirt's shoulder points and armpits lift clean, with the lay
   CHECK(pairs[0] == 0);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("the GarmentCode-layout shirt meshed as coarsely as a simulator leaves it lifts clean at its armpits",
+          "[lift][validate][slow]") {
+  // GarmentCode's own drapes are coarse (its skirt in ../shared/data: 49 mm edges). At 35,
+  // 40 and 45 mm this shirt lifted with 167, 177 and 427 crossing pairs at an armpit, where
+  // the support refinement bent its own normals round by round (lift/support_refinement.h).
+  for (const double edge : {35.0, 45.0}) {
+    CAPTURE(edge);
+    const std::string dir = tempFolder("shirt_coarse");
+    ShirtOptions so;
+    so.edgeLength = edge;
+    const Job job = shirtJob(dir, so);
+    FoldedCase f{job, prepareFabric(job, {}), {}};
+    INFO(f.prepared.status.message);
+    REQUIRE(f.prepared.status.ok());
+    f.lifted = liftFabric(f.prepared);
+    REQUIRE(f.lifted.status.ok());
+    const validate::ValidationResult r = validateOutput(f, job.plan.fabrics.at(0).thickness, 20, true);
+    REQUIRE(r.status.ok());
+    CHECK(r.intersectingPairs == 0);
+    CHECK(r.threadFabricCrossings == 0);
+    CHECK(r.threadThreadCrossings == 0);
+    std::filesystem::remove_all(dir);
+  }
+}
