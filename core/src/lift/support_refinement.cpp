@@ -151,22 +151,34 @@ std::vector<std::vector<Vec3d>> vertexNormals(const std::vector<std::vector<Vec3
   return local;
 }
 
-/// The arrays vertexNormals reads, of a garment as it is.
-std::vector<std::vector<Vec3d>> vertexNormals(const Garment& g) {
+/// A garment's faces (per piece, in mesh order, face-vertex order) and world ids (per
+/// piece, per vertex): what vertexNormals reads besides the positions.
+void meshArrays(const Garment& g, std::vector<std::vector<std::array<int, 3>>>& faces, std::vector<std::vector<int>>& ids) {
   const size_t np = g.pieces.size();
-  std::vector<std::vector<Vec3d>> positions(np);
-  std::vector<std::vector<std::array<int, 3>>> faces(np);
-  std::vector<std::vector<int>> ids(np);
+  faces.assign(np, {});
+  ids.assign(np, {});
   for (size_t p = 0; p < np; ++p) {
     const TriMesh& m = g.pieces[p].mesh;
-    for (auto v : m.vertices()) positions[p].push_back(m.point(v)), ids[p].push_back(g.pieces[p].worldId(v));
+    faces[p].reserve(m.n_faces());
     for (auto f : m.faces()) {
       std::array<int, 3> t{};
       int k = 0;
       for (auto v : m.fv_range(f)) t[k++] = v.idx();
       faces[p].push_back(t);
     }
+    ids[p].reserve(m.n_vertices());
+    for (auto v : m.vertices()) ids[p].push_back(g.pieces[p].worldId(v));
   }
+}
+
+/// vertexNormals of a garment as it is.
+std::vector<std::vector<Vec3d>> vertexNormals(const Garment& g) {
+  std::vector<std::vector<Vec3d>> positions(g.pieces.size());
+  for (size_t p = 0; p < g.pieces.size(); ++p)
+    for (auto v : g.pieces[p].mesh.vertices()) positions[p].push_back(g.pieces[p].mesh.point(v));
+  std::vector<std::vector<std::array<int, 3>>> faces;
+  std::vector<std::vector<int>> ids;
+  meshArrays(g, faces, ids);
   return vertexNormals(positions, faces, ids);
 }
 
@@ -473,20 +485,7 @@ RefinementReplay prepareReplay(const Garment& unrefined, const RefinementRecord&
   int nextId = 0;
   for (const auto& piece : g.pieces)
     for (auto v : piece.mesh.vertices()) nextId = std::max(nextId, piece.worldId(v) + 1);
-  r.faces.resize(np);
-  r.worldIds.resize(np);
-  for (int p = 0; p < np; ++p) {
-    const TriMesh& m = g.pieces[p].mesh;
-    r.faces[p].reserve(m.n_faces());
-    for (auto f : m.faces()) {
-      std::array<int, 3> t{};
-      int k = 0;
-      for (auto v : m.fv_range(f)) t[k++] = v.idx();
-      r.faces[p].push_back(t);
-    }
-    r.worldIds[p].reserve(m.n_vertices());
-    for (auto v : m.vertices()) r.worldIds[p].push_back(g.pieces[p].worldId(v));
-  }
+  meshArrays(g, r.faces, r.worldIds);
   for (size_t round = 0; round < record.rounds.size(); ++round) {
     const auto& groups = record.rounds[round];
     RefinementReplay::Round& out = r.rounds.emplace_back();
