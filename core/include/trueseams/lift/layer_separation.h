@@ -36,7 +36,7 @@ struct LayerSeparationOptions {
   /// normal by more than this angle (radians; default 30°), with the triangles around it.
   /// At 60° some folds of the flat-packed shirts near a shoulder point or an armhole went
   /// unseen: the 15 mm shirt kept 1 pair, the sweatshirt meshed at 20 mm 9, at 45 mm 6
-  /// (at 30° the tested triangles are 3-4x as many; the separation took 0.4-2.6 s on them).
+  /// (measured at 29°: 3-4x as many triangles tested, the separation taking 0.4-2.6 s).
   double leaning = 0.5235987755982988;
   /// Widths tried for the blend back into the field around a place, in fabric rings
   /// (neighbour steps; at 1 mm resolution about mm).
