@@ -430,6 +430,15 @@ class Sewing {
       op.figures.normals[s] = seamline::optimizeSeamlineNormals(side, std::max(inside[s], outside[s]), opt_.normals);
       if (!op.figures.normals[s].status.ok()) return fail("side " + std::string(1, "AB"[s]) + ": " + op.figures.normals[s].status.message);
     }
+    for (int s = 0; s < sides; ++s) {
+      const seamline::NormalResult& n = op.figures.normals[s];
+      if (n.angleFactor > opt_.normals.angleFactor)
+        op.warnings.push_back(where + " (" + ro.op.name + "): side " + "AB"[s] + ", a closed seamline of " +
+                              mm(op.seamline.sides[s].length()) + " mm, turns its normals at up to " + mm(n.angleFactor) +
+                              " d/μ (Eq. 10 asks " + mm(opt_.normals.angleFactor) + " d/μ, which would need a loop of " +
+                              mm(2 * M_PI * std::max(inside[s], outside[s]) / opt_.normals.angleFactor) +
+                              " mm for its capture of " + mm(std::max(inside[s], outside[s])) + " mm): its capture lines come closer to crossing than the paper's margin");
+    }
     op.capturesAllOutside = allOut;
     const std::array<std::vector<char>, 2> goesOn = handovers(op.seamline);
     for (int attempt = 0;; ++attempt) {

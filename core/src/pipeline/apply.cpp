@@ -742,6 +742,7 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                                      {"worst_reference_violation_rad", n.worstReferenceViolation},
                                      {"worst_violation_rad", n.worstViolation},
                                      {"max_deviation_rad", n.maxDeviation},
+                                     {"angle_factor", n.angleFactor},
                                      {"iterations", n.iterations}}}});
       }
       const auto& ro = pf.resolved.operations[op.operation];

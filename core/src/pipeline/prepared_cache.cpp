@@ -321,7 +321,7 @@ void serialize(A& a, seamline::Seamline& x) { fields(a, x.sides, x.sideCount); }
 template <class A>
 void serialize(A& a, seamline::NormalResult& x) {
   fields(a, x.status, x.constraints, x.violatedByReference, x.worstReferenceViolation, x.worstViolation, x.maxDeviation,
-         x.iterations, x.evaluations, x.worstVertex);
+         x.angleFactor, x.iterations, x.evaluations, x.worstVertex);
 }
 template <class A>
 void serialize(A& a, fold::OperationFigures& x) {
@@ -472,6 +472,7 @@ std::string preparedOptionsTag(const ApplyOptions& o) {
   put("sew.heightmap_smoothness", sw.heightmap.smoothness);
   put("sew.clearance", sw.clearanceFraction);
   put("sew.normals.angle_factor", sw.normals.angleFactor);
+  put("sew.normals.closed_angle_factor", sw.normals.closedAngleFactor);
   put("sew.normals.tolerance", sw.normals.tolerance);
   put("sew.normals.iterations", sw.normals.maxIterations);
   put("sew.normals.evaluations", sw.normals.maxInnerEvaluations);

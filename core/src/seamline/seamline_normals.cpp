@@ -120,6 +120,7 @@ NormalResult optimizeSeamlineNormals(SeamlineSide& side, double captureDistance,
                    "invalid seamline NormalOptions");
   TRUESEAMS_ASSERT(captureDistance > 0, "seamline capture distance must be > 0");
   NormalResult r;
+  r.angleFactor = options.angleFactor;
   const std::vector<Vec2d> reference = averagedNormals(side);
   std::vector<Vec2d> result = reference;
   for (size_t c = 0; c + 1 < side.chunkStart.size(); ++c) {
@@ -151,17 +152,32 @@ NormalResult optimizeSeamlineNormals(SeamlineSide& side, double captureDistance,
       const double a0 = std::atan2(reference[firstVertex][1], reference[firstVertex][0]);
       const double end = prev + wrapAngle(a0 - prev);  // φ̄_0 reached again after the loop
       p.winding = std::round((end - p.ref[0]) / (2 * M_PI)) * 2 * M_PI;
-      double budget = 0;
-      for (double t : p.theta) budget += t;
-      if (budget < std::abs(p.winding) - 1e-9) {
-        char msg[256];
-        std::snprintf(msg, sizeof msg,
-                      "closed seamline of %.4g mm is too short for its capture distance of %.4g mm: capture lines "
-                      "would cross (Eq. 10 needs a loop of at least %.4g mm)",
-                      side.length(), captureDistance, 4 * M_PI * captureDistance / (2 * options.angleFactor));
-        r.status = Status::failure(ExitCode::BadInput, msg);
-        r.worstVertex = firstVertex;
-        return r;
+      double length = 0;
+      for (int i = 0; i < n; ++i) length += (side.points[firstVertex + i + 1] - side.points[firstVertex + i]).norm();
+      // The factor whose budget Σ θ_max is exactly the winding. A loop cannot turn its
+      // normals less than it turns itself: where Eq. 10's 0.5 leaves too little, the side
+      // turns them faster, up to closedAngleFactor; A.1 keeps its capture lines from
+      // crossing within μ_max for any factor below 1 (a circle of radius μ_max is 1).
+      const double need = std::isfinite(captureDistance) && length > 0 ? std::abs(p.winding) * captureDistance / length
+                                                                        : (p.winding != 0 ? HUGE_VAL : 0.0);
+      if (need > options.angleFactor * (1 - 1e-9)) {
+        if (!(need < options.closedAngleFactor)) {
+          char msg[320];
+          std::snprintf(msg, sizeof msg,
+                        "closed seamline of %.4g mm is too short for its capture distance of %.4g mm: capture lines "
+                        "would cross (Eq. 10 needs a loop of at least %.4g mm; %.4g mm with the factor %.3g a closed "
+                        "side may turn at)",
+                        side.length(), captureDistance, 4 * M_PI * captureDistance / (2 * options.angleFactor),
+                        2 * M_PI * captureDistance / options.closedAngleFactor, options.closedAngleFactor);
+          r.status = Status::failure(ExitCode::BadInput, msg);
+          r.worstVertex = firstVertex;
+          side.normals = std::move(result);  // the chunks before, optimised; this one's N̄
+          return r;
+        }
+        // A fifth more than the winding takes, so that the normals need not turn evenly.
+        const double factor = std::min(options.closedAngleFactor, 1.2 * need);
+        for (double& t : p.theta) t *= factor / options.angleFactor;
+        r.angleFactor = std::max(r.angleFactor, factor);
       }
     }
     p.lambda.assign(2 * p.theta.size(), 0.0);
@@ -219,7 +235,6 @@ NormalResult optimizeSeamlineNormals(SeamlineSide& side, double captureDistance,
     std::snprintf(msg, sizeof msg, "seamline normals: worst constraint violated by %.3g rad after %d iterations",
                   r.worstViolation, r.iterations);
     r.status = Status::failure(ExitCode::NotConverged, msg);
-    return r;
   }
   side.normals = std::move(result);
   return r;

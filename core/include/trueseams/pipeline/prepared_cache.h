@@ -24,7 +24,7 @@ namespace trueseams {
 
 /// Bumped whenever a serialised struct gains, loses or reorders a field: a cache of
 /// another format version is rebuilt.
-constexpr unsigned kPreparedCacheFormat = 8;  // 2: ChunkRef::edge; 3: SeamlineSide::extendAtHandovers; 4: patternOptimization; 5: Thread::layerThickness; 6: PreparedFabric::threadSupports; 7: ThreadPoint::repeat; 8: refined supports from the edge curves' normals
+constexpr unsigned kPreparedCacheFormat = 9;  // 2: ChunkRef::edge; 3: SeamlineSide::extendAtHandovers; 4: patternOptimization; 5: Thread::layerThickness; 6: PreparedFabric::threadSupports; 7: ThreadPoint::repeat; 8: refined supports from the edge curves' normals; 9: NormalResult::angleFactor
 
 /// What prepareFabric's result depends on. Two keys are equal exactly when the cached 2D
 /// work may be reused.

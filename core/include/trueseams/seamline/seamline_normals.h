@@ -12,13 +12,15 @@
 // subproblems nlopt's L-BFGS minimises; gradients are sparse (a chain). A closed side
 // (a whole loop) also constrains its last vertex against its first, with the winding
 // of its normals (±2π) added: it is feasible only when Σ θ_max >= 2π, i.e. when the loop
-// is at least 4π μ_max long.
+// is at least 4π μ_max long. A shorter loop (a 400 mm neckline with a 40 mm capture) turns
+// its normals faster, at up to NormalOptions::closedAngleFactor: A.1 keeps capture lines
+// from crossing within μ_max at any factor below 1; the 0.5 is a margin against crammed
+// fabric that a loop cannot keep, its normals having to turn as much as it does.
 //
 // Pinned normals (SeamlineSide::pinned) are kept as given: the fold stage pins a side's
-// normal where it ends on an earlier seam, along that seam (§6.1's continuity across a
-// previous seam, for the ends of sides); the optimisation turns the neighbours towards it
-// within the bounds. A chunk transition's shared normal with the rotation R of §6.1 is not
-// built yet: each chunk is optimised on its own.
+// normal where it ends on an earlier seam, along that seam, and gives two chunks that meet
+// their shared normal (§6.1, fold/sew.cpp); the optimisation turns the neighbours towards
+// it within the bounds, each chunk on its own.
 #include <string>
 #include <vector>
 
@@ -30,6 +32,11 @@ namespace seamline {
 
 struct NormalOptions {
   double angleFactor = 0.5;   ///< the 0.5 of Eq. 10 (dimensionless, > 0)
+  /// A closed side that angleFactor's budget cannot turn through its winding (a loop shorter
+  /// than 2π μ_max / angleFactor) is solved with 1.2 times the factor that budget needs, at
+  /// most this; one that needs this much or more is refused (dimensionless, < 1 keeps its
+  /// capture lines from crossing within μ_max, A.1).
+  double closedAngleFactor = 0.9;
   double tolerance = 1e-6;    ///< allowed violation of a constraint, radians (> 0)
   int maxIterations = 50;     ///< augmented Lagrangian outer iterations (>= 1)
   int maxInnerEvaluations = 4000;  ///< L-BFGS evaluations per outer iteration
@@ -42,6 +49,9 @@ struct NormalResult {
   double worstReferenceViolation = 0;  ///< max(0, angle − θ_max) of N̄, radians
   double worstViolation = 0;  ///< the same after optimisation, radians
   double maxDeviation = 0;    ///< largest angle between an optimised normal and its N̄, radians
+  /// Eq. 10's factor the side was solved with: NormalOptions::angleFactor, or more for a
+  /// closed side too short for it (NormalOptions::closedAngleFactor).
+  double angleFactor = 0;
   int iterations = 0;         ///< outer iterations over all chunks
   int evaluations = 0;        ///< objective evaluations over all chunks
   /// Where the worst violation (or the infeasibility) is: vertex index on the side.
