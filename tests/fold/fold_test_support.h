@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -34,6 +35,9 @@ struct FoldCase {
   std::string foldVariation;
   bool laterSeam = false;        ///< asymmetric_curved: the band sewn across the curved seam (§6.2)
   bool optimizePattern = true;   ///< ApplyOptions::optimizePattern
+  /// ISO 4915 stitch type of each of the fixture's own operations, in plan order; empty:
+  /// the fixture plan's (301).
+  std::vector<int> stitchTypes;
 };
 
 /// The job of `c`, written to files and loaded as `trueseams apply` loads it.
@@ -60,6 +64,8 @@ inline Job foldCaseJob(const FoldCase& c) {
     op.stitchLength *= c.scale;
     op.threadThickness = 0.2 * c.scale;
   }
+  REQUIRE(c.stitchTypes.size() <= plan.operations.size());
+  for (size_t k = 0; k < c.stitchTypes.size(); ++k) plan.operations[k].stitchType = c.stitchTypes[k];
   if (!c.hemType.empty()) addTwoPanelHem(plan, c.hemType, c.hemVariation, c.allowance * c.scale, c.scale);
   if (!c.foldVariation.empty()) addTwoPanelFold(plan, c.foldVariation, c.scale);
   REQUIRE(writeFileAtomic(dir + "/" + c.fixture + ".json", planToJson(plan, dir)).ok());
@@ -87,6 +93,22 @@ inline FoldedCase sewCase(const FoldCase& c) {
   INFO(f.lifted.status.message);
   REQUIRE(f.lifted.status.ok());
   return f;
+}
+
+/// Fabric nodes lost or duplicated by the sewing: mesh slots that no global node id, or
+/// more than one, maps to, plus the difference between the meshes' node count and the
+/// sewing's own (0 when each node is in the output exactly once).
+inline long nodesLostOrDuplicated(const PreparedFabric& pf) {
+  size_t nodes = 0;
+  for (const auto& m : pf.fabric) nodes += m.positions.size();
+  std::vector<int> seen(nodes, 0);
+  long bad = std::labs(static_cast<long>(nodes) - pf.sewing.nodesAfter) + std::labs(static_cast<long>(pf.nodes.size()) - static_cast<long>(nodes));
+  for (size_t g = 0; g < pf.sewing.nodeMesh.size(); ++g) {
+    const size_t slot = static_cast<size_t>(pf.nodeOffset[pf.sewing.nodeMesh[g]] + pf.sewing.nodeLocal[g]);
+    if (slot < nodes) ++seen[slot];
+    else ++bad;
+  }
+  return bad + static_cast<long>(nodes) - std::count(seen.begin(), seen.end(), 1);
 }
 
 /// The output as one triangle list over lifted positions.

@@ -216,9 +216,7 @@ TEST_CASE("no fabric node is lost or duplicated, and every one is supported", "[
   CHECK(pf.nodes.size() == nodes);
   CHECK(f.lifted.positions.size() == nodes);
   // Every global node id maps to one mesh slot and every slot is mapped once.
-  std::vector<int> seen(nodes, 0);
-  for (size_t g = 0; g < pf.sewing.nodeMesh.size(); ++g) ++seen[pf.nodeOffset[pf.sewing.nodeMesh[g]] + pf.sewing.nodeLocal[g]];
-  CHECK(std::count(seen.begin(), seen.end(), 1) == static_cast<long>(nodes));
+  CHECK(nodesLostOrDuplicated(pf) == 0);
   for (const auto& s : pf.nodes) {
     REQUIRE(s.piece >= 0);
     REQUIRE(s.face >= 0);

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <map>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -129,20 +130,73 @@ TEST_CASE("a fabric too thick for its allowance is refused naming the seam and t
   CHECK_THAT(pf.status.message, Catch::Contains("too short to hook"));
 }
 
-TEST_CASE("the paper's fixtures fold without self-intersections on every shape", "[fold][validate][slow]") {
+TEST_CASE("the paper's fixtures fold without self-intersections on every shape at 0.3, 1 and 2 mm", "[fold][validate][slow]") {
   for (const std::string fixture : {"t_shape", "tube", "asymmetric_curved", "collar"})
     for (FixtureShape shape : {FixtureShape::Flat, FixtureShape::Cylinder, FixtureShape::SphereCap})
-      for (double t : {0.3, 1.0}) {
+      for (double t : {0.3, 1.0, 2.0}) {
         FoldCase c;
         c.fixture = fixture;
         c.shape = shape;
         c.thickness = t;
+        // At 2 mm the neck seam's allowance turns under the collar's four layers: 10 mm is
+        // refused (it needs 16.89 mm), and with 17 mm the 400 mm neckline turns its normals
+        // at 0.75 d/μ for its 40 mm capture (seamline_normals.h).
+        if (fixture == "collar" && t >= 2) c.allowance = 17;
         INFO(fixture << " shape " << static_cast<int>(shape) << " at " << t << " mm");
         const FoldedCase f = sewCase(c);
+        CHECK(nodesLostOrDuplicated(f.prepared) == 0);
         const validate::ValidationResult r = validateOutput(f, t);
         REQUIRE(r.status.ok());
         CHECK(r.intersectingPairs == 0);
       }
+}
+
+TEST_CASE("the T shape's six SSa 1.01 assemblies of Fig. 13, chainstitched (401) and lockstitched (301), fold and stitch "
+          "clean on every shape at 0.3, 1 and 2 mm",
+          "[fold][validate][stitch][slow]") {
+  // Fig. 13 chainstitches seam 1 with 101 and zig-zags seam 2 with 304; of those our tables
+  // sew 101 on the pressed variations only (its loops reach across wider than an open
+  // seam's ditch) and 304 on no SSa variation (docs/stitch-types.md): two-thread
+  // chainstitch and lockstitch stand in for them.
+  const std::vector<std::string> variations = {"open/inside",   "open/outside",   "side-a/inside",
+                                               "side-a/outside", "side-b/inside", "side-b/outside"};
+  std::map<std::string, Vec3d> signature;  // variation at 1 mm, flat -> mean output position
+  for (FixtureShape shape : {FixtureShape::Flat, FixtureShape::Cylinder, FixtureShape::SphereCap})
+    for (double t : {0.3, 1.0, 2.0})
+      for (const std::string& variation : variations) {
+        FoldCase c;
+        c.fixture = "t_shape";
+        c.shape = shape;
+        c.thickness = t;
+        c.variation = variation;
+        c.stitchTypes = {401, 301};
+        // Pressed to one side at 2 mm, seam 1's stack takes 10.14 mm of seam 2's allowance.
+        if (t >= 2) c.allowance = 14;
+        INFO(variation << ", shape " << static_cast<int>(shape) << " at " << t << " mm");
+        const FoldedCase f = sewCase(c);
+        CHECK(nodesLostOrDuplicated(f.prepared) == 0);
+        REQUIRE(f.prepared.stitching.operations.size() == 2);
+        const validate::ValidationResult r = validateOutput(f, t, 20, true);
+        REQUIRE(r.status.ok());
+        CHECK(r.intersectingPairs == 0);
+        CHECK(r.degenerateFaces == 0);
+        CHECK(r.threadPolylines > 0);
+        CHECK(r.threadFabricCrossings == 0);
+        CHECK(r.threadThreadCrossings == 0);
+        if (shape == FixtureShape::Flat && t == 1.0) {
+          Vec3d mean(0, 0, 0);
+          for (const auto& p : f.lifted.positions) mean += p;
+          signature[variation] = mean / static_cast<double>(f.lifted.positions.size());
+        }
+      }
+  // Six different constructions (Fig. 13: "strikingly different"): the allowances lie
+  // towards A, B or both (x) and inside or outside (z).
+  REQUIRE(signature.size() == 6);
+  for (auto a = signature.begin(); a != signature.end(); ++a)
+    for (auto b = std::next(a); b != signature.end(); ++b) {
+      INFO(a->first << " against " << b->first << ": mean positions " << (a->second - b->second).norm() << " mm apart");
+      CHECK((a->second - b->second).norm() > 0.05);
+    }
 }
 
 TEST_CASE("the asymmetric curved seam crossed by a later band folds clean on every shape at 0.3, 1 and 2 mm, its "
@@ -151,7 +205,6 @@ TEST_CASE("the asymmetric curved seam crossed by a later band folds clean on eve
   for (FixtureShape shape : {FixtureShape::Flat, FixtureShape::Cylinder, FixtureShape::SphereCap})
     for (double t : {0.3, 1.0, 2.0})
       for (bool optimize : {true, false}) {
-        if (!optimize && shape != FixtureShape::Flat) continue;
         FoldCase c;
         c.fixture = "asymmetric_curved";
         c.laterSeam = true;
@@ -398,19 +451,46 @@ TEST_CASE("a bound seam whose binding side is a whole piece is refused at once, 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("the collar's three construction orders of Fig. 15 give three different collars, all clean",
+TEST_CASE("the collar's three construction orders of Fig. 15 give three different collars, all clean on every shape at "
+          "0.3, 1 and 2 mm",
           "[fold][validate][slow]") {
   // Fig. 15, left to right: sewing to itself, folding, sewing to the body (the fixture's
   // order); folding first; folding last. Folding before the self seam sews the folded
   // collar's two layers together, so the self seam's allowances are two layers each and
   // stand open at the top edge: bulky there. Folding after it wraps the allowances round
   // the top edge with the collar.
+  const std::vector<std::array<int, 3>> orders = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}};
+  // Each order on every shape at 0.3, 1 and 2 mm (2 mm with the 17 mm allowance its neck
+  // seam needs): clean, no node lost.
+  for (FixtureShape shape : {FixtureShape::Flat, FixtureShape::Cylinder, FixtureShape::SphereCap})
+    for (double t : {0.3, 1.0, 2.0}) {
+      FoldCase c;
+      c.fixture = "collar";
+      c.shape = shape;
+      c.thickness = t;
+      if (t >= 2) c.allowance = 17;
+      const Job base = foldCaseJob(c);
+      for (const auto& order : orders) {
+        FoldedCase f{base, {}, {}};
+        f.job.resolved.operations.clear();
+        for (int k : order) f.job.resolved.operations.push_back(base.resolved.operations[k]);
+        INFO("order " << order[0] << order[1] << order[2] << ", shape " << static_cast<int>(shape) << " at " << t << " mm");
+        f.prepared = prepareFabric(f.job);
+        INFO(f.prepared.status.message);
+        REQUIRE(f.prepared.status.ok());
+        CHECK(nodesLostOrDuplicated(f.prepared) == 0);
+        f.lifted = liftFabric(f.prepared);
+        REQUIRE(f.lifted.status.ok());
+        const validate::ValidationResult r = validateOutput(f, t);
+        REQUIRE(r.status.ok());
+        CHECK(r.intersectingPairs == 0);
+      }
+    }
   FoldCase c;
   c.fixture = "collar";
   c.thickness = 0.5;
   const Job base = foldCaseJob(c);
   REQUIRE(base.resolved.operations.size() == 3);
-  const std::vector<std::array<int, 3>> orders = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}};
   std::vector<std::vector<int>> layers;
   std::vector<int> topNodes;
   for (const auto& order : orders) {
