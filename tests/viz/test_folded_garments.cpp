@@ -225,21 +225,26 @@ TEST_CASE("the asymmetric curved seam crossed by a later band folds clean on eve
       }
 }
 
-TEST_CASE("the round bag (base on a cyclic two-chunk seam, eased 3%; top hemmed all round) folds clean at 0.3, 1 and 2 mm",
+TEST_CASE("the round bag (base on a cyclic two-chunk seam, eased 3%; top hemmed all round) folds clean at 0.3, 1 and 2 mm, "
+          "its walls straight or bulged",
           "[fold][validate][slow]") {
-  for (double t : {0.3, 1.0, 2.0}) {
-    FoldCase c;
-    c.fixture = "bag";
-    c.thickness = t;
-    INFO("bag at " << t << " mm");
-    const FoldedCase f = sewCase(c);
-    REQUIRE(f.prepared.sewing.operations.size() == 4);
-    CHECK(f.prepared.sewing.operations[2].seamline.sides[0].chunkStart.size() == 3);  // two chunks a side
-    CHECK(f.prepared.sewing.operations[3].seamline.sides[0].chunkStart.size() == 3);
-    const validate::ValidationResult r = validateOutput(f, t);
-    REQUIRE(r.status.ok());
-    CHECK(r.intersectingPairs == 0);
-  }
+  // The bag is round in 3D as built (a prism); its sphere-cap shape bulges the walls by 4 %.
+  for (FixtureShape shape : {FixtureShape::Flat, FixtureShape::SphereCap})
+    for (double t : {0.3, 1.0, 2.0}) {
+      FoldCase c;
+      c.fixture = "bag";
+      c.shape = shape;
+      c.thickness = t;
+      INFO("bag, shape " << static_cast<int>(shape) << ", at " << t << " mm");
+      const FoldedCase f = sewCase(c);
+      CHECK(nodesLostOrDuplicated(f.prepared) == 0);
+      REQUIRE(f.prepared.sewing.operations.size() == 4);
+      CHECK(f.prepared.sewing.operations[2].seamline.sides[0].chunkStart.size() == 3);  // two chunks a side
+      CHECK(f.prepared.sewing.operations[3].seamline.sides[0].chunkStart.size() == 3);
+      const validate::ValidationResult r = validateOutput(f, t);
+      REQUIRE(r.status.ok());
+      CHECK(r.intersectingPairs == 0);
+    }
 }
 
 TEST_CASE("the GarmentCode skirt with its hems folds without self-intersections at 0.3, 1 and 2 mm",
