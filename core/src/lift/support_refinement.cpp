@@ -114,6 +114,11 @@ struct Instance {
   EdgeHandle edge;
 };
 
+struct KeyedInstance {
+  long long key;  ///< edgeKey of the edge's world ids
+  Instance inst;
+};
+
 
 
 /// Vertex normals of an unrefined garment, per piece and vertex: the incident faces'
@@ -304,8 +309,10 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
   std::vector<std::vector<Vec3d>> normal = vertexNormals(g);
   bool converged = false;
   for (int round = 0; round < o.maxRounds; ++round) {
-    // Surface edges by world id pair: the copies of one seam edge on every piece.
-    std::unordered_map<long long, std::vector<Instance>> byWorld;
+    // Surface edges by world id pair: the copies of one seam edge on every piece, sorted by
+    // the pair (stable: pieces, then edges, ascending within one), a run per surface edge.
+    // (A hash map of vectors here took 4 % of a whole skirt's apply.)
+    std::vector<KeyedInstance> byWorld;
     for (int p = 0; p < np; ++p) {
       const Piece& piece = g.pieces[p];
       for (auto e : piece.mesh.edges()) {
@@ -313,16 +320,18 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
         const auto h = piece.mesh.halfedge_handle(e, 0);
         const int a = piece.worldId(piece.mesh.from_vertex_handle(h));
         const int b = piece.worldId(piece.mesh.to_vertex_handle(h));
-        if (a >= 0 && b >= 0) byWorld[edgeKey(a, b)].push_back({p, e});
+        if (a >= 0 && b >= 0) byWorld.push_back({edgeKey(a, b), {p, e}});
       }
     }
+    std::stable_sort(byWorld.begin(), byWorld.end(),
+                     [](const KeyedInstance& x, const KeyedInstance& y) { return x.key < y.key; });
+    std::vector<char> taken(byWorld.size(), 0);  // per run, at its first entry
     struct Group {
       std::vector<Instance> inst;
       double length;
       Vec3d world, normal;
     };
     std::vector<Group> groups;
-    std::unordered_map<long long, char> taken;
     for (int p = 0; p < np; ++p) {
       if (segs[p].empty()) continue;
       const Piece& piece = g.pieces[p];
@@ -338,9 +347,12 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
         Group grp;
         if (a >= 0 && b >= 0) {
           const long long key = edgeKey(a, b);
-          if (taken.count(key)) continue;
-          taken[key] = 1;
-          grp.inst = byWorld[key];
+          const auto run = std::equal_range(byWorld.begin(), byWorld.end(), KeyedInstance{key, {}},
+                                            [](const KeyedInstance& x, const KeyedInstance& y) { return x.key < y.key; });
+          char& done = taken[static_cast<size_t>(run.first - byWorld.begin())];
+          if (done) continue;
+          done = 1;
+          for (auto it = run.first; it != run.second; ++it) grp.inst.push_back(it->inst);
         } else {
           grp.inst = {{p, e}};
         }
