@@ -36,41 +36,56 @@ SupportLocator::SupportLocator(const Piece& piece, int pieceIndex,
   cell_ = std::max({meanEdge * 2, ext[0] / 512, ext[1] / 512, 1e-300});
   nx_ = std::max(1, static_cast<int>(std::ceil(ext[0] / cell_)) + 1);
   ny_ = std::max(1, static_cast<int>(std::ceil(ext[1] / cell_)) + 1);
-  faceCells_.assign(static_cast<size_t>(nx_) * ny_, {});
-  edgeCells_.assign(static_cast<size_t>(nx_) * ny_, {});
+  const size_t cells = static_cast<size_t>(nx_) * ny_;
   auto cellRange = [&](Vec2d a, Vec2d b, int& x0, int& x1, int& y0, int& y1) {
     x0 = std::clamp(static_cast<int>((a[0] - lo_[0]) / cell_), 0, nx_ - 1);
     x1 = std::clamp(static_cast<int>((b[0] - lo_[0]) / cell_), 0, nx_ - 1);
     y0 = std::clamp(static_cast<int>((a[1] - lo_[1]) / cell_), 0, ny_ - 1);
     y1 = std::clamp(static_cast<int>((b[1] - lo_[1]) / cell_), 0, ny_ - 1);
   };
-  for (size_t f = 0; f < faces_.size(); ++f) {
-    Vec2d a = pts_[faces_[f][0]], b = a;
-    for (int k = 1; k < 3; ++k) {
-      a.minimize(pts_[faces_[f][k]]);
-      b.maximize(pts_[faces_[f][k]]);
-    }
-    int x0, x1, y0, y1;
-    cellRange(a, b, x0, x1, y0, y1);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x) faceCells_[static_cast<size_t>(y) * nx_ + x].push_back(static_cast<int>(f));
-  }
+  // Counted, then filled: one array per kind instead of a vector per cell (the locator is
+  // built for every piece by several stages; its allocations were most of its cost).
+  auto bucket = [&](size_t items, auto&& box, std::vector<int>& start, std::vector<int>& index) {
+    auto forCells = [&](size_t i, auto&& visit) {
+      Vec2d a, b;
+      box(i, a, b);
+      int x0, x1, y0, y1;
+      cellRange(a, b, x0, x1, y0, y1);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) visit(static_cast<size_t>(y) * nx_ + x);
+    };
+    start.assign(cells + 1, 0);
+    for (size_t i = 0; i < items; ++i) forCells(i, [&](size_t c) { ++start[c + 1]; });
+    for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    index.resize(static_cast<size_t>(start[cells]));
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < items; ++i) forCells(i, [&](size_t c) { index[static_cast<size_t>(fill[c]++)] = static_cast<int>(i); });
+  };
+  bucket(
+      faces_.size(),
+      [&](size_t f, Vec2d& a, Vec2d& b) {
+        a = b = pts_[faces_[f][0]];
+        for (int k = 1; k < 3; ++k) {
+          a.minimize(pts_[faces_[f][k]]);
+          b.maximize(pts_[faces_[f][k]]);
+        }
+      },
+      faceStart_, faceCells_);
   for (auto h : piece.mesh.halfedges()) {
     if (!piece.mesh.is_boundary(h)) continue;
     const auto opp = piece.mesh.opposite_halfedge_handle(h);
     const auto f = piece.mesh.face_handle(opp);
     if (!f.is_valid()) continue;
-    BoundaryEdge e{piece.mesh.from_vertex_handle(h).idx(), piece.mesh.to_vertex_handle(h).idx(), f.idx()};
-    Vec2d a = pts_[e.a], b = a;
-    a.minimize(pts_[e.b]);
-    b.maximize(pts_[e.b]);
-    int x0, x1, y0, y1;
-    cellRange(a, b, x0, x1, y0, y1);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        edgeCells_[static_cast<size_t>(y) * nx_ + x].push_back(static_cast<int>(bEdges_.size()));
-    bEdges_.push_back(e);
+    bEdges_.push_back({piece.mesh.from_vertex_handle(h).idx(), piece.mesh.to_vertex_handle(h).idx(), f.idx()});
   }
+  bucket(
+      bEdges_.size(),
+      [&](size_t e, Vec2d& a, Vec2d& b) {
+        a = b = pts_[bEdges_[e].a];
+        a.minimize(pts_[bEdges_[e].b]);
+        b.maximize(pts_[bEdges_[e].b]);
+      },
+      edgeStart_, edgeCells_);
   if (fold_) {
     // The piece lies on one side of its fold line: find which from its area centroid.
     const Vec2d a = (*fold_)[0], d = (*fold_)[1] - a;
@@ -103,7 +118,9 @@ NodeSupport SupportLocator::locateOnPiece(const Vec2d& p) const {
   if (cx >= 0 && cy >= 0 && cx < nx_ && cy < ny_) {
     int best = -1;
     double bestMin = -std::numeric_limits<double>::max();
-    for (int f : faceCells_[static_cast<size_t>(cy) * nx_ + cx]) {
+    const size_t c = static_cast<size_t>(cy) * nx_ + cx;
+    for (int k = faceStart_[c]; k < faceStart_[c + 1]; ++k) {
+      const int f = faceCells_[static_cast<size_t>(k)];
       const auto b = barycentric(f, p);
       const double m = std::min({b[0], b[1], b[2]});
       if (m > bestMin) {
@@ -128,7 +145,9 @@ NodeSupport SupportLocator::locateOnPiece(const Vec2d& p) const {
       for (int x = ccx - ring; x <= ccx + ring; ++x) {
         if (std::max(std::abs(x - ccx), std::abs(y - ccy)) != ring) continue;
         if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-        for (int e : edgeCells_[static_cast<size_t>(y) * nx_ + x]) {
+        const size_t c = static_cast<size_t>(y) * nx_ + x;
+        for (int k = edgeStart_[c]; k < edgeStart_[c + 1]; ++k) {
+          const int e = edgeCells_[static_cast<size_t>(k)];
           const Vec2d a = pts_[bEdges_[e].a], b = pts_[bEdges_[e].b];
           const Vec2d d = b - a;
           const double l2 = d.sqrnorm();

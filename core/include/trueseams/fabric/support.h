@@ -56,8 +56,10 @@ class SupportLocator {
   Vec2d lo_, hi_;
   double cell_ = 1;
   int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<int>> faceCells_;  // faces overlapping each cell
-  std::vector<std::vector<int>> edgeCells_;  // boundary edges (index into bEdges_) per cell
+  // Per cell, the faces overlapping it (ascending) and the boundary edges (indices into
+  // bEdges_), in one array each: cell c's are [start[c], start[c + 1]).
+  std::vector<int> faceStart_, faceCells_;
+  std::vector<int> edgeStart_, edgeCells_;
   struct BoundaryEdge {
     int a, b, face;
   };
