@@ -76,7 +76,7 @@ size_t payloadStart(const std::string& bytes) {
 /// own checks can catch.
 std::string forgeChecksum(std::string bytes) {
   const size_t start = payloadStart(bytes);
-  const uint64_t h = fnv1a64(std::string_view(bytes).substr(start));
+  const uint64_t h = checksum64(std::string_view(bytes).substr(start));
   std::memcpy(&bytes[start - 8], &h, 8);
   return bytes;
 }
@@ -128,7 +128,7 @@ TEST_CASE("prepared cache: frames lifted from a loaded cache are the frames of a
   }
 }
 
-TEST_CASE("prepared cache: another plan, garment file, option or tool makes it stale; threads do not",
+TEST_CASE("prepared cache: another plan, garment file, option or tool makes it stale, threads do not",
           "[pipeline][frames][cache]") {
   Prepared p = prepareFixture("cache_stale", 0.3);
   const std::string& cache = p.cache;
@@ -190,7 +190,7 @@ TEST_CASE("prepared cache: another plan, garment file, option or tool makes it s
   }
 }
 
-TEST_CASE("prepareCached prepares and keeps the 2D work, then reads it back; a changed input rebuilds it",
+TEST_CASE("prepareCached prepares and keeps the 2D work, then reads it back, a changed input rebuilds it",
           "[pipeline][frames][cache]") {
   Prepared p = prepareFixture("cache_prepared", 0.3);
   const std::string cache = p.dir + "/again/prepared.tscache";

@@ -612,9 +612,9 @@ Status writePreparedCache(const std::string& path, const PreparedCacheKey& key, 
   file.scalar(kByteOrderMark);
   file.scalar(static_cast<uint64_t>(keyBlock.bytes.size()));
   file.bytes += keyBlock.bytes;
-  file.scalar(fnv1a64(keyBlock.bytes));
+  file.scalar(checksum64(keyBlock.bytes));
   file.scalar(static_cast<uint64_t>(body.bytes.size()));
-  file.scalar(fnv1a64(body.bytes));
+  file.scalar(checksum64(body.bytes));
   file.bytes.reserve(file.bytes.size() + body.bytes.size());
   file.bytes += body.bytes;
   body.bytes = std::string();
@@ -663,7 +663,7 @@ CacheLoad readPreparedCache(const std::string& path, const PreparedCacheKey& exp
   head.scalar(payloadLength);
   head.scalar(payloadHash);
   if (!head.ok()) return result(CacheState::Corrupt, "truncated header: " + head.error());
-  if (fnv1a64(keyBytes) != keyHash) return result(CacheState::Corrupt, "key checksum mismatch");
+  if (checksum64(keyBytes) != keyHash) return result(CacheState::Corrupt, "key checksum mismatch");
   PreparedCacheKey key;
   {
     Reader kr(keyBytes.data(), keyBytes.size());
@@ -682,7 +682,7 @@ CacheLoad readPreparedCache(const std::string& path, const PreparedCacheKey& exp
                                                  std::to_string(payloadLength) + " payload bytes"
                                            : std::to_string(head.remaining() - payloadLength) + " bytes after the payload");
   const std::string_view body(bytes.data() + head.offset(), payloadLength);
-  if (fnv1a64(body) != payloadHash) return result(CacheState::Corrupt, "payload checksum mismatch");
+  if (checksum64(body) != payloadHash) return result(CacheState::Corrupt, "payload checksum mismatch");
 
   PreparedFabric pf;
   std::vector<std::string> variations;

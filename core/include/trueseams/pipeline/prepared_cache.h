@@ -7,11 +7,12 @@
 //
 // File layout (all integers little-endian as written by this machine, doubles bitwise):
 //   "TSPREP\r\n" (8 bytes) | u32 format version | u32 byte-order mark 0x01020304 |
-//   u64 key length | key | u64 fnv1a64(key) | u64 payload length | u64 fnv1a64(payload) |
-//   payload
+//   u64 key length | key | u64 checksum64(key) | u64 payload length |
+//   u64 checksum64(payload) | payload
 // The key is the five strings of PreparedCacheKey; the payload the fields listed under
-// readPreparedCache. The checksum catches any flipped byte (FNV-1a changes its state on
-// every byte that differs) and the length any truncation; behind them, every length read
+// readPreparedCache. The checksum (util/content_hash.h) catches any flipped byte (each of
+// its steps changes its state on every word that differs) and the length any truncation;
+// behind them, every length read
 // is checked against the bytes left, so not even a forged checksum can make a read run
 // past the end or allocate more than a small multiple of the file.
 #include <string>
@@ -24,7 +25,7 @@ namespace trueseams {
 
 /// Bumped whenever a serialised struct gains, loses or reorders a field: a cache of
 /// another format version is rebuilt.
-constexpr unsigned kPreparedCacheFormat = 9;  // 2: ChunkRef::edge; 3: SeamlineSide::extendAtHandovers; 4: patternOptimization; 5: Thread::layerThickness; 6: PreparedFabric::threadSupports; 7: ThreadPoint::repeat; 8: refined supports from the edge curves' normals; 9: NormalResult::angleFactor
+constexpr unsigned kPreparedCacheFormat = 10;  // 2: ChunkRef::edge; 3: SeamlineSide::extendAtHandovers; 4: patternOptimization; 5: Thread::layerThickness; 6: PreparedFabric::threadSupports; 7: ThreadPoint::repeat; 8: refined supports from the edge curves' normals; 9: NormalResult::angleFactor; 10: checksum64 (was fnv1a64, byte by byte: 6 % of a three-frame run)
 
 /// What prepareFabric's result depends on. Two keys are equal exactly when the cached 2D
 /// work may be reused.

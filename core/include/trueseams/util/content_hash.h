@@ -13,6 +13,14 @@ namespace trueseams {
 /// 64-bit FNV-1a of `bytes`.
 uint64_t fnv1a64(std::string_view bytes);
 
+/// A 64-bit checksum of `bytes` for integrity checks of large blobs (the prepared cache's
+/// hundreds of MB): four FNV-1a lanes over 8-byte words in native byte order, whose
+/// multiplies overlap, then the tail bytes and the length. Each step is a bijection of the
+/// state for a fixed word, so any one changed word (or byte) changes the result. About ten
+/// times faster than fnv1a64; not a published hash, and not the same on machines of
+/// another byte order.
+uint64_t checksum64(std::string_view bytes);
+
 /// `value` as 16 lower-case hex digits.
 std::string hex64(uint64_t value);
 
