@@ -83,7 +83,8 @@ double leastWidth(const SeamProfile& profile, const ProfileRequirement& r, const
 }  // namespace
 
 bool buildSidePath(const SeamProfile& profile, const ProfilePath& path, const double* v, bool flip, SidePath& out,
-                   std::string& error) {
+                   std::string& error, double* leastAllowance) {
+  if (leastAllowance) *leastAllowance = std::numeric_limits<double>::quiet_NaN();
   SidePath p;
   p.flip_ = flip;
   auto value = [&](const Expression& e, const char* what, double& x) {
@@ -99,8 +100,10 @@ bool buildSidePath(const SeamProfile& profile, const ProfilePath& path, const do
     if (!(x >= 0)) {
       error = "path " + path.name + ": " + r.message + " (" + r.value.text() + " = " + number(x) + " mm";
       const double least = leastWidth(profile, r, v);
-      if (std::isfinite(least))
+      if (std::isfinite(least)) {
         error += "; with the layers here it needs an allowance of at least " + number(roundedUp(least)) + " mm";
+        if (leastAllowance) *leastAllowance = roundedUp(least);
+      }
       error += ")";
       return false;
     }
@@ -265,7 +268,8 @@ double automaticCaptureMargin(const Plate& plate, double thickness) {
 }
 
 bool buildSide(const SeamProfile& profile, const ProfileVariation& variation, int side, const ProfileInputs& inputs,
-               SideProfile& out, std::string& error) {
+               SideProfile& out, std::string& error, double* leastAllowance) {
+  if (leastAllowance) *leastAllowance = std::numeric_limits<double>::quiet_NaN();
   TRUESEAMS_ASSERT(side == 0 || side == 1, "profile side must be 0 or 1");
   const int tableSide = variation.mirror ? 1 - side : side;
   const int pathIndex = variation.path[tableSide];
@@ -279,7 +283,7 @@ bool buildSide(const SeamProfile& profile, const ProfileVariation& variation, in
   }
   const ProfilePath& path = profile.paths[pathIndex];
   const std::vector<double> v = sideValues(profile, inputs, side, variation.flip);
-  if (!buildSidePath(profile, path, v.data(), variation.flip, r.path, error)) return false;
+  if (!buildSidePath(profile, path, v.data(), variation.flip, r.path, error, leastAllowance)) return false;
   auto width = [&](const CaptureWidth& w, double& x) {
     switch (w.kind) {
       case CaptureWidth::Kind::All: x = std::numeric_limits<double>::infinity(); return true;

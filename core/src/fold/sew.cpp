@@ -255,16 +255,40 @@ class Sewing {
   }
 
   /// Eq. 6 and §5.3 for one captured node: folds it and moves it to its new support.
-  Status foldNode(SewnOperation& op, int gid, const Hit& hit) {
-    const ProfileInputs in = inputsAt(op, hit.side, hit.at);
-    SideProfile sp;
+  /// The profile of `hit`'s side at its place, or the refusal naming the operation, the side
+  /// and the place; `leastAllowance` as buildSide's.
+  Status profileAt(const SewnOperation& op, const Hit& hit, SideProfile& sp, double* leastAllowance = nullptr) const {
     std::string error;
-    if (!buildSide(*op.profile, *op.variation, hit.side, in, sp, error)) {
-      const auto& own = op.seamline.sides[hit.side];
-      return Status::failure(ExitCode::BadInput,
-                             plan_.operations[op.operation].op.jsonPath + ": side " + "AB"[hit.side] + " at " +
-                                 mm(own.arcLength(hit.at.segment, hit.at.alpha)) + " mm along the seamline: " + error);
+    if (buildSide(*op.profile, *op.variation, hit.side, inputsAt(op, hit.side, hit.at), sp, error, leastAllowance))
+      return Status::success();
+    const auto& own = op.seamline.sides[hit.side];
+    return Status::failure(ExitCode::BadInput,
+                           plan_.operations[op.operation].op.jsonPath + ": side " + "AB"[hit.side] + " at " +
+                               mm(own.arcLength(hit.at.segment, hit.at.alpha)) + " mm along the seamline: " + error);
+  }
+
+  /// A fold refused at one node for want of allowance: where another node of the operation
+  /// needs more still, that node's refusal instead, so that the allowance the message names
+  /// folds the whole operation (the first one's figure was refused again further along the
+  /// GarmentCode skirt's hem, where its side seams stack more layers).
+  Status worstRefusal(const SewnOperation& op, const std::vector<std::pair<int, Hit>>& hits, Status refusal,
+                      double least) const {
+    if (!std::isfinite(least)) return refusal;
+    for (const auto& [gid, h] : hits) {
+      SideProfile sp;
+      double need = std::numeric_limits<double>::quiet_NaN();
+      Status st = profileAt(op, h, sp, &need);
+      if (!st.ok() && std::isfinite(need) && need > least) {
+        least = need;
+        refusal = std::move(st);
+      }
     }
+    return refusal;
+  }
+
+  Status foldNode(SewnOperation& op, int gid, const Hit& hit, double* leastAllowance = nullptr) {
+    SideProfile sp;
+    if (Status st = profileAt(op, hit, sp, leastAllowance); !st.ok()) return st;
     NodeState& s = state_[gid];
     CapturedNode c;
     c.node = gid;
@@ -517,8 +541,9 @@ class Sewing {
       }
       for (const auto& [gid, h] : hits) {
         ++live.figures.captured[h.side];
-        Status st = foldNode(live, gid, h);
-        if (!st.ok()) return st;
+        double least = std::numeric_limits<double>::quiet_NaN();
+        Status st = foldNode(live, gid, h, &least);
+        if (!st.ok()) return worstRefusal(live, hits, std::move(st), least);
       }
       // Rows at the thickest plates, for the report and for stitching.
       ProfileInputs thick = live.base;

@@ -78,7 +78,8 @@ class SidePath {
   std::vector<double> breakpoints(double maxTurn) const;
 
  private:
-  friend bool buildSidePath(const SeamProfile&, const ProfilePath&, const double*, bool, SidePath&, std::string&);
+  friend bool buildSidePath(const SeamProfile&, const ProfilePath&, const double*, bool, SidePath&, std::string&,
+                            double*);
   struct Primitive {
     double s0 = 0;          ///< arc length at its start (from start_)
     double length = 0;      ///< mm
@@ -118,9 +119,11 @@ struct CaptureRegion {
 /// evaluated with "this side" = `side` (plan/seam_profile.h); the result is in the side's
 /// own frame. Returns false with a one-line `error` when a requirement of the path fails
 /// (its message and the values), or an expression is not finite, or an arc radius is
-/// <= 0, or a line is negative. Precondition: `side` < 2; side 1 only for two-sided types.
+/// <= 0, or a line is negative. Where a requirement fails and some allowance would meet it,
+/// `leastAllowance` (if given) gets that allowance, mm, rounded up as the message says it;
+/// otherwise NaN. Precondition: `side` < 2; side 1 only for two-sided types.
 bool buildSide(const SeamProfile& profile, const ProfileVariation& variation, int side,
-               const ProfileInputs& inputs, SideProfile& out, std::string& error);
+               const ProfileInputs& inputs, SideProfile& out, std::string& error, double* leastAllowance = nullptr);
 
 /// The capture widths of every side for `inputs`. Given widths are used as they are.
 /// Automatic ones: inside, as deep into the piece as anything folded lands there or the
