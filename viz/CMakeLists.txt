@@ -51,7 +51,8 @@ if(TRUESEAMS_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(Catch)
   file(GLOB TRUESEAMS_VALIDATE_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/viz/*.cpp)
-  add_executable(trueseams_validate_tests ${TRUESEAMS_VALIDATE_TEST_SOURCES})
+  # The test-name guard runs in both test executables.
+  add_executable(trueseams_validate_tests ${TRUESEAMS_VALIDATE_TEST_SOURCES} ${PROJECT_SOURCE_DIR}/tests/util/test_test_names.cpp)
   target_link_libraries(trueseams_validate_tests PRIVATE trueseams_validate_render trueseams_validate_core Catch2::Catch2)
   # Shared test helpers (tests/apps/cli_runner.h, tests/fold/fold_test_support.h).
   target_include_directories(trueseams_validate_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)

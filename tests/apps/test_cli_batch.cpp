@@ -302,7 +302,7 @@ TEST_CASE("batch: the apply's flags mean what they mean for apply, and changing 
   CHECK(runCli("batch " + dir + "/two.txt --free-edge=-1").exitCode == 2);
 }
 
-TEST_CASE("batch: the user's seam or stitch tables changing redoes the jobs; the same tables skip them", "[batch]") {
+TEST_CASE("batch: the user's seam or stitch tables changing redoes the jobs, the same tables skip them", "[batch]") {
   const std::string dir = tempFolder("batch_tables");
   makeDataset(dir);
   const std::string out = dir + "/out";

@@ -354,7 +354,7 @@ PreparedFabric meshedUnsewn(const Job& job) {
 
 }  // namespace
 
-TEST_CASE("a sewing that fails leaves the fabric meshes as they were; one that succeeds refines them", "[fold][sew]") {
+TEST_CASE("a sewing that fails leaves the fabric meshes as they were, one that succeeds refines them", "[fold][sew]") {
   // sewGarment works on the caller's meshes without a copy of them (a garment's meshes are
   // ~85 bytes a node): only the refinement and the commit change them, after every
   // operation has sewn.

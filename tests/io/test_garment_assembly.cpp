@@ -186,7 +186,7 @@ TEST_CASE("non-manifold and degenerate faces are skipped with warnings, never a 
   CHECK(r.info.unusedVertices == 1);
 }
 
-TEST_CASE("Auto layout: groups that share no vertex are pieces; a shared vertex means welded", "[io]") {
+TEST_CASE("Auto layout: groups that share no vertex are pieces, a shared vertex means welded", "[io]") {
   const std::string twoGroupsApart =
       "g a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n"
       "g b\nv 1 0 0\nv 2 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 4/4 5/5 6/6\n";

@@ -103,7 +103,7 @@ TEST_CASE("the skirt's GarmentCode pattern matches both pieces and its stitches 
   CHECK(seen.size() == 2);
 }
 
-TEST_CASE("the skirt's OBJ matches the older pattern it was simulated from within 1 mm; the newer back panel stays loose", "[io]") {
+TEST_CASE("the skirt's OBJ matches the older pattern it was simulated from within 1 mm, the newer back panel stays loose", "[io]") {
   GarmentReadResult r = readGarment(kSkirtDir + "skirt_maya_coords_sim.obj");
   REQUIRE(r.status.ok());
   GarmentCodePattern old, newer;

@@ -84,7 +84,7 @@ bool crossing(const LeaningCase& c) {
 
 }  // namespace
 
-TEST_CASE("layer separation re-lifts a layer the field folds onto itself along one direction, at every scale; the "
+TEST_CASE("layer separation re-lifts a layer the field folds onto itself along one direction, at every scale, the "
           "drape's own layer stays where it is",
           "[lift]") {
   const double swing = 85 * M_PI / 180;

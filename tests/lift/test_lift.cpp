@@ -255,7 +255,7 @@ TEST_CASE("collar refined to 1 mm at its neck seam: naive offsets cross, optimis
               field.iterations, field.evaluations, field.seconds);
 }
 
-TEST_CASE("the seamed surface merges seam vertices and their normals; frames update in place", "[lift]") {
+TEST_CASE("the seamed surface merges seam vertices and their normals, frames update in place", "[lift]") {
   const double R = 40.0;
   Garment g = twoPanels(5, 5, 3, 10.0, cylinder(R));
   SeamedSurface s = buildSeamedSurface(g);

@@ -24,7 +24,7 @@ void checkUnit(const std::vector<Vec3d>& n) {
 }
 }  // namespace
 
-TEST_CASE("naive offsets of a sharp crease cross; the optimised field does not", "[lift]") {
+TEST_CASE("naive offsets of a sharp crease cross, the optimised field does not", "[lift]") {
   // A 1 mm grid folded by 90 degrees: layers up to 2 mm into the concave side cross each
   // other (a fold tighter than 4 x thickness).
   Garment g = singlePiece(40, 6, 1.0, crease(20.0));

@@ -192,7 +192,7 @@ TEST_CASE("report.json's piece figures, measured once by prepareFabric, are what
   CHECK(pieces(dir + "/a/report.json").size() == pf.fabric.size());
 }
 
-TEST_CASE("trueseams apply on a fixture writes its outputs; a bad plan writes nothing", "[pipeline][cli]") {
+TEST_CASE("trueseams apply on a fixture writes its outputs, a bad plan writes nothing", "[pipeline][cli]") {
   const std::string dir = test::tempFolder("apply_cli");
   REQUIRE(test::runCli("fixture two_panels --shape sphere-cap -o " + dir).exitCode == 0);
   const auto ok = test::runCli("apply " + dir + "/two_panels.json -o " + dir + "/out");
@@ -260,7 +260,7 @@ TEST_CASE("trueseams apply gives the same bytes on 1 thread and on 2", "[pipelin
   }
 }
 
-TEST_CASE("the folded nodes are let go after stitching unless kept; the lift does not need them", "[pipeline]") {
+TEST_CASE("the folded nodes are let go after stitching unless kept, the lift does not need them", "[pipeline]") {
   const std::string dir = test::tempFolder("apply_captures");
   const Job job = fixtureJob("t_shape", FixtureShape::Flat, dir);
   const PreparedFabric lean = prepareFabric(job);

@@ -19,7 +19,7 @@ TEST_CASE("text manifest: one plan a line, blanks and # comments skipped, relati
   CHECK(r.manifest.jobs[1].output == "/out/shirt");
 }
 
-TEST_CASE("repeated plan stems get stable distinct outputs; the same plan twice is refused", "[batch]") {
+TEST_CASE("repeated plan stems get stable distinct outputs, the same plan twice is refused", "[batch]") {
   const auto r = parseBatchManifest("a/shirt.json\nb/shirt.json\nskirt.json\n", "m.txt", "out");
   REQUIRE(r.status.ok());
   std::set<std::string> outs;
@@ -40,7 +40,7 @@ TEST_CASE("repeated plan stems get stable distinct outputs; the same plan twice 
   CHECK(twice.status.message.find("line 1") != std::string::npos);
 }
 
-TEST_CASE("JSON manifest: plans and optional outputs; malformed ones name the place", "[batch]") {
+TEST_CASE("JSON manifest: plans and optional outputs, malformed ones name the place", "[batch]") {
   const auto r = parseBatchManifest(
       R"({"format": "trueseams-batch/1", "jobs": [{"plan": "p/a.json", "output": "x/a1"}, {"plan": "b.json"}]})",
       "/d/m.json", "/o");

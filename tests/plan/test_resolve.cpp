@@ -74,7 +74,7 @@ TEST_CASE("between a piece and itself gives the self seam's two sides", "[plan]"
   CHECK(r.operations[0].sides[1][0] == g.seams[0].b);
 }
 
-TEST_CASE("point chunks snap to the boundary at any scale; from == to is the whole loop", "[plan]") {
+TEST_CASE("point chunks snap to the boundary at any scale, from == to is the whole loop", "[plan]") {
   for (double scale : {1e-3, 1.0, 1e3}) {
     FixtureOptions fo;
     fo.scale = scale;

@@ -176,7 +176,7 @@ TEST_CASE("correspondence: self seam of the tube, with extra vertices on one sid
   CHECK(d.seams[0].a.segments == r.correspondence.segments());
 }
 
-TEST_CASE("correspondence: T shape seam 2 with a two-chunk side; other seams stay valid",
+TEST_CASE("correspondence: T shape seam 2 with a two-chunk side, other seams stay valid",
           "[correspondence]") {
   for (FixtureShape shape : kShapes) {
     INFO(int(shape));
