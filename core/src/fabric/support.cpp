@@ -44,7 +44,7 @@ SupportLocator::SupportLocator(const Piece& piece, int pieceIndex,
     y1 = std::clamp(static_cast<int>((b[1] - lo_[1]) / cell_), 0, ny_ - 1);
   };
   // Counted, then filled: one array per kind instead of a vector per cell (the locator is
-  // built for every piece by several stages; its allocations were most of its cost).
+  // built for every piece by several stages; a vector per cell was an allocation each).
   auto bucket = [&](size_t items, auto&& box, std::vector<int>& start, std::vector<int>& index) {
     auto forCells = [&](size_t i, auto&& visit) {
       Vec2d a, b;
