@@ -254,7 +254,6 @@ class Sewing {
     return in;
   }
 
-  /// Eq. 6 and §5.3 for one captured node: folds it and moves it to its new support.
   /// The profile of `hit`'s side at its place, or the refusal naming the operation, the side
   /// and the place; `leastAllowance` as buildSide's.
   Status profileAt(const SewnOperation& op, const Hit& hit, SideProfile& sp, double* leastAllowance = nullptr) const {
@@ -286,6 +285,7 @@ class Sewing {
     return refusal;
   }
 
+  /// Eq. 6 and §5.3 for one captured node: folds it and moves it to its new support.
   Status foldNode(SewnOperation& op, int gid, const Hit& hit, double* leastAllowance = nullptr) {
     SideProfile sp;
     if (Status st = profileAt(op, hit, sp, leastAllowance); !st.ok()) return st;
