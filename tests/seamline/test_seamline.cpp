@@ -4,24 +4,13 @@
 
 #include <cmath>
 
+#include "seamline/seamline_test_support.h"
 #include "trueseams/seamline/seamline.h"
 
 using namespace trueseams;
 using namespace trueseams::seamline;
 
 namespace {
-
-/// One open chunk through `points` (pattern mm) on piece 0, normals given.
-SeamlineSide openSide(const std::vector<Vec2d>& points, const std::vector<Vec2d>& normals, bool closed = false) {
-  SeamlineSide s;
-  s.points = points;
-  s.normals = normals;
-  s.vertexPiece.assign(points.size(), 0);
-  s.chunkStart = {0, static_cast<int>(points.size())};
-  s.closed = closed;
-  s.finalize();
-  return s;
-}
 
 Vec2d unit(double degrees) { return Vec2d(std::cos(degrees * M_PI / 180), std::sin(degrees * M_PI / 180)); }
 
@@ -33,7 +22,7 @@ TEST_CASE("a seamline's normals are unskewed where they are its own, skewed by t
     INFO("scale " << scale);
     const std::vector<Vec2d> line{{0, 0}, {10 * scale, 0}, {20 * scale, 0}, {30 * scale, 0}};
     // Normals along +y, the last one pinned 40° towards +x (along an earlier seam).
-    SeamlineSide s = openSide(line, {unit(90), unit(90), unit(90), unit(50)});
+    SeamlineSide s = test::oneChunkSide(line, {unit(90), unit(90), unit(90), unit(50)});
     CHECK(s.normalCosine(0, 0.5) == Approx(1.0));
     CHECK(s.normalCosine(1, 0.0) == Approx(1.0));
     CHECK(s.normalCosine(2, 0.0) == Approx(1.0));
@@ -41,7 +30,7 @@ TEST_CASE("a seamline's normals are unskewed where they are its own, skewed by t
     CHECK(s.normalCosine(2, 0.5) == Approx(std::cos(20 * M_PI / 180)));  // the blend bisects
     CHECK(s.normalCosine(2, 3.0) == Approx(std::cos(40 * M_PI / 180)));  // an extension keeps the end normal
     // The same with the normals pointing the other way (a side running the other way).
-    SeamlineSide t = openSide(line, {unit(-90), unit(-90), unit(-90), unit(-50)});
+    SeamlineSide t = test::oneChunkSide(line, {unit(-90), unit(-90), unit(-90), unit(-50)});
     CHECK(t.normalCosine(2, 1.0) == Approx(std::cos(40 * M_PI / 180)));
   }
 }
@@ -57,7 +46,7 @@ TEST_CASE("a curved or closed seamline's bisector normals are its own: no skew a
   }
   for (bool closed : {false, true}) {
     INFO("closed " << closed);
-    const SeamlineSide s = openSide(pts, nrm, closed);
+    const SeamlineSide s = test::oneChunkSide(pts, nrm, closed);
     for (int seg = 0; seg < s.segments(); ++seg)
       for (double a : {0.0, 0.5, 1.0}) {
         // An open end has only its segment, whose perpendicular is half a corner (15°) off

@@ -6,23 +6,13 @@
 
 #include <cmath>
 
+#include "seamline/seamline_test_support.h"
 #include "trueseams/seamline/seamline_normals.h"
 
 using namespace trueseams;
 using namespace trueseams::seamline;
 
 namespace {
-
-/// One chunk through `points` (pattern mm) on piece 0; closed: the last point repeats the first.
-SeamlineSide chain(const std::vector<Vec2d>& points, bool closed) {
-  SeamlineSide s;
-  s.points = points;
-  s.vertexPiece.assign(points.size(), 0);
-  s.chunkStart = {0, static_cast<int>(points.size())};
-  s.closed = closed;
-  s.finalize();
-  return s;
-}
 
 /// A circle of radius r about the origin, n segments, counter-clockwise: the piece lies on
 /// the left, inside, so the normals point out of the circle; `hole`: clockwise, the piece
@@ -34,7 +24,7 @@ SeamlineSide circle(double r, int n, bool hole) {
     p.push_back(Vec2d(r * std::cos(a), r * std::sin(a)));
   }
   p.back() = p.front();
-  return chain(p, true);
+  return test::oneChunkSide(p, {}, true);
 }
 
 double angle(const Vec2d& a, const Vec2d& b) { return std::acos(std::clamp(a | b, -1.0, 1.0)); }
@@ -77,7 +67,7 @@ TEST_CASE("seamline normals: a tight open bend is spread so that capture lines d
     std::vector<Vec2d> p;
     for (int k = 0; k <= 40; ++k) p.push_back(scale * Vec2d(k, 0));
     for (int k = 1; k <= 40; ++k) p.push_back(scale * Vec2d(40, -k));
-    SeamlineSide s = chain(p, false);
+    SeamlineSide s = test::oneChunkSide(p, {}, false);
     const double mu = 10 * scale;
     const NormalResult r = optimizeSeamlineNormals(s, mu);
     INFO(r.status.message);

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 #include "trueseams/garment/seam_detection.h"
 #include "trueseams/util/error.h"
@@ -119,6 +118,8 @@ struct KeyedInstance {
   Instance inst;
 };
 
+bool byKey(const KeyedInstance& x, const KeyedInstance& y) { return x.key < y.key; }
+
 
 
 /// Vertex normals of an unrefined garment, per piece and vertex: the incident faces'
@@ -130,7 +131,10 @@ std::vector<std::vector<Vec3d>> vertexNormals(const std::vector<std::vector<Vec3
                                               const std::vector<std::vector<int>>& worldIds) {
   const size_t np = positions.size();
   std::vector<std::vector<Vec3d>> local(np);
-  std::unordered_map<int, Vec3d> world;
+  int ids = 0;  // world ids are dense from 0 (a garment's welded vertices): an array, not a hash
+  for (const auto& w : worldIds)
+    for (int id : w) ids = std::max(ids, id + 1);
+  std::vector<Vec3d> world(static_cast<size_t>(ids), Vec3d(0, 0, 0));
   for (size_t p = 0; p < np; ++p) {
     auto& ln = local[p];
     ln.assign(positions[p].size(), Vec3d(0, 0, 0));
@@ -138,13 +142,8 @@ std::vector<std::vector<Vec3d>> vertexNormals(const std::vector<std::vector<Vec3
       const Vec3d n = OpenMesh::cross(positions[p][t[1]] - positions[p][t[0]], positions[p][t[2]] - positions[p][t[0]]);
       for (int i = 0; i < 3; ++i) ln[t[i]] += n;
     }
-    for (size_t v = 0; v < ln.size(); ++v) {
-      const int id = worldIds[p][v];
-      if (id < 0) continue;
-      auto it = world.find(id);
-      if (it == world.end()) world.emplace(id, ln[v]);
-      else it->second += ln[v];
-    }
+    for (size_t v = 0; v < ln.size(); ++v)
+      if (worldIds[p][v] >= 0) world[static_cast<size_t>(worldIds[p][v])] += ln[v];
   }
   for (size_t p = 0; p < np; ++p)
     for (size_t v = 0; v < local[p].size(); ++v) {
@@ -323,8 +322,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
         if (a >= 0 && b >= 0) byWorld.push_back({edgeKey(a, b), {p, e}});
       }
     }
-    std::stable_sort(byWorld.begin(), byWorld.end(),
-                     [](const KeyedInstance& x, const KeyedInstance& y) { return x.key < y.key; });
+    std::stable_sort(byWorld.begin(), byWorld.end(), byKey);
     std::vector<char> taken(byWorld.size(), 0);  // per run, at its first entry
     struct Group {
       std::vector<Instance> inst;
@@ -347,8 +345,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
         Group grp;
         if (a >= 0 && b >= 0) {
           const long long key = edgeKey(a, b);
-          const auto run = std::equal_range(byWorld.begin(), byWorld.end(), KeyedInstance{key, {}},
-                                            [](const KeyedInstance& x, const KeyedInstance& y) { return x.key < y.key; });
+          const auto run = std::equal_range(byWorld.begin(), byWorld.end(), KeyedInstance{key, {}}, byKey);
           char& done = taken[static_cast<size_t>(run.first - byWorld.begin())];
           if (done) continue;
           done = 1;
