@@ -16,6 +16,7 @@
 #include "trueseams/fixtures/shirt.h"
 #include "trueseams/garment/piece.h"
 #include "trueseams/plan/load_job.h"
+#include "util/temp_folder.h"
 
 using namespace trueseams;
 
@@ -36,9 +37,8 @@ std::string slurp(const std::string& p) {
 }
 
 std::string tempDir() {
-  char tmpl[] = "/tmp/trueseams_allowance_XXXXXX";
-  const char* d = mkdtemp(tmpl);
-  REQUIRE(d != nullptr);
+  const std::string d = trueseams::test::tempFolder("allowance");
+  REQUIRE(!d.empty());
   return d;
 }
 

@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "util/temp_folder.h"
+
 namespace trueseams::test {
 
 struct CliRun {
@@ -20,13 +22,6 @@ inline std::string slurp(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-/// A fresh empty folder under the system temp folder.
-inline std::string tempFolder(const std::string& tag) {
-  std::string tmpl = "/tmp/trueseams_test_" + tag + "_XXXXXX";
-  char* d = ::mkdtemp(&tmpl[0]);
-  return d ? std::string(d) : std::string();
 }
 
 /// Runs `binary args` (args already shell-quoted) with stdin closed.

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "trueseams/validate/cross_section.h"
+#include "util/temp_folder.h"
 #include "trueseams/validate/render.h"
 #include "trueseams/validate/report.h"
 #include "trueseams/validate/thread_set.h"
@@ -88,7 +89,8 @@ ValidationOptions optionsFor(double scale) {
 }
 
 fs::path tempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("trueseams_viz_tests_" + std::to_string(::getpid())) / name;
+  static const std::string root = trueseams::test::tempFolder("viz");
+  fs::path p = fs::path(root) / name;
   fs::create_directories(p);
   return p;
 }
