@@ -211,3 +211,32 @@ TEST_CASE("normal field on a sheet folded back: Eq. 9 alone lets facing layers c
       CHECK((r.normals[sg.vertex] | sg.direction) <= sg.bound + 1e-4);
   }
 }
+
+TEST_CASE("normal field: a part that stalls is given up, the region stops growing, the field stays as found", "[lift]") {
+  // Asked for a tolerance no iteration reaches (1e-15 rad), every part stalls at the
+  // penalty cap: the solve gives up (NotConverged, stalled) after its restart and a few
+  // iterations more, instead of growing the region and solving again each time.
+  for (double scale : {1e-3, 1.0, 1e3}) {
+    INFO("scale " << scale);
+    Garment g = scaled(singlePiece(60, 3, 1.0, foldBack(30.0, 0.05)), scale);
+    SeamedSurface s = buildSeamedSurface(g);
+    const auto problem = prepareNormalField(s, uniform(s, 0.5 * scale, 0));
+    const auto converged = solveNormalField(problem, s);
+    REQUIRE(converged.status.ok());
+    CHECK_FALSE(converged.stalled);
+
+    NormalFieldOptions strict;
+    strict.tolerance = 1e-15;
+    strict.sheetGapTolerance = 1e-15;
+    const auto r = solveNormalField(problem, s, strict);
+    INFO(r.status.message << ", iterations " << r.iterations << ", parts " << r.parts);
+    CHECK(r.status.code == ExitCode::NotConverged);
+    CHECK(r.stalled);
+    // One restart after 3 stalled iterations, then `stalledIterations` more, per part.
+    CHECK(r.iterations < r.parts * strict.maxIterations);
+    // What it found is still the converged field, within the default tolerances.
+    CHECK(r.worstViolation <= 1e-4);
+    CHECK(r.worstSheetGapViolation <= 1e-3);
+    for (size_t v = 0; v < s.points.size(); ++v) CHECK((r.normals[v] - converged.normals[v]).norm() < 1e-2);
+  }
+}

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "trueseams/util/error.h"
@@ -61,6 +62,7 @@ struct Part {
   double rho = 1;
   int evaluations = 0;
   int iterations = 0;
+  bool stalled = false;          // gave up: no progress at the penalty cap, after its restart
 
   /// Edge j of `edges`, locally: a is an entry of vars; b one too, or ~b indexes `fixed`.
   struct LocalEdge {
@@ -290,7 +292,8 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   NormalFieldResult r;
   TRUESEAMS_ASSERT(problem.vertexCount == int(surface.points.size()),
                    "normal field problem prepared for another surface");
-  TRUESEAMS_ASSERT(options.angleFactor > 0 && options.tolerance > 0 && options.sheetGapTolerance > 0 && options.maxIterations >= 1,
+  TRUESEAMS_ASSERT(options.angleFactor > 0 && options.tolerance > 0 && options.sheetGapTolerance > 0 && options.maxIterations >= 1 &&
+                       options.stalledIterations >= 1,
                    "invalid NormalFieldOptions");
   const std::vector<Vec3d> reference =
       referenceIn.empty() ? averagedVertexNormals(surface) : referenceIn;
@@ -468,6 +471,14 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       // in all, 30 -> 22 s.
       stalledFor = part.rho >= rhoMax && worst > 0.9 * best ? stalledFor + 1 : 0;
       best = std::min(best, worst);
+      // Stalled again after the restart: the bounds leave this part no field within
+      // tolerance (1.5 mm fleece on the flat-packed sweatshirt, its sheets closer than its
+      // seams' layers: every part swung between 0.04 and 0.12 rad for all 60 iterations, at
+      // 4 s an iteration). Its normals stay as they are.
+      if (restarts >= 1 && stalledFor >= options.stalledIterations) {
+        part.stalled = true;
+        break;
+      }
       if (stalledFor >= 3 && restarts < 1) {
         ++restarts;
         stalledFor = 0;
@@ -495,6 +506,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   int rings = options.regionRings;
 
   std::vector<int> grow = now.vars;  // unknowns to grow the region around
+  double bestWorst = std::numeric_limits<double>::infinity();  // over the growths so far
   for (int growth = 0; growth < 30 && !grow.empty(); ++growth) {
     std::vector<int> newVars;
     if (rings <= 0) {
@@ -578,6 +590,17 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     }
 
     now = violations(al.unit);
+    // Growing helps a part that fixed normals at its border hold back; one that stalled
+    // within has no field to find, and a wider region costs more each time (the fleece
+    // sweatshirt grew five more times, 232 s in all, to end worse than after its first
+    // solve). Every part stalled and no tenth better than before: stop.
+    const double worst = std::max(now.worstEdge, now.worstGap);
+    const bool allStalled = std::all_of(parts.begin(), parts.end(), [](const Part& p) { return p.stalled; });
+    if (allStalled && !(worst < 0.9 * bestWorst)) {
+      r.stalled = true;
+      break;
+    }
+    bestWorst = std::min(bestWorst, worst);
     // Grow around violations, and around active constraints that reach a fixed normal:
     // that normal would move at the global optimum.
     grow = now.vars;

@@ -824,7 +824,8 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                        {"worst_reference_violation_rad", nf.worstReferenceViolation},
                        {"unknowns", nf.unknowns},
                        {"parts", nf.parts},
-                       {"iterations", nf.iterations}};
+                       {"iterations", nf.iterations},
+                       {"stalled", nf.stalled}};
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   double total = 0;
   auto addTimings = [&](const std::vector<StageTiming>& ts) {

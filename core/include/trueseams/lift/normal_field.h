@@ -57,6 +57,10 @@ struct NormalFieldOptions {
   double angleFactor = 0.5;   ///< c in θ_max = c·d/h_max (dimensionless, > 0); Eq. 10 uses 0.5
   double tolerance = 1e-4;    ///< allowed constraint violation, radians (> 0)
   int maxIterations = 60;     ///< augmented Lagrangian outer iterations per part and growth (>= 1)
+  /// A part that, after its one restart, goes this many outer iterations at the penalty cap
+  /// without bettering its worst violation by a tenth is given up (>= 1; see
+  /// NormalFieldResult::stalled).
+  int stalledIterations = 6;
   /// L-BFGS function evaluations per outer iteration: an augmented Lagrangian subproblem
   /// needs no tight solve (on a creased shirt 100 gives the same worst violation and region
   /// as 2000, 4x faster).
@@ -103,6 +107,10 @@ struct NormalFieldResult {
   int regionUnknowns = 0;      ///< of those, the ones in the solved region at the end
   int parts = 0;               ///< connected parts of the region solved (a part solved again after it grew counts again)
   int iterations = 0;          ///< augmented Lagrangian outer iterations, summed over the parts solved
+  /// The region stopped growing because every part solved last stalled (options.stalledIterations)
+  /// and the worst violation had not fallen by a tenth since the growth before: the bounds
+  /// admit no field within tolerance there (status says NotConverged).
+  bool stalled = false;
   int evaluations = 0;         ///< objective + gradient evaluations, all L-BFGS runs
   double seconds = 0;          ///< wall time of the solve
   double cpuSeconds = 0;       ///< processor time of the solve (single-threaded)
