@@ -36,14 +36,16 @@ bool overlap(const Box& a, const Box& b) {
 /// than `limit` cells, or that `take` refuses, is not filed (`filed` says which are). A pair
 /// met in several cells is taken in the first they share: the lowest corner of the overlap
 /// of the two cell ranges. The entries are sorted by block and cell within it, with an
-/// occupancy bitmap per block, so that a query over a garment's every triangle reads bits
-/// where no thread is and searches one block's cells where one is.
+/// occupancy bitmap and a table of where each cell's entries start per block, so that a
+/// query over a garment's every triangle reads bits where no thread is and goes straight
+/// to a cell's entries (each with its segment's first cell, to tell the first shared one)
+/// where one is.
 class BoxGrid {
  public:
   template <class Take>
   void build(const std::vector<Box>& boxes, double size, long long limit, Take&& take) {
     in_.assign(boxes.size(), 0);
-    lo_.resize(boxes.size());
+    std::vector<Cell> low(boxes.size());  // each box's first cell
     Vec3d lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
     size_ = size;
     for (size_t k = 0; k < boxes.size(); ++k) {
@@ -67,7 +69,7 @@ class BoxGrid {
     std::vector<std::pair<std::uint64_t, int>> entries;  // (block << 9 | bit, segment)
     for (size_t k = 0; k < boxes.size(); ++k) {
       const Cell a = cell(boxes[k].lo), b = cell(boxes[k].hi);
-      lo_[k] = a;
+      low[k] = a;
       if (!in_[k]) continue;
       for (long long x = a[0]; x <= b[0]; ++x)
         for (long long y = a[1]; y <= b[1]; ++y)
@@ -75,8 +77,15 @@ class BoxGrid {
     }
     std::sort(entries.begin(), entries.end());
     keys_.resize(entries.size());
-    ids_.resize(entries.size());
-    for (size_t e = 0; e < entries.size(); ++e) keys_[e] = entries[e].first, ids_[e] = entries[e].second;
+    entries_.resize(entries.size());
+    for (int k = 0; k < 3; ++k) origin_[k] = 8 * blo_[k];
+    for (size_t e = 0; e < entries.size(); ++e) {
+      keys_[e] = entries[e].first;
+      const int id = entries[e].second;
+      const Cell& l = low[id];
+      // A filed box's low cell lies in the blocks' bounds, under 2^27 cells from their corner.
+      entries_[e] = {id, {static_cast<int>(l[0] - origin_[0]), static_cast<int>(l[1] - origin_[1]), static_cast<int>(l[2] - origin_[2])}};
+    }
     long long blocks = 1;
     for (int k = 0; k < 3; ++k) blocks *= bhi_[k] - blo_[k] + 1;
     blockOf_.assign(static_cast<size_t>(blocks), -1);
@@ -87,6 +96,15 @@ class BoxGrid {
       masks_[b][bit >> 6] |= 1ULL << (bit & 63);
     }
     begin_.push_back(static_cast<int>(keys_.size()));
+    // Per occupied block, where each of its 512 cells' entries start (and the block's end):
+    // a query finds a cell's segments without a search.
+    cellStart_.assign(masks_.size() * 513, 0);
+    for (size_t e = 0; e < keys_.size(); ++e) ++cellStart_[blockOf_[keys_[e] >> 9] * 513 + (keys_[e] & 511) + 1];
+    for (size_t b = 0; b < masks_.size(); ++b) {
+      int* cs = &cellStart_[b * 513];
+      cs[0] = begin_[b];
+      for (int bit = 1; bit <= 512; ++bit) cs[bit] += cs[bit - 1];
+    }
   }
   Cell cell(const Vec3d& p) const {
     return {static_cast<long long>(std::floor(p[0] / size_)), static_cast<long long>(std::floor(p[1] / size_)),
@@ -96,33 +114,24 @@ class BoxGrid {
   /// Calls f(k) once for every filed segment whose cells meet cells a..b.
   template <class F>
   void visit(const Cell& a, const Cell& b, F&& f) const {
-    if (keys_.empty()) return;
-    long long lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::max(block(a[k]), blo_[k]);
-      hi[k] = std::min(block(b[k]), bhi_[k]);
-      if (lo[k] > hi[k]) return;
-    }
-    for (long long bx = lo[0]; bx <= hi[0]; ++bx)
-      for (long long by = lo[1]; by <= hi[1]; ++by)
-        for (long long bz = lo[2]; bz <= hi[2]; ++bz) {
-          const int bi = blockOf_[blockIndex(bx, by, bz)];
-          if (bi < 0) continue;
-          const auto& m = masks_[bi];
-          for (long long x = std::max(a[0], 8 * bx); x <= std::min(b[0], 8 * bx + 7); ++x)
-            for (long long y = std::max(a[1], 8 * by); y <= std::min(b[1], 8 * by + 7); ++y)
-              for (long long z = std::max(a[2], 8 * bz); z <= std::min(b[2], 8 * bz + 7); ++z) {
-                const Cell c{x, y, z};
-                const int bit = bitOf(c);
-                if (!(m[bit >> 6] >> (bit & 63) & 1ULL)) continue;
-                const std::uint64_t want = key(c);
-                auto it = std::lower_bound(keys_.begin() + begin_[bi], keys_.begin() + begin_[bi + 1], want);
-                for (size_t e = it - keys_.begin(); e < keys_.size() && keys_[e] == want; ++e) {
-                  const Cell& l = lo_[ids_[e]];
-                  if (Cell{std::max(a[0], l[0]), std::max(a[1], l[1]), std::max(a[2], l[2])} == c) f(ids_[e]);
-                }
-              }
-        }
+    occupied(a, b, [&](int bi, int bit, long long x, long long y, long long z) {
+      const int* cs = &cellStart_[static_cast<size_t>(bi) * 513 + bit];
+      // A segment is met in its first cell among a..b: per axis, where its box starts, or
+      // a's own where it starts before.
+      const long long rx = x - origin_[0], ry = y - origin_[1], rz = z - origin_[2];
+      const bool fx = x == a[0], fy = y == a[1], fz = z == a[2];
+      for (int e = cs[0]; e < cs[1]; ++e) {
+        const Entry& en = entries_[e];
+        if ((en.lo[0] == rx || (fx && en.lo[0] < rx)) && (en.lo[1] == ry || (fy && en.lo[1] < ry)) &&
+            (en.lo[2] == rz || (fz && en.lo[2] < rz)))
+          f(en.id);
+      }
+      return false;
+    });
+  }
+  /// Whether a filed segment's cells meet cells a..b (whether visit would find one).
+  bool meets(const Cell& a, const Cell& b) const {
+    return occupied(a, b, [](int, int, long long, long long, long long) { return true; });
   }
   /// Calls f(j, k), j < k, once for every two filed segments sharing a cell.
   template <class F>
@@ -133,9 +142,10 @@ class BoxGrid {
       const Cell c = cellOf(keys_[e0]);
       for (size_t e = e0; e < e1; ++e)
         for (size_t g = e + 1; g < e1; ++g) {
-          const Cell &a = lo_[ids_[e]], &b = lo_[ids_[g]];
-          if (Cell{std::max(a[0], b[0]), std::max(a[1], b[1]), std::max(a[2], b[2])} == c)
-            f(std::min(ids_[e], ids_[g]), std::max(ids_[e], ids_[g]));
+          const int *a = entries_[e].lo, *b = entries_[g].lo;
+          if (std::max(a[0], b[0]) == c[0] - origin_[0] && std::max(a[1], b[1]) == c[1] - origin_[1] &&
+              std::max(a[2], b[2]) == c[2] - origin_[2])
+            f(std::min(entries_[e].id, entries_[g].id), std::max(entries_[e].id, entries_[g].id));
         }
       e0 = e1;
     }
@@ -146,6 +156,32 @@ class BoxGrid {
   static int bitOf(const Cell& c) {
     auto m = [](long long v) { return static_cast<int>(((v % 8) + 8) % 8); };
     return (m(c[0]) * 8 + m(c[1])) * 8 + m(c[2]);
+  }
+  /// Calls g(occupied block, cell bit, x, y, z) for every cell of a..b a segment is filed
+  /// in, until it returns true; whether it did.
+  template <class G>
+  bool occupied(const Cell& a, const Cell& b, G&& g) const {
+    if (keys_.empty()) return false;
+    long long lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::max(block(a[k]), blo_[k]);
+      hi[k] = std::min(block(b[k]), bhi_[k]);
+      if (lo[k] > hi[k]) return false;
+    }
+    for (long long bx = lo[0]; bx <= hi[0]; ++bx)
+      for (long long by = lo[1]; by <= hi[1]; ++by)
+        for (long long bz = lo[2]; bz <= hi[2]; ++bz) {
+          const int bi = blockOf_[blockIndex(bx, by, bz)];
+          if (bi < 0) continue;
+          const auto& m = masks_[bi];
+          for (long long x = std::max(a[0], 8 * bx); x <= std::min(b[0], 8 * bx + 7); ++x)
+            for (long long y = std::max(a[1], 8 * by); y <= std::min(b[1], 8 * by + 7); ++y)
+              for (long long z = std::max(a[2], 8 * bz); z <= std::min(b[2], 8 * bz + 7); ++z) {
+                const int bit = bitOf(Cell{x, y, z});
+                if ((m[bit >> 6] >> (bit & 63) & 1ULL) && g(bi, bit, x, y, z)) return true;
+              }
+        }
+    return false;
   }
   size_t blockIndex(long long x, long long y, long long z) const {
     return static_cast<size_t>(((x - blo_[0]) * (bhi_[1] - blo_[1] + 1) + (y - blo_[1])) * (bhi_[2] - blo_[2] + 1) +
@@ -163,12 +199,17 @@ class BoxGrid {
   }
   double size_ = 1;
   std::vector<char> in_;
-  std::vector<Cell> lo_;
   std::vector<std::uint64_t> keys_;
-  std::vector<int> ids_;
+  struct Entry {
+    int id;     // the segment
+    int lo[3];  // its box's first cell, from origin_
+  };
+  std::vector<Entry> entries_;  // in keys_' order
+  long long origin_[3] = {0, 0, 0};  // the first cell of the first block
   long long blo_[3] = {0, 0, 0}, bhi_[3] = {0, 0, 0};
   std::vector<int> blockOf_;
   std::vector<int> begin_;  // per occupied block, its first entry (and one past the last)
+  std::vector<int> cellStart_;  // per occupied block, 513 entry offsets: cell bit's entries are [bit, bit + 1)
   std::vector<std::array<std::uint64_t, 8>> masks_;
 };
 
@@ -286,17 +327,35 @@ ThreadClearance clearThreads(const StitchResult& result, const std::vector<std::
       const double s = segmentTriangle(a, b, p0, p1, p2);
       if (s >= 0) perMesh[m].push_back({k, a + s * (b - a)});
     };
-    for (const auto& tri : fabric[m].triangles) {
-      const Vec3d &p0 = positions[o + tri[0]], &p1 = positions[o + tri[1]], &p2 = positions[o + tri[2]];
-      Box tb{p0, p0};
-      tb.lo.minimize(p1), tb.lo.minimize(p2), tb.hi.maximize(p1), tb.hi.maximize(p2);
-      if (!overlap(tb, all) || !finite(tb.lo) || !finite(tb.hi)) continue;
-      auto near = [&](int k) {
-        if (overlap(tb, boxes[k])) test(k, p0, p1, p2);
-      };
-      fine.visit(fine.cell(tb.lo), fine.cell(tb.hi), near);
-      coarse.visit(coarse.cell(tb.lo), coarse.cell(tb.hi), near);
-      for (int k : giant) near(k);
+    const auto& tris = fabric[m].triangles;
+    // Runs of triangles consecutive in the mesh lie close together (a few mm for 32 of 1 mm
+    // on the skirt), and most of a garment is far from its threads: a run whose box meets
+    // no thread's cells is passed over whole (two in three on the skirt).
+    constexpr size_t kRun = 32;
+    for (size_t r0 = 0; r0 < tris.size(); r0 += kRun) {
+      const size_t r1 = std::min(tris.size(), r0 + kRun);
+      if (giant.empty()) {
+        Box rb{positions[o + tris[r0][0]], positions[o + tris[r0][0]]};
+        for (size_t t = r0; t < r1; ++t)
+          for (int k = 0; k < 3; ++k) rb.lo.minimize(positions[o + tris[t][k]]), rb.hi.maximize(positions[o + tris[t][k]]);
+        // (A point not finite leaves the run's box unknown: its triangles are looked at one by one.)
+        if (finite(rb.lo) && finite(rb.hi) &&
+            (!overlap(rb, all) ||
+             (!fine.meets(fine.cell(rb.lo), fine.cell(rb.hi)) && !coarse.meets(coarse.cell(rb.lo), coarse.cell(rb.hi)))))
+          continue;
+      }
+      for (size_t t = r0; t < r1; ++t) {
+        const Vec3d &p0 = positions[o + tris[t][0]], &p1 = positions[o + tris[t][1]], &p2 = positions[o + tris[t][2]];
+        Box tb{p0, p0};
+        tb.lo.minimize(p1), tb.lo.minimize(p2), tb.hi.maximize(p1), tb.hi.maximize(p2);
+        if (!overlap(tb, all) || !finite(tb.lo) || !finite(tb.hi)) continue;
+        auto near = [&](int k) {
+          if (overlap(tb, boxes[k])) test(k, p0, p1, p2);
+        };
+        fine.visit(fine.cell(tb.lo), fine.cell(tb.hi), near);
+        coarse.visit(coarse.cell(tb.lo), coarse.cell(tb.hi), near);
+        for (int k : giant) near(k);
+      }
     }
   });
   std::vector<Crossing> crossings;

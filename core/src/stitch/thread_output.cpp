@@ -80,6 +80,13 @@ std::pair<Cell, Cell> cellBox(const Cell& a, const Cell& b, long long by = 0) {
   return {lo, hi};
 }
 
+/// The block of 8 x 8 x 8 cells that cell c lies in.
+Cell blockOf(const Cell& c) {
+  Cell b;
+  for (int k = 0; k < 3; ++k) b[k] = c[k] >= 0 ? c[k] / 8 : -((-c[k] + 7) / 8);
+  return b;
+}
+
 /// Sorts (cell, segment) entries as std::sort would, through 64-bit keys (21 bits a
 /// coordinate, order kept) when every cell fits: a frame's round 0 sorts ~5·10^5 of them.
 void sortEntries(std::vector<std::pair<Cell, int>>& entries) {
@@ -194,14 +201,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   };
   // May a box of (fine) cells hold a cell near the threads? Near-thread cells lie in
   // thread blocks.
-  auto mayBeNear = [&](const Cell& ca, const Cell& cb) {
-    auto block = [](const Cell& c) {
-      Cell out;
-      for (int k = 0; k < 3; ++k) out[k] = static_cast<long long>(std::floor(static_cast<double>(c[k]) / 8));
-      return out;
-    };
-    return anyCell(cellBox(block(ca), block(cb)), isThreadBlock);
-  };
+  auto mayBeNear = [&](const Cell& ca, const Cell& cb) { return anyCell(cellBox(blockOf(ca), blockOf(cb)), isThreadBlock); };
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
   // Indexes `wanted` (cells not indexed yet) in one pass over the fabric, triangles in order.
@@ -216,44 +216,81 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     Cell flo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, fhi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
     for (const Cell& c : fresh)
       for (int k = 0; k < 3; ++k) flo[k] = std::min(flo[k], c[k]), fhi[k] = std::max(fhi[k], c[k]);
+    // The blocks of 8 cells holding a fresh cell: a run of triangles (below) none of whose
+    // cells lies in one has nothing to index.
+    std::unordered_set<Cell, CellHash> freshBlocks;
+    for (const Cell& c : fresh) freshBlocks.insert(blockOf(c));
+    // Runs of triangles consecutive in the mesh lie close together (a few mm for 32 of 1 mm
+    // on the skirt), and a round's fresh cells lie by a few moved points: a run of small
+    // triangles whose box shows that none of them is indexed (the tests below, on the run's
+    // box instead of each triangle's) is passed over whole.
+    constexpr size_t kRun = 32;
+    auto runSkipped = [&](size_t m, size_t r0, size_t r1) {
+      const int o = nodeOffset[m];
+      const auto& tris = fabric[m].triangles;
+      Vec3d lo = positions[o + tris[r0][0]], hi = lo;
+      bool finite = true;  // else each triangle is looked at as it always was
+      for (size_t t = r0; t < r1; ++t)
+        for (int k = 0; k < 3; ++k) {
+          const Vec3d& p = positions[o + tris[t][k]];
+          finite = finite && std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+          lo.minimize(p);
+          hi.maximize(p);
+        }
+      if (!finite) return false;
+      for (int c = 0; c < 3; ++c)
+        if (hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell) return true;
+      const Cell ca = fkey(lo), cb = fkey(hi);
+      if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) return false;  // may hold a large one
+      if (fresh.empty()) return true;
+      for (int k = 0; k < 3; ++k)
+        if (cb[k] < flo[k] || ca[k] > fhi[k]) return true;
+      if (!mayBeNear(ca, cb)) return true;
+      return !anyCell(cellBox(blockOf(ca), blockOf(cb)), [&](const Cell& b) { return freshBlocks.count(b) > 0; });
+    };
     for (size_t m = 0; m < fabric.size(); ++m)
-      for (const auto& t : fabric[m].triangles) {
-        const int o = nodeOffset[m];
-        const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
-        Vec3d lo = positions[g[0]], hi = lo;
-        for (int k = 1; k < 3; ++k) {
-          lo.minimize(positions[g[k]]);
-          hi.maximize(positions[g[k]]);
-        }
-        bool apart = false;
-        for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
-        if (apart) continue;
-        const Cell ca = fkey(lo), cb = fkey(hi);
-        if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
-          if (first) {
-            const auto blocks = cellBox(lkey(lo), lkey(hi));
-            const auto& [la, lb] = blocks;
-            if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
-              huge.push_back(g);
-            } else if (!anyCell(blocks, isThreadBlock)) {
-              farLarge.push_back(g);
-            } else {
-              anyCell(blocks, [&](const Cell& c) {
-                if (isThreadBlock(c)) largeCells[c].push_back(g);
-                return false;
-              });
-            }
+      for (size_t r0 = 0; r0 < fabric[m].triangles.size(); r0 += kRun) {
+        const size_t r1 = std::min(fabric[m].triangles.size(), r0 + kRun);
+        if (runSkipped(m, r0, r1)) continue;
+        for (size_t ti = r0; ti < r1; ++ti) {
+          const auto& t = fabric[m].triangles[ti];
+          const int o = nodeOffset[m];
+          const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
+          Vec3d lo = positions[g[0]], hi = lo;
+          for (int k = 1; k < 3; ++k) {
+            lo.minimize(positions[g[k]]);
+            hi.maximize(positions[g[k]]);
           }
-          continue;
+          bool apart = false;
+          for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
+          if (apart) continue;
+          const Cell ca = fkey(lo), cb = fkey(hi);
+          if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
+            if (first) {
+              const auto blocks = cellBox(lkey(lo), lkey(hi));
+              const auto& [la, lb] = blocks;
+              if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
+                huge.push_back(g);
+              } else if (!anyCell(blocks, isThreadBlock)) {
+                farLarge.push_back(g);
+              } else {
+                anyCell(blocks, [&](const Cell& c) {
+                  if (isThreadBlock(c)) largeCells[c].push_back(g);
+                  return false;
+                });
+              }
+            }
+            continue;
+          }
+          if (fresh.empty()) continue;
+          for (int k = 0; k < 3; ++k)
+            if (cb[k] < flo[k] || ca[k] > fhi[k]) apart = true;
+          if (apart || !mayBeNear(ca, cb)) continue;
+          anyCell(cellBox(ca, cb), [&](const Cell& c) {
+            if (fresh.count(c)) fabricCells[c].push_back(g);
+            return false;
+          });
         }
-        if (fresh.empty()) continue;
-        for (int k = 0; k < 3; ++k)
-          if (cb[k] < flo[k] || ca[k] > fhi[k]) apart = true;
-        if (apart || !mayBeNear(ca, cb)) continue;
-        anyCell(cellBox(ca, cb), [&](const Cell& c) {
-          if (fresh.count(c)) fabricCells[c].push_back(g);
-          return false;
-        });
       }
   };
   auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
@@ -434,33 +471,60 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   };
   std::vector<Cell> boxLo(segs.size()), boxHi(segs.size());
   for (size_t k = 0; k < segs.size(); ++k) segBox(k, boxLo[k], boxHi[k]);
-  std::unordered_map<Cell, std::vector<int>, CellHash> cellSegs;
+  // The segments of each cell: round 0's sorted entries, and apart from them the lists of
+  // the cells whose segments changed since (a few near what moved; a map of every cell's
+  // list cost a tenth of a frame's threads to build and free).
+  std::vector<std::pair<Cell, int>> laid;
+  std::unordered_map<Cell, std::vector<int>, CellHash> changed;
+  auto laidIn = [&](const Cell& c) {
+    return std::equal_range(laid.begin(), laid.end(), std::make_pair(c, 0),
+                            [](const std::pair<Cell, int>& a, const std::pair<Cell, int>& b) { return a.first < b.first; });
+  };
+  auto segmentsIn = [&](const Cell& c, std::vector<int>& out) {
+    if (auto it = changed.find(c); it != changed.end()) {
+      out = it->second;
+      return;
+    }
+    out.clear();
+    const auto [a, b] = laidIn(c);
+    for (auto e = a; e != b; ++e) out.push_back(e->second);
+  };
+  auto changing = [&](const Cell& c) -> std::vector<int>& {  // the cell's list, to change
+    if (auto it = changed.find(c); it != changed.end()) return it->second;
+    std::vector<int> v;
+    const auto [a, b] = laidIn(c);
+    for (auto e = a; e != b; ++e) v.push_back(e->second);
+    return changed.emplace(c, std::move(v)).first->second;
+  };
+  std::vector<int> inCell;
   for (int round = 0; round < rounds; ++round) {
     // (cell, segment) entries of the cells an active segment's box overlaps (every cell in
     // the first round), sorted by cell and within a cell by segment.
     std::vector<std::pair<Cell, int>> entries;
     if (round == 0) {
       for (size_t k = 0; k < segs.size(); ++k)
-        forCells(boxLo[k], boxHi[k], [&](const Cell& c) { entries.push_back({c, static_cast<int>(k)}); });
-      sortEntries(entries);
-      for (const auto& [c, k] : entries) cellSegs[c].push_back(k);
+        forCells(boxLo[k], boxHi[k], [&](const Cell& c) { laid.push_back({c, static_cast<int>(k)}); });
+      sortEntries(laid);
     } else {
       std::unordered_set<Cell, CellHash> activeCells;
       for (size_t k = 0; k < segs.size(); ++k)
         if (active[k]) forCells(boxLo[k], boxHi[k], [&](const Cell& c) { activeCells.insert(c); });
       if (activeCells.empty()) break;
-      for (const Cell& c : activeCells)
-        for (int k : cellSegs[c]) entries.push_back({c, k});
+      for (const Cell& c : activeCells) {
+        segmentsIn(c, inCell);
+        for (int k : inCell) entries.push_back({c, k});
+      }
       sortEntries(entries);
     }
+    const std::vector<std::pair<Cell, int>>& listed = round == 0 ? laid : entries;
     std::vector<std::pair<Vec3d, std::pair<int, int>>> pushes;  // displacement, (thread, point)
     std::vector<char> pushed(segs.size(), 0);
     std::vector<int> list;
-    for (size_t e0 = 0; e0 < entries.size();) {
+    for (size_t e0 = 0; e0 < listed.size();) {
       size_t e1 = e0;
       list.clear();
-      const Cell cell = entries[e0].first;
-      while (e1 < entries.size() && entries[e1].first == cell) list.push_back(entries[e1++].second);
+      const Cell cell = listed[e0].first;
+      while (e1 < listed.size() && listed[e1].first == cell) list.push_back(listed[e1++].second);
       e0 = e1;
       for (size_t i = 0; i < list.size(); ++i)
         for (size_t j = i + 1; j < list.size(); ++j) {
@@ -537,7 +601,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         segBox(s, lo, hi);
         if (lo == boxLo[s] && hi == boxHi[s]) continue;
         forCells(boxLo[s], boxHi[s], [&](const Cell& c) {
-          auto& v = cellSegs[c];
+          auto& v = changing(c);
           const auto it = std::lower_bound(v.begin(), v.end(), s);
           TRUESEAMS_ASSERT(it != v.end() && *it == s, "a segment is missing from a cell of its box");
           v.erase(it);
@@ -545,7 +609,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         boxLo[s] = lo;
         boxHi[s] = hi;
         forCells(lo, hi, [&](const Cell& c) {
-          auto& v = cellSegs[c];
+          auto& v = changing(c);
           v.insert(std::lower_bound(v.begin(), v.end(), s), s);
         });
       }
