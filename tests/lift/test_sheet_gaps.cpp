@@ -234,6 +234,11 @@ TEST_CASE("normal field: a part that stalls is given up, the region stops growin
     CHECK(r.stalled);
     // One restart after 3 stalled iterations, then `stalledIterations` more, per part.
     CHECK(r.iterations < r.parts * strict.maxIterations);
+    // The warning's place: the surface vertex at the worst violation.
+    REQUIRE(std::isfinite(r.worstAt[0]));
+    bool onSurface = false;
+    for (const Vec3d& p : s.points) onSurface = onSurface || p == r.worstAt;
+    CHECK(onSurface);
     // What it found is still the converged field, within the default tolerances.
     CHECK(r.worstViolation <= 1e-4);
     CHECK(r.worstSheetGapViolation <= 1e-3);

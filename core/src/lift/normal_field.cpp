@@ -346,6 +346,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   // violated constraints.
   struct Violations {
     double worst = 0, worstEdge = 0, worstGap = 0;
+    int worstVar = -1;  // an unknown at the worst violation, -1 with none
     int active = 0, edges = 0, gaps = 0;
     std::vector<int> vars;
   };
@@ -353,6 +354,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     Violations v;
     for (size_t e = 0; e < m; ++e) {
       const double x = angleBetween(unit[problem.edges[e][0]], unit[problem.edges[e][1]]) - theta[e];
+      if (x > v.worst) v.worstVar = problem.edges[e][0];
       v.worst = std::max(v.worst, x);
       v.worstEdge = std::max(v.worstEdge, x);
       if (x >= -options.tolerance) ++v.active;
@@ -364,6 +366,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     }
     for (size_t g = 0; g < mg; ++g) {
       const double x = gapWeight * gapViolation(unit, g);
+      if (x > v.worst) v.worstVar = al.gapVar[g];
       v.worst = std::max(v.worst, x);
       v.worstGap = std::max(v.worstGap, x / gapWeight);
       if (x >= -options.tolerance) ++v.active;
@@ -617,6 +620,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   r.worstViolation = now.worstEdge;
   r.worstSheetGapViolation = now.worstGap;
   r.activeConstraints = now.active;
+  if (now.worstVar >= 0) r.worstAt = surface.points[problem.variableVertex[now.worstVar]];
   for (size_t i = 0; i < n; ++i) r.normals[problem.variableVertex[i]] = al.unit[i];
   if (r.worstViolation > options.tolerance)
     r.status = Status::failure(ExitCode::NotConverged,

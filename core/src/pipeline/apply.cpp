@@ -423,7 +423,20 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
 
 std::vector<std::string> liftWarnings(const LiftedFabric& lf) {
   std::vector<std::string> out;
-  if (!lf.normals.status.ok()) out.push_back("normal field: " + lf.normals.status.message);
+  if (!lf.normals.status.ok()) {
+    std::string w = lf.normals.status.message;
+    const Vec3d& at = lf.normals.worstAt;
+    if (std::isfinite(at[0])) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, ", worst at (%.1f, %.1f, %.1f) world mm", at[0], at[1], at[2]);
+      w += buf;
+    }
+    if (lf.normals.stalled)
+      w += "; the bounds leave no field there (every part solved last stalled): the drape turns or folds back tighter "
+           "than its layers are thick (a thinner fabric, a smaller allowance or a drape with more room between its "
+           "sheets would do)";
+    out.push_back(w);
+  }
   if (lf.layers.left > 0) {
     char buf[256];
     std::snprintf(buf, sizeof buf,
@@ -826,6 +839,10 @@ Status writeApplyOutputs(const std::string& outDir, const Job& job, const Prepar
                        {"parts", nf.parts},
                        {"iterations", nf.iterations},
                        {"stalled", nf.stalled}};
+  // World mm, as the warnings give it; null where nothing is violated.
+  r["normal_field"]["worst_at_mm"] = std::isfinite(nf.worstAt[0])
+                                         ? nlohmann::ordered_json::array({nf.worstAt[0], nf.worstAt[1], nf.worstAt[2]})
+                                         : nlohmann::ordered_json(nullptr);
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   double total = 0;
   auto addTimings = [&](const std::vector<StageTiming>& ts) {

@@ -43,6 +43,7 @@
 // only on topology and the heights (the 2D work), prepared once; d_t, N̄ and the solve
 // depend on the 3D surface, redone per animation frame (optionally warm-started).
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "trueseams/lift/sheet_gaps.h"
@@ -101,6 +102,10 @@ struct NormalFieldResult {
   double worstViolation = 0;   ///< max(0, max over edges of acos(N_v·N_w) − θ_max), radians
   double worstReferenceViolation = 0;  ///< the same for N̄, radians
   double worstSheetGapViolation = 0;   ///< max(0, max over facing-sheet bounds of asin(N·ŵ) − asin(bound)), radians
+  /// Where the worst violation (of either kind, facing-sheet ones weighed as
+  /// options.tolerance / options.sheetGapTolerance) lies at the end: a surface vertex, world
+  /// units; NaN where nothing is violated.
+  Vec3d worstAt{std::numeric_limits<double>::quiet_NaN()};
   int sheetGaps = 0;           ///< facing-sheet constraints (lift/sheet_gaps.h)
   int sheetGapsViolatedByReference = 0;  ///< of those, the ones N̄ violates
   int unknowns = 0;            ///< vertices of constrained triangles (candidates to move)
