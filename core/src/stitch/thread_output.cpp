@@ -204,7 +204,15 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   auto mayBeNear = [&](const Cell& ca, const Cell& cb) { return anyCell(cellBox(blockOf(ca), blockOf(cb)), isThreadBlock); };
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
-  // Indexes `wanted` (cells not indexed yet) in one pass over the fabric, triangles in order.
+  // The small triangles near the threads by the thread blocks their cells meet, filed on
+  // the first pass over the fabric: a fresh cell (near a thread point) lies in a thread
+  // block, so a later pass need only look at its blocks' triangles (on the sweatshirt the
+  // separation passed over the whole fabric 29 times, most of its time).
+  std::vector<int> firstTriangle(fabric.size() + 1, 0);  // global number of mesh m's first
+  for (size_t m = 0; m < fabric.size(); ++m)
+    firstTriangle[m + 1] = firstTriangle[m] + static_cast<int>(fabric[m].triangles.size());
+  std::vector<std::pair<Cell, int>> blockTriangles;  // (thread block, global triangle), sorted
+  // Indexes `wanted` (cells not indexed yet): the triangles that meet one, in order.
   auto indexCells = [&](const std::unordered_set<Cell, CellHash>& wanted) {
     for (const Cell& c : wanted) fabricCells[c];
     std::unordered_set<Cell, CellHash> fresh;
@@ -216,16 +224,75 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     Cell flo{LLONG_MAX, LLONG_MAX, LLONG_MAX}, fhi{LLONG_MIN, LLONG_MIN, LLONG_MIN};
     for (const Cell& c : fresh)
       for (int k = 0; k < 3; ++k) flo[k] = std::min(flo[k], c[k]), fhi[k] = std::max(fhi[k], c[k]);
-    // The blocks of 8 cells holding a fresh cell: a run of triangles (below) none of whose
-    // cells lies in one has nothing to index.
-    std::unordered_set<Cell, CellHash> freshBlocks;
+    std::unordered_set<Cell, CellHash> freshBlocks;  // the blocks holding a fresh cell
     for (const Cell& c : fresh) freshBlocks.insert(blockOf(c));
+    // Triangle ti of mesh m: a large one filed (first pass), a small one's blocks filed
+    // (first pass), and it into the fresh cells it meets.
+    auto triangle = [&](size_t m, size_t ti) {
+      const auto& t = fabric[m].triangles[ti];
+      const int o = nodeOffset[m];
+      const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
+      Vec3d lo = positions[g[0]], hi = lo;
+      for (int k = 1; k < 3; ++k) {
+        lo.minimize(positions[g[k]]);
+        hi.maximize(positions[g[k]]);
+      }
+      bool apart = false;
+      for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
+      if (apart) return;
+      const Cell ca = fkey(lo), cb = fkey(hi);
+      if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
+        if (first) {
+          const auto blocks = cellBox(lkey(lo), lkey(hi));
+          const auto& [la, lb] = blocks;
+          if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
+            huge.push_back(g);
+          } else if (!anyCell(blocks, isThreadBlock)) {
+            farLarge.push_back(g);
+          } else {
+            anyCell(blocks, [&](const Cell& c) {
+              if (isThreadBlock(c)) largeCells[c].push_back(g);
+              return false;
+            });
+          }
+        }
+        return;
+      }
+      if (!mayBeNear(ca, cb)) return;
+      if (first)
+        anyCell(cellBox(blockOf(ca), blockOf(cb)), [&](const Cell& b) {
+          if (isThreadBlock(b)) blockTriangles.push_back({b, firstTriangle[m] + static_cast<int>(ti)});
+          return false;
+        });
+      if (fresh.empty()) return;
+      for (int k = 0; k < 3; ++k)
+        if (cb[k] < flo[k] || ca[k] > fhi[k]) return;
+      anyCell(cellBox(ca, cb), [&](const Cell& c) {
+        if (fresh.count(c)) fabricCells[c].push_back(g);
+        return false;
+      });
+    };
+    if (!first) {
+      std::vector<int> near;
+      for (const Cell& b : freshBlocks) {
+        const auto [from, to] = std::equal_range(blockTriangles.begin(), blockTriangles.end(), std::make_pair(b, 0),
+                                                 [](const auto& x, const auto& y) { return x.first < y.first; });
+        for (auto e = from; e != to; ++e) near.push_back(e->second);
+      }
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      for (int id : near) {
+        const size_t m = static_cast<size_t>(std::upper_bound(firstTriangle.begin(), firstTriangle.end(), id) - firstTriangle.begin() - 1);
+        triangle(m, static_cast<size_t>(id - firstTriangle[m]));
+      }
+      return;
+    }
     // Runs of triangles consecutive in the mesh lie close together (a few mm for 32 of 1 mm
-    // on the skirt), and a round's fresh cells lie by a few moved points: a run of small
-    // triangles whose box shows that none of them is indexed (the tests below, on the run's
-    // box instead of each triangle's) is passed over whole.
+    // on the skirt), and most of a garment lies far from its threads: a run of small
+    // triangles whose box shows none of them near (the tests above, on the run's box
+    // instead of each triangle's) is passed over whole.
     constexpr size_t kRun = 32;
-    auto runSkipped = [&](size_t m, size_t r0, size_t r1) {
+    auto runFar = [&](size_t m, size_t r0, size_t r1) {
       const int o = nodeOffset[m];
       const auto& tris = fabric[m].triangles;
       Vec3d lo = positions[o + tris[r0][0]], hi = lo;
@@ -242,56 +309,15 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell) return true;
       const Cell ca = fkey(lo), cb = fkey(hi);
       if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) return false;  // may hold a large one
-      if (fresh.empty()) return true;
-      for (int k = 0; k < 3; ++k)
-        if (cb[k] < flo[k] || ca[k] > fhi[k]) return true;
-      if (!mayBeNear(ca, cb)) return true;
-      return !anyCell(cellBox(blockOf(ca), blockOf(cb)), [&](const Cell& b) { return freshBlocks.count(b) > 0; });
+      return !mayBeNear(ca, cb);
     };
     for (size_t m = 0; m < fabric.size(); ++m)
       for (size_t r0 = 0; r0 < fabric[m].triangles.size(); r0 += kRun) {
         const size_t r1 = std::min(fabric[m].triangles.size(), r0 + kRun);
-        if (runSkipped(m, r0, r1)) continue;
-        for (size_t ti = r0; ti < r1; ++ti) {
-          const auto& t = fabric[m].triangles[ti];
-          const int o = nodeOffset[m];
-          const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
-          Vec3d lo = positions[g[0]], hi = lo;
-          for (int k = 1; k < 3; ++k) {
-            lo.minimize(positions[g[k]]);
-            hi.maximize(positions[g[k]]);
-          }
-          bool apart = false;
-          for (int c = 0; c < 3; ++c) apart = apart || hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell;
-          if (apart) continue;
-          const Cell ca = fkey(lo), cb = fkey(hi);
-          if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
-            if (first) {
-              const auto blocks = cellBox(lkey(lo), lkey(hi));
-              const auto& [la, lb] = blocks;
-              if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
-                huge.push_back(g);
-              } else if (!anyCell(blocks, isThreadBlock)) {
-                farLarge.push_back(g);
-              } else {
-                anyCell(blocks, [&](const Cell& c) {
-                  if (isThreadBlock(c)) largeCells[c].push_back(g);
-                  return false;
-                });
-              }
-            }
-            continue;
-          }
-          if (fresh.empty()) continue;
-          for (int k = 0; k < 3; ++k)
-            if (cb[k] < flo[k] || ca[k] > fhi[k]) apart = true;
-          if (apart || !mayBeNear(ca, cb)) continue;
-          anyCell(cellBox(ca, cb), [&](const Cell& c) {
-            if (fresh.count(c)) fabricCells[c].push_back(g);
-            return false;
-          });
-        }
+        if (runFar(m, r0, r1)) continue;
+        for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti);
       }
+    sortEntries(blockTriangles);
   };
   auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
     if (!((b - a).norm() < 8 * fcell)) return;  // a long run: never tested (below)
