@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <thread>
 
@@ -316,4 +317,31 @@ TEST_CASE("a mesh read in the wrong unit is named: a warning at load, and the bu
     CHECK_FALSE(std::filesystem::exists(dir + "/out"));
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("liftWarnings: a normal field that stalled says where and why, one that converged says nothing", "[pipeline]") {
+  using namespace trueseams;
+  LiftedFabric lifted;
+  CHECK(liftWarnings(lifted).empty());
+
+  lifted.normals.status = Status::failure(ExitCode::NotConverged, "normal field: worst constraint violation 0.07 rad");
+  lifted.normals.worstAt = Vec3d(-199.12, 609.31, -1.38);
+  std::vector<std::string> w = liftWarnings(lifted);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].rfind("normal field: worst constraint violation 0.07 rad", 0) == 0);
+  CHECK(w[0].find("normal field: normal field") == std::string::npos);
+  CHECK(w[0].find("worst at (-199.1, 609.3, -1.4) world mm") != std::string::npos);
+  CHECK(w[0].find("stalled") == std::string::npos);
+
+  lifted.normals.stalled = true;
+  w = liftWarnings(lifted);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].find("every part solved last stalled") != std::string::npos);
+  CHECK(w[0].find("thinner fabric") != std::string::npos);
+
+  // Nowhere to name: no place in the line.
+  lifted.normals.worstAt = Vec3d(std::numeric_limits<double>::quiet_NaN());
+  w = liftWarnings(lifted);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].find("worst at") == std::string::npos);
 }
