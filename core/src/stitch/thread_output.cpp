@@ -204,14 +204,23 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   auto mayBeNear = [&](const Cell& ca, const Cell& cb) { return anyCell(cellBox(blockOf(ca), blockOf(cb)), isThreadBlock); };
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
-  // The small triangles near the threads by the thread blocks their cells meet, filed on
-  // the first pass over the fabric: a fresh cell (near a thread point) lies in a thread
-  // block, so a later pass need only look at its blocks' triangles (on the sweatshirt the
-  // separation passed over the whole fabric 29 times, most of its time).
+  // The small triangles near the threads by the block of their first cell, filed on the
+  // first pass over the fabric: a fresh cell (near a thread point) lies in a thread block,
+  // and a small triangle spans at most two blocks an axis, so a later pass need only look
+  // at the triangles filed in a fresh cell's block and the seven below it (on the
+  // sweatshirt the separation passed over the whole fabric 29 times, most of its time).
+  // Filed as (block << 32 | triangle), 8 bytes each, blocks numbered over the thread
+  // blocks' bounds and one below (a near triangle's first block lies there); without the
+  // thread blocks' bitmap (a garment at an absurd scale) every pass looks at every triangle.
   std::vector<int> firstTriangle(fabric.size() + 1, 0);  // global number of mesh m's first
   for (size_t m = 0; m < fabric.size(); ++m)
     firstTriangle[m + 1] = firstTriangle[m] + static_cast<int>(fabric[m].triangles.size());
-  std::vector<std::pair<Cell, int>> blockTriangles;  // (thread block, global triangle), sorted
+  const bool fileByBlock = !blockMap.empty();
+  auto lowBlock = [&](const Cell& b) {
+    return static_cast<std::uint64_t>(((b[0] - blo[0] + 1) * (bdim[1] + 1) + (b[1] - blo[1] + 1)) * (bdim[2] + 1) +
+                                      (b[2] - blo[2] + 1));
+  };
+  std::vector<std::uint64_t> blockTriangles;  // sorted
   // Indexes `wanted` (cells not indexed yet): the triangles that meet one, in order.
   auto indexCells = [&](const std::unordered_set<Cell, CellHash>& wanted) {
     for (const Cell& c : wanted) fabricCells[c];
@@ -259,11 +268,8 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         return;
       }
       if (!mayBeNear(ca, cb)) return;
-      if (first)
-        anyCell(cellBox(blockOf(ca), blockOf(cb)), [&](const Cell& b) {
-          if (isThreadBlock(b)) blockTriangles.push_back({b, firstTriangle[m] + static_cast<int>(ti)});
-          return false;
-        });
+      if (first && fileByBlock)
+        blockTriangles.push_back(lowBlock(blockOf(ca)) << 32 | static_cast<std::uint32_t>(firstTriangle[m] + static_cast<int>(ti)));
       if (fresh.empty()) return;
       for (int k = 0; k < 3; ++k)
         if (cb[k] < flo[k] || ca[k] > fhi[k]) return;
@@ -272,13 +278,16 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         return false;
       });
     };
-    if (!first) {
+    if (!first && fileByBlock) {
       std::vector<int> near;
-      for (const Cell& b : freshBlocks) {
-        const auto [from, to] = std::equal_range(blockTriangles.begin(), blockTriangles.end(), std::make_pair(b, 0),
-                                                 [](const auto& x, const auto& y) { return x.first < y.first; });
-        for (auto e = from; e != to; ++e) near.push_back(e->second);
-      }
+      for (const Cell& fb : freshBlocks)
+        for (long long dx = -1; dx <= 0; ++dx)
+          for (long long dy = -1; dy <= 0; ++dy)
+            for (long long dz = -1; dz <= 0; ++dz) {
+              const std::uint64_t key = lowBlock(Cell{fb[0] + dx, fb[1] + dy, fb[2] + dz});
+              auto e = std::lower_bound(blockTriangles.begin(), blockTriangles.end(), key << 32);
+              for (; e != blockTriangles.end() && (*e >> 32) == key; ++e) near.push_back(static_cast<int>(*e & 0xffffffffu));
+            }
       std::sort(near.begin(), near.end());
       near.erase(std::unique(near.begin(), near.end()), near.end());
       for (int id : near) {
@@ -317,7 +326,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (runFar(m, r0, r1)) continue;
         for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti);
       }
-    sortEntries(blockTriangles);
+    if (first) std::sort(blockTriangles.begin(), blockTriangles.end());
   };
   auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
     if (!((b - a).norm() < 8 * fcell)) return;  // a long run: never tested (below)
