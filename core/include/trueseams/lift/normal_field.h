@@ -114,7 +114,8 @@ struct NormalFieldResult {
   int iterations = 0;          ///< augmented Lagrangian outer iterations, summed over the parts solved
   /// The region stopped growing because every part solved last stalled (options.stalledIterations)
   /// and the worst violation had not fallen by a tenth since the growth before: the bounds
-  /// admit no field within tolerance there (status says NotConverged).
+  /// admit no field within tolerance there (status then says NotConverged, unless the last
+  /// solve ended within tolerance after all).
   bool stalled = false;
   int evaluations = 0;         ///< objective + gradient evaluations, all L-BFGS runs
   double seconds = 0;          ///< wall time of the solve
