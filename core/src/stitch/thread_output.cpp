@@ -512,26 +512,20 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   std::vector<std::pair<Cell, int>> laid;
   std::unordered_map<Cell, std::vector<int>, CellHash> changed;
   auto laidIn = [&](const Cell& c) {
-    return std::equal_range(laid.begin(), laid.end(), std::make_pair(c, 0),
-                            [](const std::pair<Cell, int>& a, const std::pair<Cell, int>& b) { return a.first < b.first; });
+    const auto [a, b] = std::equal_range(laid.begin(), laid.end(), std::make_pair(c, 0),
+                                         [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::vector<int> v;
+    for (auto e = a; e != b; ++e) v.push_back(e->second);
+    return v;
   };
-  auto segmentsIn = [&](const Cell& c, std::vector<int>& out) {
-    if (auto it = changed.find(c); it != changed.end()) {
-      out = it->second;
-      return;
-    }
-    out.clear();
-    const auto [a, b] = laidIn(c);
-    for (auto e = a; e != b; ++e) out.push_back(e->second);
+  auto segmentsIn = [&](const Cell& c) {
+    const auto it = changed.find(c);
+    return it != changed.end() ? it->second : laidIn(c);
   };
   auto changing = [&](const Cell& c) -> std::vector<int>& {  // the cell's list, to change
     if (auto it = changed.find(c); it != changed.end()) return it->second;
-    std::vector<int> v;
-    const auto [a, b] = laidIn(c);
-    for (auto e = a; e != b; ++e) v.push_back(e->second);
-    return changed.emplace(c, std::move(v)).first->second;
+    return changed.emplace(c, laidIn(c)).first->second;
   };
-  std::vector<int> inCell;
   for (int round = 0; round < rounds; ++round) {
     // (cell, segment) entries of the cells an active segment's box overlaps (every cell in
     // the first round), sorted by cell and within a cell by segment.
@@ -545,10 +539,8 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       for (size_t k = 0; k < segs.size(); ++k)
         if (active[k]) forCells(boxLo[k], boxHi[k], [&](const Cell& c) { activeCells.insert(c); });
       if (activeCells.empty()) break;
-      for (const Cell& c : activeCells) {
-        segmentsIn(c, inCell);
-        for (int k : inCell) entries.push_back({c, k});
-      }
+      for (const Cell& c : activeCells)
+        for (int k : segmentsIn(c)) entries.push_back({c, k});
       sortEntries(entries);
     }
     const std::vector<std::pair<Cell, int>>& listed = round == 0 ? laid : entries;
