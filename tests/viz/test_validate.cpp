@@ -349,6 +349,54 @@ TEST_CASE("thread segments crossing each other are reported", "[viz]") {
   CHECK(r.threadFabricCrossings == 0);
 }
 
+TEST_CASE("a thread hanging in air is reported, one lying on its layers is not, at every scale", "[viz]") {
+  for (double s : {1.0, 1e-3, 1e3}) {
+    INFO("scale " << s);
+    // Two sheets 4 mm apart (a stack bloated by a flat plate's height, §5.2), t = 0.5 mm,
+    // r = 0.1 mm: the loose distance is 0.25 + 12 x 0.1 = 1.45 mm.
+    TriangleSoup m;
+    addGrid(m, 10, 10, 1.0 * s, 0, 0, 0, 0);
+    addGrid(m, 10, 10, 1.0 * s, 0, 0, -4 * s, 1);
+    auto v = [&](double x, double y, double z) {
+      return "v " + std::to_string(x * s) + " " + std::to_string(y * s) + " " + std::to_string(z * s) + "\n";
+    };
+    // 1: on the top face (t/2 + r = 0.35 above the sheet), a loop 3 d = 0.6 mm above it;
+    // 2: an arch 3 mm over the sheet; 3: an interlock mid-gap, 2 mm from both sheets;
+    // 4: a thread 20 mm above everything.
+    const std::string text = v(1, 2, 0.35) + v(5, 2, 0.95) + v(9, 2, 0.35) + "l 1 2 3\n" +  //
+                             v(2, 4, 0.35) + v(5, 4, 3.0) + v(8, 4, 0.35) + "l 4 5 6\n" +    //
+                             v(2, 7, -2) + v(8, 7, -2) + "l 7 8\n" +                         //
+                             v(2, 9, 20) + v(8, 9, 20) + "l 9 10\n";
+    ThreadSet t;
+    REQUIRE(parseThreadSet("t.obj", text, t).ok());
+    const ValidationResult r = validateMesh(m, optionsFor(s), &t);
+    CHECK(r.looseDistance == Approx(1.45 * s));
+    CHECK(r.threadLooseSegments == 4);
+    REQUIRE(r.threadLoose.size() == 4);
+    // Farthest first: the thread out of reach (no face within 2 D), the arch's apex, the
+    // interlock (its nearest face on either sheet).
+    CHECK(r.threadLoose[0].polyline == 3);
+    CHECK(std::isinf(r.threadLoose[0].distance));
+    CHECK(r.threadLoose[0].face == -1);
+    for (int k : {1, 2}) {
+      CHECK(r.threadLoose[k].polyline == 1);
+      CHECK(r.threadLoose[k].distance == Approx(3.0 * s));
+      CHECK(r.threadLoose[k].position[2] == Approx(3.0 * s));
+      CHECK(r.threadLoose[k].piece == 0);
+    }
+    CHECK(r.threadLoose[3].polyline == 2);
+    CHECK(r.threadLoose[3].distance == Approx(2.0 * s));
+    CHECK(r.hasWarnings());
+    CHECK_FALSE(r.hasIntersections());
+    // Disabled with 0; a larger distance lets the interlock pass.
+    ValidationOptions o = optionsFor(s);
+    o.looseDistance = 0;
+    CHECK(validateMesh(m, o, &t).threadLooseSegments == 0);
+    o.looseDistance = 2.5 * s;
+    CHECK(validateMesh(m, o, &t).threadLooseSegments == 3);
+  }
+}
+
 TEST_CASE("readers: PLY ascii and binary, OBJ groups, STL ascii and binary", "[viz]") {
   const fs::path dir = tempDir("readers");
   SECTION("PLY ascii with attributes") {
@@ -521,7 +569,7 @@ TEST_CASE("the report writer produces report.json with the expected keys", "[viz
   for (const char* k : {"schema", "input", "options", "summary", "checks", "timings_s", "render"}) CHECK(j.contains(k));
   for (const char* k : {"status", "exit_code", "self_intersections", "near_contacts", "degenerate_faces", "needle_faces",
                         "non_manifold_edges", "flipped_edges", "boundary_edges", "thread_fabric_crossings",
-                        "thread_thread_crossings"})
+                        "thread_thread_crossings", "loose_thread_segments"})
     CHECK(j["summary"].contains(k));
   for (const char* k : {"self_intersections", "near_contacts", "degenerate_faces", "needle_faces", "non_manifold_edges",
                         "flipped_normals", "threads"})

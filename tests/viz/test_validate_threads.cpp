@@ -1,6 +1,7 @@
 // `trueseams-validate --threads` on the threads `trueseams apply` lays (§8): every fixture
 // and the GarmentCode skirt, as a user runs them: no thread crosses fabric away from its
-// declared punctures, no two threads come closer than a thread's thickness.
+// declared punctures, no two threads come closer than a thread's thickness, none hangs in
+// air off its layers.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -35,6 +36,7 @@ void checkThreads(const nlohmann::json& r) {
   CHECK(t["declared_punctures"].get<int>() > 100);
   CHECK(t["fabric_crossings"]["count"] == 0);
   CHECK(t["thread_crossings"]["count"] == 0);
+  CHECK(t["loose_segments"]["count"] == 0);
   CHECK(r["checks"]["self_intersections"]["count"] == 0);
 }
 

@@ -79,6 +79,8 @@ int run(int argc, char** argv) {
   app.add_option("--thread-radius", opt.threadRadius, "thread radius in mm (default 0.1)");
   app.add_option("--puncture-tolerance", opt.punctureTolerance,
                  "a thread may cross fabric this close to a declared puncture, mm (default = thickness)");
+  app.add_option("--loose-distance", opt.looseDistance,
+                 "a thread point farther than this from all fabric hangs in air, mm (default thickness/2 + 12 x thread radius; 0 disables)");
   app.add_option("--max-offenders", opt.maxOffenders, "worst offenders listed per check (default 20)");
   // One value per occurrence, so that `--section P MESH` does not swallow MESH.
   app.add_option("--section", sections, "cross-section plane X,Y,Z,NX,NY,NZ (point and normal, mm); repeatable")
@@ -195,7 +197,9 @@ int run(int argc, char** argv) {
     if (res.threadsChecked)
       std::cout << "  thread-fabric crossings:   " << res.threadFabricCrossings << " (" << res.threadPuncturesUsed
                 << " at declared punctures)\n"
-                << "  thread-thread crossings:   " << res.threadThreadCrossings << "\n";
+                << "  thread-thread crossings:   " << res.threadThreadCrossings << "\n"
+                << "  thread segments in air:    " << res.threadLooseSegments << " (> " << res.looseDistance
+                << " mm from fabric)\n";
     double total = readSeconds;
     for (const auto& t : res.timings) total += t.second;
     std::cout << "  read + check: " << total << " s\n";

@@ -38,14 +38,21 @@ json edgeFindings(const std::vector<EdgeFinding>& v) {
   return a;
 }
 
-json threadFindings(const std::vector<ThreadFinding>& v, bool fabric) {
+// Which thread check a finding list comes from.
+enum class ThreadCheck { Fabric, Thread, Loose };
+
+json threadFindings(const std::vector<ThreadFinding>& v, ThreadCheck check) {
   json a = json::array();
   for (const auto& t : v) {
     json o = {{"polyline", t.polyline}, {"segment", t.segment}, {"position", vec3(t.position)}};
-    if (fabric) {
+    if (check == ThreadCheck::Fabric) {
       o["face"] = t.face;
       o["piece"] = t.piece;
       o["nearest_puncture_mm"] = std::isfinite(t.distance) ? json(t.distance) : json(nullptr);
+    } else if (check == ThreadCheck::Loose) {
+      o["nearest_face"] = t.face;
+      o["piece"] = t.piece;
+      o["distance_to_fabric_mm"] = std::isfinite(t.distance) ? json(t.distance) : json(nullptr);
     } else {
       o["other_polyline"] = t.otherPolyline;
       o["other_segment"] = t.otherSegment;
@@ -94,6 +101,7 @@ json reportJson(const ReportInputs& in) {
                   {"needle_ratio", o.needleRatio},
                   {"thread_radius_mm", o.threadRadius},
                   {"puncture_tolerance_mm", r.punctureTolerance},
+                  {"loose_distance_mm", r.looseDistance},
                   {"max_offenders", o.maxOffenders}};
   j["summary"] = {{"status", status},
                   {"exit_code", static_cast<int>(exitCodeFor(r))},
@@ -105,7 +113,8 @@ json reportJson(const ReportInputs& in) {
                   {"flipped_edges", r.flippedEdges},
                   {"boundary_edges", r.boundaryEdges},
                   {"thread_fabric_crossings", r.threadFabricCrossings},
-                  {"thread_thread_crossings", r.threadThreadCrossings}};
+                  {"thread_thread_crossings", r.threadThreadCrossings},
+                  {"loose_thread_segments", r.threadLooseSegments}};
   std::size_t intersectingFaces = 0;
   for (auto f : r.faceIntersects) intersectingFaces += f;
   json checks;
@@ -125,8 +134,9 @@ json reportJson(const ReportInputs& in) {
                          {"segments", r.threadSegments},
                          {"declared_punctures", r.threadPunctures},
                          {"punctures_used", r.threadPuncturesUsed},
-                         {"fabric_crossings", {{"count", r.threadFabricCrossings}, {"worst", threadFindings(r.threadFabric, true)}}},
-                         {"thread_crossings", {{"count", r.threadThreadCrossings}, {"worst", threadFindings(r.threadThread, false)}}}};
+                         {"fabric_crossings", {{"count", r.threadFabricCrossings}, {"worst", threadFindings(r.threadFabric, ThreadCheck::Fabric)}}},
+                         {"thread_crossings", {{"count", r.threadThreadCrossings}, {"worst", threadFindings(r.threadThread, ThreadCheck::Thread)}}},
+                         {"loose_segments", {{"count", r.threadLooseSegments}, {"worst", threadFindings(r.threadLoose, ThreadCheck::Loose)}}}};
   else
     checks["threads"] = nullptr;
   j["checks"] = checks;
@@ -180,6 +190,8 @@ std::string reportHtml(const ReportInputs& in) {
         std::to_string(r.threadPuncturesUsed) + " crossings at declared punctures (tolerance " + fmt(r.punctureTolerance) + " mm)");
     row("thread segments crossing each other", r.threadThreadCrossings, true,
         "closer than 2 x thread radius = " + fmt(2 * in.options->threadRadius) + " mm");
+    row("thread segments in air", r.threadLooseSegments, false,
+        "a point farther than " + fmt(r.looseDistance) + " mm from all fabric: the stitch holds no layers there");
   }
   h << "</table>\n<p>" << r.boundaryEdges << " boundary edges (informational).</p>\n";
 
@@ -210,23 +222,29 @@ std::string reportHtml(const ReportInputs& in) {
     }
     h << "</table>\n";
   };
-  auto threadTable = [&](const char* title, const std::vector<ThreadFinding>& v, bool fabric) {
+  auto threadTable = [&](const char* title, const std::vector<ThreadFinding>& v, ThreadCheck check) {
     if (v.empty()) return;
-    h << "<h3>" << title << "</h3>\n<table><tr><th>polyline, segment</th><th>" << (fabric ? "face (piece)" : "other polyline, segment")
-      << "</th><th>position (mm)</th><th>" << (fabric ? "nearest puncture (mm)" : "distance (mm)") << "</th></tr>\n";
+    const bool thread = check == ThreadCheck::Thread;
+    h << "<h3>" << title << "</h3>\n<table><tr><th>polyline, segment</th><th>"
+      << (thread ? "other polyline, segment" : check == ThreadCheck::Loose ? "nearest face (piece)" : "face (piece)")
+      << "</th><th>position (mm)</th><th>"
+      << (check == ThreadCheck::Fabric ? "nearest puncture (mm)" : thread ? "distance (mm)" : "distance to fabric (mm)")
+      << "</th></tr>\n";
     for (const auto& t : v) {
       h << "<tr><td>" << t.polyline << ", " << t.segment << "</td><td>";
-      if (fabric) h << t.face << " (" << t.piece << ")";
-      else h << t.otherPolyline << ", " << t.otherSegment;
-      h << "</td><td>" << pos(t.position) << "</td><td>" << (std::isfinite(t.distance) ? fmt(t.distance) : "none declared")
+      if (thread) h << t.otherPolyline << ", " << t.otherSegment;
+      else h << t.face << " (" << t.piece << ")";
+      h << "</td><td>" << pos(t.position) << "</td><td>"
+        << (std::isfinite(t.distance) ? fmt(t.distance) : check == ThreadCheck::Fabric ? "none declared" : "no face near")
         << "</td></tr>\n";
     }
     h << "</table>\n";
   };
   if (bad || r.hasWarnings()) h << "<h2>Worst offenders</h2>\n";
   pairTable("Self-intersecting face pairs", r.intersections, false);
-  threadTable("Threads crossing fabric", r.threadFabric, true);
-  threadTable("Threads crossing threads", r.threadThread, false);
+  threadTable("Threads crossing fabric", r.threadFabric, ThreadCheck::Fabric);
+  threadTable("Threads crossing threads", r.threadThread, ThreadCheck::Thread);
+  threadTable("Thread segments in air (farthest first)", r.threadLoose, ThreadCheck::Loose);
   pairTable("Near-contacts (closest first)", r.nearContacts, true);
   faceTable("Degenerate faces", r.degenerates, "area (mm&sup2;)");
   faceTable("Needle faces (worst first)", r.needles, "longest / shortest edge");

@@ -446,6 +446,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
   res.faces = nf;
   res.clearance = opt.effectiveClearance();
   res.punctureTolerance = opt.effectivePunctureTolerance();
+  res.looseDistance = opt.effectiveLooseDistance();
   if (!(opt.thickness > 0) || res.clearance < 0 || !(opt.needleRatio > 1) || opt.threadRadius < 0) {
     res.status = Status::failure(ExitCode::BadInput,
                                  "validation options: thickness must be > 0, clearance >= 0, needle ratio > 1, "
@@ -790,11 +791,20 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
       for (auto v : ts.polylines[pl])
         if (ts.isPuncture[v]) punct[pl].push_back(v);
 
-    // Thread against fabric.
+    // Thread against fabric: crossings away from punctures, and threads in air (a segment
+    // point farther than D from every face, sampled every D/4: a loose stretch shorter than
+    // that can be missed). One grid query with segment boxes grown by D serves both; it
+    // visits one segment's candidate faces together (queries in order), so each segment is
+    // judged when the next one starts, and one no face box comes near is loose outright.
+    // The loose ones are measured again with boxes grown by 2 D, so that how far they are
+    // is known up to 2 D without every segment paying for the larger boxes.
+    const double D = res.looseDistance;
     std::vector<FaceBox> fboxes, sboxes;
+    std::vector<std::uint32_t> boxOfFace(nf, 0);
     for (std::size_t f = 0; f < nf; ++f) {
       if (degenerate[f]) continue;
       const V3 tri[3] = {P[F[f][0]], P[F[f][1]], P[F[f][2]]};
+      boxOfFace[f] = static_cast<std::uint32_t>(fboxes.size());
       fboxes.push_back(makeBox(tri, 3, 0.0, static_cast<std::uint32_t>(f)));
     }
     for (std::uint32_t s = 0; s < segs.size(); ++s) {
@@ -804,29 +814,97 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     std::vector<ThreadFinding> crossing;
     std::size_t used = 0;
     const double tol = res.punctureTolerance;
-    forEachBoxQuery(fboxes, sboxes, [&](std::uint32_t segId, std::uint32_t faceId) {
-                               const FaceBox sb{{0, 0, 0}, {0, 0, 0}, segId};
-                               const FaceBox fbx{{0, 0, 0}, {0, 0, 0}, faceId};
-                               const Seg& sg = segs[sb.fid];
-                               const V3 &p0 = ts.points[sg.v0], &p1 = ts.points[sg.v1];
-                               if (p0 == p1) return;
-                               const auto& t = F[fbx.fid];
-                               const Triangle T(toPoint(P[t[0]]), toPoint(P[t[1]]), toPoint(P[t[2]]));
-                               if (!CGAL::do_intersect(Segment(toPoint(p0), toPoint(p1)), T)) return;
-                               // Where the segment meets the face's plane (its midpoint if parallel).
-                               const V3& n = normal[fbx.fid];
-                               const double d0 = dot(sub(p0, P[t[0]]), n), d1 = dot(sub(p1, P[t[0]]), n);
-                               const double a = (d0 - d1) != 0 ? std::clamp(d0 / (d0 - d1), 0.0, 1.0) : 0.5;
-                               const V3 x = add(p0, mul(sub(p1, p0), a));
-                               double best = std::numeric_limits<double>::infinity();
-                               for (auto v : punct[sg.pl]) best = std::min(best, norm(sub(ts.points[v], x)));
-                               if (best <= tol) {
-                                 ++used;
-                                 return;
-                               }
-                               crossing.push_back({sg.pl, sg.i, -1, -1, static_cast<std::int64_t>(fbx.fid),
-                                                   mesh.pieceOf(fbx.fid), x, best});
-                             });
+    auto crossTest = [&](std::uint32_t segId, std::uint32_t faceId) {
+      const Seg& sg = segs[segId];
+      const V3 &p0 = ts.points[sg.v0], &p1 = ts.points[sg.v1];
+      if (p0 == p1) return;
+      const auto& t = F[faceId];
+      const Triangle T(toPoint(P[t[0]]), toPoint(P[t[1]]), toPoint(P[t[2]]));
+      if (!CGAL::do_intersect(Segment(toPoint(p0), toPoint(p1)), T)) return;
+      // Where the segment meets the face's plane (its midpoint if parallel).
+      const V3& n = normal[faceId];
+      const double d0 = dot(sub(p0, P[t[0]]), n), d1 = dot(sub(p1, P[t[0]]), n);
+      const double a = (d0 - d1) != 0 ? std::clamp(d0 / (d0 - d1), 0.0, 1.0) : 0.5;
+      const V3 x = add(p0, mul(sub(p1, p0), a));
+      double best = std::numeric_limits<double>::infinity();
+      for (auto v : punct[sg.pl]) best = std::min(best, norm(sub(ts.points[v], x)));
+      if (best <= tol) {
+        ++used;
+        return;
+      }
+      crossing.push_back({sg.pl, sg.i, -1, -1, static_cast<std::int64_t>(faceId), mesh.pieceOf(faceId), x, best});
+    };
+    // Segments `ids` against the faces, boxes grown by `grow`; returns the loose ones (their
+    // ids appended to `found`), and tests crossings too when `cross`.
+    auto scan = [&](const std::vector<std::uint32_t>& ids, double grow, bool cross, std::vector<std::uint32_t>& found) {
+      std::vector<FaceBox> qboxes;
+      qboxes.reserve(ids.size());
+      for (auto s : ids) {
+        const V3 e[2] = {ts.points[segs[s].v0], ts.points[segs[s].v1]};
+        qboxes.push_back(makeBox(e, 2, grow, s));
+      }
+      std::vector<ThreadFinding> loose;
+      std::vector<std::uint8_t> seen(D > 0 ? segs.size() : 0, 0);
+      // The current segment's samples: those no face has come within D of yet, with the
+      // nearest face and its distance so far.
+      struct Sample {
+        V3 x;
+        double best;
+        std::int64_t face;
+      };
+      std::vector<Sample> open;
+      std::int64_t current = -1;
+      auto begin = [&](std::uint32_t sid) {
+        const V3 &p0 = ts.points[segs[sid].v0], &p1 = ts.points[segs[sid].v1];
+        const int n = std::max(1, static_cast<int>(std::ceil(norm(sub(p1, p0)) / (0.25 * D))));
+        open.clear();
+        for (int k = 0; k <= n; ++k)
+          open.push_back({add(p0, mul(sub(p1, p0), double(k) / n)), std::numeric_limits<double>::infinity(), -1});
+      };
+      auto offer = [&](std::uint32_t f) {
+        const auto& t = F[f];
+        for (std::size_t k = 0; k < open.size();) {
+          const double d = norm(sub(closestOnTriangle(open[k].x, P[t[0]], P[t[1]], P[t[2]]), open[k].x));
+          if (d <= D) {
+            open[k] = open.back();
+            open.pop_back();
+            continue;
+          }
+          if (d < open[k].best) open[k].best = d, open[k].face = f;
+          ++k;
+        }
+      };
+      auto finish = [&](std::uint32_t sid) {
+        if (open.empty()) return;
+        const Sample* w = &open[0];
+        for (const auto& o : open)
+          if (o.best > w->best) w = &o;
+        const Seg& sg = segs[sid];
+        found.push_back(sid);
+        loose.push_back({sg.pl, sg.i, -1, -1, w->face, w->face >= 0 ? mesh.pieceOf(static_cast<std::size_t>(w->face)) : -1,
+                         w->x, w->best});
+      };
+      forEachBoxQuery(fboxes, qboxes, [&](std::uint32_t segId, std::uint32_t faceId) {
+        if (cross && boxesOverlap(sboxes[segId], fboxes[boxOfFace[faceId]])) crossTest(segId, faceId);
+        if (!(D > 0)) return;
+        if (static_cast<std::int64_t>(segId) != current) {
+          if (current >= 0) finish(static_cast<std::uint32_t>(current));
+          current = segId;
+          seen[segId] = 1;
+          begin(segId);
+        }
+        if (!open.empty()) offer(faceId);
+      });
+      if (D > 0) {
+        if (current >= 0) finish(static_cast<std::uint32_t>(current));
+        for (auto s : ids)
+          if (!seen[s]) begin(s), finish(s);
+      }
+      return loose;
+    };
+    std::vector<std::uint32_t> all(segs.size()), found, again;
+    for (std::uint32_t s = 0; s < segs.size(); ++s) all[s] = s;
+    scan(all, std::max(D, 0.0), true, found);
     std::sort(crossing.begin(), crossing.end(), [](const ThreadFinding& x, const ThreadFinding& y) {
       return std::make_tuple(x.polyline, x.segment, x.face) < std::make_tuple(y.polyline, y.segment, y.face);
     });
@@ -834,17 +912,27 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     res.threadPuncturesUsed = used;
     if (crossing.size() > opt.maxOffenders) crossing.resize(opt.maxOffenders);
     res.threadFabric = std::move(crossing);
+    if (D > 0) {
+      std::vector<ThreadFinding> loose = scan(found, 2 * D, false, again);
+      std::sort(loose.begin(), loose.end(), [](const ThreadFinding& a, const ThreadFinding& b) {
+        return a.distance != b.distance ? a.distance > b.distance
+                                        : std::make_pair(a.polyline, a.segment) < std::make_pair(b.polyline, b.segment);
+      });
+      res.threadLooseSegments = loose.size();
+      if (loose.size() > opt.maxOffenders) loose.resize(opt.maxOffenders);
+      res.threadLoose = std::move(loose);
+    }
 
     // Thread against thread: segments closer than a thread diameter, except neighbours
     // along the same polyline (less than two diameters of thread apart along it).
     const double r = opt.threadRadius;
-    sboxes.clear();
+    std::vector<FaceBox> tboxes;
     for (std::uint32_t s = 0; s < segs.size(); ++s) {
       const V3 e[2] = {ts.points[segs[s].v0], ts.points[segs[s].v1]};
-      sboxes.push_back(makeBox(e, 2, r, s));
+      tboxes.push_back(makeBox(e, 2, r, s));
     }
     std::vector<ThreadFinding> tt;
-    CGAL::box_self_intersection_d(sboxes.begin(), sboxes.end(), [&](const FaceBox& x, const FaceBox& y) {
+    CGAL::box_self_intersection_d(tboxes.begin(), tboxes.end(), [&](const FaceBox& x, const FaceBox& y) {
       const Seg *s1 = &segs[x.fid], *s2 = &segs[y.fid];
       if (std::make_pair(s1->pl, s1->i) > std::make_pair(s2->pl, s2->i)) std::swap(s1, s2);
       if (s1->v0 == s2->v0 || s1->v0 == s2->v1 || s1->v1 == s2->v0 || s1->v1 == s2->v1) return;
@@ -863,6 +951,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     res.threadThreadCrossings = tt.size();
     if (tt.size() > opt.maxOffenders) tt.resize(opt.maxOffenders);
     res.threadThread = std::move(tt);
+
     res.timings.emplace_back("threads", timer.lap());
   }
   progress("done", 1);

@@ -22,6 +22,12 @@ struct ValidationOptions {
   double needleRatio = 20;      ///< a face whose longest / shortest edge exceeds this is a needle
   double threadRadius = 0.1;    ///< thread radius, mm: two thread segments closer than 2 r cross
   double punctureTolerance = -1;  ///< a thread may cross fabric within this distance of a declared puncture, mm; < 0 means = thickness
+  /// A thread point farther than this from every fabric face hangs in air (a stitch
+  /// bridging a gap between layers it should hold together), mm; < 0 means thickness / 2 +
+  /// 12 threadRadius: a sewn thread lies on its layers (half a thickness off a sheet plus
+  /// its radius), its loops up to three thread thicknesses (6 r) further off, with 5 r to
+  /// spare. 0 disables the check.
+  double looseDistance = -1;
   std::size_t maxOffenders = 20;  ///< how many worst offenders each check lists
   bool parallel = true;         ///< use TBB for the box-intersection pass and the per-face checks
   /// Called now and then with a stage name and a fraction in [0, 1]; may be empty.
@@ -29,6 +35,7 @@ struct ValidationOptions {
 
   double effectiveClearance() const { return clearance < 0 ? clearanceFraction * thickness : clearance; }
   double effectivePunctureTolerance() const { return punctureTolerance < 0 ? thickness : punctureTolerance; }
+  double effectiveLooseDistance() const { return looseDistance < 0 ? 0.5 * thickness + 12 * threadRadius : looseDistance; }
 };
 
 /// A pair of faces found by a pairwise check.
@@ -54,15 +61,15 @@ struct EdgeFinding {
   std::array<double, 3> position{};     ///< edge midpoint, mm
 };
 
-/// A thread finding: a thread segment crossing fabric away from a puncture, or two
-/// thread segments crossing.
+/// A thread finding: a thread segment crossing fabric away from a puncture, two thread
+/// segments crossing, or a segment hanging in air.
 struct ThreadFinding {
   std::uint32_t polyline = 0, segment = 0;  ///< the thread segment (segment i joins vertices i, i+1)
   std::int64_t otherPolyline = -1, otherSegment = -1;  ///< thread-thread: the other segment
-  std::int64_t face = -1;                   ///< thread-fabric: the fabric face crossed
+  std::int64_t face = -1;                   ///< thread-fabric: the fabric face crossed; loose: the nearest face (-1 if none within twice the loose distance)
   int piece = -1;
-  std::array<double, 3> position{};          ///< mm
-  double distance = 0;                       ///< thread-thread: segment distance; thread-fabric: distance to nearest declared puncture (inf if none), mm
+  std::array<double, 3> position{};          ///< mm; loose: the segment's point farthest from the fabric
+  double distance = 0;                       ///< thread-thread: segment distance; thread-fabric: distance to nearest declared puncture (inf if none); loose: that point's distance to the fabric (inf if none within twice the loose distance), mm
 };
 
 /// Counts and worst offenders of every check. Offender lists are sorted worst first and
@@ -73,7 +80,7 @@ struct ValidationResult {
   /// piece when the mesh carries pieces (TriangleSoup::vertexPiece / facePiece).
   std::size_t vertices = 0, faces = 0, weldedVertices = 0, components = 0, pieces = 0;
   double bboxMin[3] = {0, 0, 0}, bboxMax[3] = {0, 0, 0};
-  double clearance = 0, punctureTolerance = 0;  ///< the values used, mm
+  double clearance = 0, punctureTolerance = 0, looseDistance = 0;  ///< the values used, mm
 
   std::size_t intersectingPairs = 0;   ///< exact triangle-triangle intersections (touching counts)
   std::size_t intersectingPairsBetweenComponents = 0;
@@ -102,6 +109,10 @@ struct ValidationResult {
   std::vector<ThreadFinding> threadFabric;
   std::size_t threadThreadCrossings = 0;  ///< non-consecutive segment pairs closer than 2 threadRadius
   std::vector<ThreadFinding> threadThread;
+  /// Segments with a point farther than the loose distance from every fabric face, sampled
+  /// every quarter of that distance along the segment.
+  std::size_t threadLooseSegments = 0;
+  std::vector<ThreadFinding> threadLoose;  ///< farthest first
 
   std::vector<std::pair<std::string, double>> timings;  ///< stage name, seconds (in order)
 
@@ -112,7 +123,7 @@ struct ValidationResult {
   /// True if anything short of an intersection was found.
   bool hasWarnings() const {
     return nearContactPairs > 0 || degenerateFaces > 0 || needleFaces > 0 || nonManifoldEdges > 0 ||
-           flippedEdges > 0;
+           flippedEdges > 0 || threadLooseSegments > 0;
   }
 };
 
