@@ -158,15 +158,39 @@ TEST_CASE("parallel and sequential runs agree", "[viz]") {
   addGrid(m, 10, 10, 1.0, 20.5, 20.5, 0, 1);
   // Tilt the second grid so that it crosses the first along a line.
   for (std::size_t v = 61 * 61; v < m.points.size(); ++v) m.points[v][2] = (m.points[v][0] - 25.3) * 0.7;
+  // Threads: a zigzag over the first grid, 5000 segments (blocks of them checked side by
+  // side), now 0.3 mm above it, now 3 mm (in air), now through it (no puncture declared).
+  std::string text;
+  for (int i = 0; i <= 5000; ++i) {
+    const double x = 1 + 0.01 * i, y = 5 + 0.008 * i, z = i % 7 == 3 ? 3.0 : i % 11 == 5 ? -0.4 : 0.3;
+    text += "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(z) + "\n";
+  }
+  text += "l";
+  for (int i = 1; i <= 5001; ++i) text += " " + std::to_string(i);
+  text += "\n";
+  ThreadSet t;
+  REQUIRE(parseThreadSet("t.obj", text, t).ok());
   ValidationOptions o = optionsFor(1);
   o.parallel = false;
-  const ValidationResult seq = validateMesh(m, o);
+  o.maxOffenders = 100000;
+  const ValidationResult seq = validateMesh(m, o, &t);
   o.parallel = true;
-  const ValidationResult par = validateMesh(m, o);
+  const ValidationResult par = validateMesh(m, o, &t);
   CHECK(seq.intersectingPairs > 10);
   CHECK(seq.intersectingPairs == par.intersectingPairs);
   CHECK(seq.nearContactPairs == par.nearContactPairs);
   CHECK(seq.faceIntersects == par.faceIntersects);
+  CHECK(seq.threadFabricCrossings > 100);
+  CHECK(seq.threadLooseSegments > 100);
+  CHECK(seq.threadFabricCrossings == par.threadFabricCrossings);
+  CHECK(seq.threadLooseSegments == par.threadLooseSegments);
+  REQUIRE(seq.threadLoose.size() == par.threadLoose.size());
+  for (std::size_t i = 0; i < seq.threadLoose.size(); ++i) {
+    CHECK(seq.threadLoose[i].segment == par.threadLoose[i].segment);
+    CHECK(seq.threadLoose[i].distance == par.threadLoose[i].distance);
+  }
+  REQUIRE(seq.threadFabric.size() == par.threadFabric.size());
+  for (std::size_t i = 0; i < seq.threadFabric.size(); ++i) CHECK(seq.threadFabric[i].face == par.threadFabric[i].face);
 }
 
 TEST_CASE("two stacked layers below the clearance give a warning, not an error", "[viz]") {

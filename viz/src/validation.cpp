@@ -162,6 +162,20 @@ void forRange(std::size_t n, bool parallel, F&& f) {
   for (std::size_t i = 0; i < n; ++i) f(i);
 }
 
+// The same over a few large work items (blocks of queries): each its own task.
+template <typename F>
+void forBlocks(std::size_t n, bool parallel, F&& f) {
+#ifdef TRUESEAMS_HAVE_TBB
+  if (parallel && n > 1) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+    });
+    return;
+  }
+#endif
+  for (std::size_t i = 0; i < n; ++i) f(i);
+}
+
 template <typename T, typename Cmp>
 void sortAll(std::vector<T>& v, bool parallel, Cmp cmp) {
 #ifdef TRUESEAMS_HAVE_TBB
@@ -340,88 +354,112 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
   }
 }
 
-// Query form of the same grid: calls f(query.fid, box.fid) once for every query box
-// overlapping a box (threads against fabric). Query boxes spanning very many cells, and
-// boxes spanning very many cells, are tested directly.
-template <typename F>
-void forEachBoxQuery(const std::vector<FaceBox>& boxes, const std::vector<FaceBox>& queries, F&& f) {
-  const std::size_t n = boxes.size();
-  if (n == 0 || queries.empty()) return;
-  std::vector<float> ext(n);
-  for (std::size_t i = 0; i < n; ++i)
-    ext[i] = std::max({boxes[i].hi[0] - boxes[i].lo[0], boxes[i].hi[1] - boxes[i].lo[1], boxes[i].hi[2] - boxes[i].lo[2]});
-  std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(n / 2), ext.end());
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (const auto* set : {&boxes, &queries})
-    for (const auto& b : *set)
-      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], double(b.lo[d])), hi[d] = std::max(hi[d], double(b.hi[d]));
-  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  const double cell = std::max({2.0 * double(ext[n / 2]), span / double(1 << 20), 1e-30});
-  const double inv = 1.0 / cell;
-  auto cellOf = [&](double x, int d) {
-    return static_cast<std::int64_t>(std::clamp(std::floor((x - lo[d]) * inv), 0.0, double((1 << 21) - 1)));
-  };
-  auto keyOf = [](std::int64_t x, std::int64_t y, std::int64_t z) {
-    return static_cast<std::uint64_t>(x) | (static_cast<std::uint64_t>(y) << 21) | (static_cast<std::uint64_t>(z) << 42);
-  };
-  auto cellsOf = [&](const FaceBox& b) {
-    std::int64_t c = 1;
-    for (int d = 0; d < 3; ++d) c *= cellOf(b.hi[d], d) - cellOf(b.lo[d], d) + 1;
-    return c;
-  };
-  constexpr std::int64_t kMaxCells = 4096;
-  std::vector<std::uint32_t> big;
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t c = cellsOf(boxes[i]);
-    if (c > kMaxCells) big.push_back(static_cast<std::uint32_t>(i));
-    else m += static_cast<std::size_t>(c);
+// Query form of the same grid, built once over `boxes` (fabric faces) and asked box by
+// box (thread segments) from any number of threads: query(q, f) calls f(box.fid) once for
+// every box overlapping q. Boxes spanning very many cells, and queries spanning very many
+// cells, are tested directly.
+class BoxQueryGrid {
+ public:
+  explicit BoxQueryGrid(const std::vector<FaceBox>& boxes) : boxes_(boxes) {
+    const std::size_t n = boxes.size();
+    if (n == 0) return;
+    std::vector<float> ext(n);
+    for (std::size_t i = 0; i < n; ++i)
+      ext[i] = std::max({boxes[i].hi[0] - boxes[i].lo[0], boxes[i].hi[1] - boxes[i].lo[1], boxes[i].hi[2] - boxes[i].lo[2]});
+    std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(n / 2), ext.end());
+    for (int d = 0; d < 3; ++d) lo_[d] = 1e300, hi_[d] = -1e300;
+    for (const auto& b : boxes)
+      for (int d = 0; d < 3; ++d) lo_[d] = std::min(lo_[d], double(b.lo[d])), hi_[d] = std::max(hi_[d], double(b.hi[d]));
+    const double span = std::max({hi_[0] - lo_[0], hi_[1] - lo_[1], hi_[2] - lo_[2]});
+    const double cell = std::max({2.0 * double(ext[n / 2]), span / double(1 << 20), 1e-30});
+    inv_ = 1.0 / cell;
+    std::size_t m = 0;
+    std::vector<std::uint8_t> isBig(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int64_t c = cellsOf(boxes[i]);
+      if (c > kMaxCells) big_.push_back(static_cast<std::uint32_t>(i)), isBig[i] = 1;
+      else m += static_cast<std::size_t>(c);
+    }
+    tableSize_ = 2 * m + 1;
+    start_.assign(tableSize_ + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!isBig[i]) forCells(boxes[i], [&](std::uint64_t k) { ++start_[bucketOf(k) + 1]; });
+    for (std::size_t b = 0; b < tableSize_; ++b) start_[b + 1] += start_[b];
+    items_.resize(m);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!isBig[i])
+        forCells(boxes[i], [&](std::uint64_t k) { items_[fill[bucketOf(k)]++] = {k, static_cast<std::uint32_t>(i)}; });
   }
-  const std::size_t tableSize = 2 * m + 1;
-  auto bucketOf = [&](std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) % tableSize); };
-  std::vector<std::uint32_t> start(tableSize + 1, 0);
-  auto forCells = [&](const FaceBox& b, auto&& g) {
-    for (std::int64_t z = cellOf(b.lo[2], 2); z <= cellOf(b.hi[2], 2); ++z)
-      for (std::int64_t y = cellOf(b.lo[1], 1); y <= cellOf(b.hi[1], 1); ++y)
-        for (std::int64_t x = cellOf(b.lo[0], 0); x <= cellOf(b.hi[0], 0); ++x) g(keyOf(x, y, z));
-  };
-  std::vector<std::uint8_t> isBig(n, 0);
-  for (auto i : big) isBig[i] = 1;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!isBig[i]) forCells(boxes[i], [&](std::uint64_t k) { ++start[bucketOf(k) + 1]; });
-  for (std::size_t b = 0; b < tableSize; ++b) start[b + 1] += start[b];
+
+  /// Calls f(box.fid) for the boxes overlapping q until f returns true; whether it did.
+  template <typename F>
+  bool query(const FaceBox& q, F&& f) const {
+    if (boxes_.empty()) return false;
+    if (cellsOf(q) > kMaxCells) {
+      for (const FaceBox& b : boxes_)
+        if (boxesOverlap(q, b) && f(b.fid)) return true;
+      return false;
+    }
+    if (forCells(q, [&](std::uint64_t k) {
+          const std::size_t bk = bucketOf(k);
+          for (std::uint32_t t = start_[bk]; t < start_[bk + 1]; ++t) {
+            if (items_[t].key != k) continue;
+            const FaceBox& b = boxes_[items_[t].box];
+            if (!boxesOverlap(q, b)) continue;
+            // Once per pair: in the cell holding the low corner of the overlap.
+            const std::uint64_t home = keyOf(cellOf(std::max(q.lo[0], b.lo[0]), 0), cellOf(std::max(q.lo[1], b.lo[1]), 1),
+                                             cellOf(std::max(q.lo[2], b.lo[2]), 2));
+            if (home == k && f(b.fid)) return true;
+          }
+          return false;
+        }))
+      return true;
+    for (auto i : big_)
+      if (boxesOverlap(q, boxes_[i]) && f(boxes_[i].fid)) return true;
+    return false;
+  }
+
+ private:
+  static constexpr std::int64_t kMaxCells = 4096;
   struct Item {
     std::uint64_t key;
     std::uint32_t box;
   };
-  std::vector<Item> items(m);
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!isBig[i])
-        forCells(boxes[i], [&](std::uint64_t k) { items[fill[bucketOf(k)]++] = {k, static_cast<std::uint32_t>(i)}; });
+  std::int64_t cellOf(double x, int d) const {
+    return static_cast<std::int64_t>(std::clamp(std::floor((x - lo_[d]) * inv_), 0.0, double((1 << 21) - 1)));
   }
-  for (const FaceBox& q : queries) {
-    if (cellsOf(q) > kMaxCells) {
-      for (const FaceBox& b : boxes)
-        if (boxesOverlap(q, b)) f(q.fid, b.fid);
-      continue;
-    }
-    forCells(q, [&](std::uint64_t k) {
-      const std::size_t bk = bucketOf(k);
-      for (std::uint32_t t = start[bk]; t < start[bk + 1]; ++t) {
-        if (items[t].key != k) continue;
-        const FaceBox& b = boxes[items[t].box];
-        if (!boxesOverlap(q, b)) continue;
-        const std::uint64_t home = keyOf(cellOf(std::max(q.lo[0], b.lo[0]), 0), cellOf(std::max(q.lo[1], b.lo[1]), 1),
-                                         cellOf(std::max(q.lo[2], b.lo[2]), 2));
-        if (home == k) f(q.fid, b.fid);
-      }
-    });
-    for (auto i : big)
-      if (boxesOverlap(q, boxes[i])) f(q.fid, boxes[i].fid);
+  static std::uint64_t keyOf(std::int64_t x, std::int64_t y, std::int64_t z) {
+    return static_cast<std::uint64_t>(x) | (static_cast<std::uint64_t>(y) << 21) | (static_cast<std::uint64_t>(z) << 42);
   }
-}
+  std::int64_t cellsOf(const FaceBox& b) const {
+    std::int64_t c = 1;
+    for (int d = 0; d < 3; ++d) c *= cellOf(b.hi[d], d) - cellOf(b.lo[d], d) + 1;
+    return c;
+  }
+  std::size_t bucketOf(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) % tableSize_); }
+  // Calls g(cell key) for the cells of b until it returns true (if g returns bool).
+  template <typename G>
+  bool forCells(const FaceBox& b, G&& g) const {
+    for (std::int64_t z = cellOf(b.lo[2], 2); z <= cellOf(b.hi[2], 2); ++z)
+      for (std::int64_t y = cellOf(b.lo[1], 1); y <= cellOf(b.hi[1], 1); ++y)
+        for (std::int64_t x = cellOf(b.lo[0], 0); x <= cellOf(b.hi[0], 0); ++x) {
+          if constexpr (std::is_same_v<decltype(g(std::uint64_t{})), bool>) {
+            if (g(keyOf(x, y, z))) return true;
+          } else {
+            g(keyOf(x, y, z));
+          }
+        }
+    return false;
+  }
+
+  const std::vector<FaceBox>& boxes_;
+  double lo_[3] = {0, 0, 0}, hi_[3] = {0, 0, 0}, inv_ = 1;
+  std::size_t tableSize_ = 1;
+  std::vector<std::uint32_t> start_;
+  std::vector<Item> items_;
+  std::vector<std::uint32_t> big_;
+};
 
 struct PairHits {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> intersections;
@@ -793,13 +831,12 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
 
     // Thread against fabric: crossings away from punctures, and threads in air (a segment
     // point farther than D from every face, sampled every D/4: a loose stretch shorter than
-    // that can be missed). One grid query with segment boxes grown by D serves both; it
-    // visits one segment's candidate faces together (queries in order), so each segment is
-    // judged when the next one starts, and one no face box comes near is loose outright.
+    // that can be missed). One grid query per segment, its box grown by D, serves both.
     // The loose ones are measured again with boxes grown by 2 D, so that how far they are
-    // is known up to 2 D without every segment paying for the larger boxes.
+    // is known up to 2 D without every segment paying for the larger boxes. Segments in
+    // blocks side by side, the blocks' findings joined in order: the same for any --jobs.
     const double D = res.looseDistance;
-    std::vector<FaceBox> fboxes, sboxes;
+    std::vector<FaceBox> fboxes;
     std::vector<std::uint32_t> boxOfFace(nf, 0);
     for (std::size_t f = 0; f < nf; ++f) {
       if (degenerate[f]) continue;
@@ -807,60 +844,53 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
       boxOfFace[f] = static_cast<std::uint32_t>(fboxes.size());
       fboxes.push_back(makeBox(tri, 3, 0.0, static_cast<std::uint32_t>(f)));
     }
-    for (std::uint32_t s = 0; s < segs.size(); ++s) {
-      const V3 e[2] = {ts.points[segs[s].v0], ts.points[segs[s].v1]};
-      sboxes.push_back(makeBox(e, 2, 0.0, s));
-    }
-    std::vector<ThreadFinding> crossing;
-    std::size_t used = 0;
+    const BoxQueryGrid grid(fboxes);
     const double tol = res.punctureTolerance;
-    auto crossTest = [&](std::uint32_t segId, std::uint32_t faceId) {
-      const Seg& sg = segs[segId];
+    struct Found {
+      std::vector<ThreadFinding> crossing, loose;
+      std::vector<std::uint32_t> looseIds;
+      std::size_t used = 0;
+    };
+    // Is the segment crossing face f away from its punctures? Counted or listed in `out`.
+    auto crossTest = [&](std::uint32_t sid, std::uint32_t f, Found& out) {
+      const Seg& sg = segs[sid];
       const V3 &p0 = ts.points[sg.v0], &p1 = ts.points[sg.v1];
       if (p0 == p1) return;
-      const auto& t = F[faceId];
+      const auto& t = F[f];
       const Triangle T(toPoint(P[t[0]]), toPoint(P[t[1]]), toPoint(P[t[2]]));
       if (!CGAL::do_intersect(Segment(toPoint(p0), toPoint(p1)), T)) return;
       // Where the segment meets the face's plane (its midpoint if parallel).
-      const V3& n = normal[faceId];
+      const V3& n = normal[f];
       const double d0 = dot(sub(p0, P[t[0]]), n), d1 = dot(sub(p1, P[t[0]]), n);
       const double a = (d0 - d1) != 0 ? std::clamp(d0 / (d0 - d1), 0.0, 1.0) : 0.5;
       const V3 x = add(p0, mul(sub(p1, p0), a));
       double best = std::numeric_limits<double>::infinity();
       for (auto v : punct[sg.pl]) best = std::min(best, norm(sub(ts.points[v], x)));
       if (best <= tol) {
-        ++used;
+        ++out.used;
         return;
       }
-      crossing.push_back({sg.pl, sg.i, -1, -1, static_cast<std::int64_t>(faceId), mesh.pieceOf(faceId), x, best});
+      out.crossing.push_back({sg.pl, sg.i, -1, -1, static_cast<std::int64_t>(f), mesh.pieceOf(f), x, best});
     };
-    // Segments `ids` against the faces, boxes grown by `grow`; returns the loose ones (their
-    // ids appended to `found`), and tests crossings too when `cross`.
-    auto scan = [&](const std::vector<std::uint32_t>& ids, double grow, bool cross, std::vector<std::uint32_t>& found) {
-      std::vector<FaceBox> qboxes;
-      qboxes.reserve(ids.size());
-      for (auto s : ids) {
-        const V3 e[2] = {ts.points[segs[s].v0], ts.points[segs[s].v1]};
-        qboxes.push_back(makeBox(e, 2, grow, s));
-      }
-      std::vector<ThreadFinding> loose;
-      std::vector<std::uint8_t> seen(D > 0 ? segs.size() : 0, 0);
-      // The current segment's samples: those no face has come within D of yet, with the
-      // nearest face and its distance so far.
+    // Segment sid against the faces near it (box grown by `grow`): crossings when `cross`,
+    // and whether it hangs in air (D > 0).
+    auto scanSegment = [&](std::uint32_t sid, double grow, bool cross, Found& out) {
+      const Seg& sg = segs[sid];
+      const V3 &p0 = ts.points[sg.v0], &p1 = ts.points[sg.v1];
+      const V3 e[2] = {p0, p1};
+      const FaceBox raw = makeBox(e, 2, 0.0, sid), q = makeBox(e, 2, grow, sid);
+      // The samples no face has come within D of yet, with the nearest face so far.
       struct Sample {
         V3 x;
         double best;
         std::int64_t face;
       };
       std::vector<Sample> open;
-      std::int64_t current = -1;
-      auto begin = [&](std::uint32_t sid) {
-        const V3 &p0 = ts.points[segs[sid].v0], &p1 = ts.points[segs[sid].v1];
+      if (D > 0) {
         const int n = std::max(1, static_cast<int>(std::ceil(norm(sub(p1, p0)) / (0.25 * D))));
-        open.clear();
         for (int k = 0; k <= n; ++k)
           open.push_back({add(p0, mul(sub(p1, p0), double(k) / n)), std::numeric_limits<double>::infinity(), -1});
-      };
+      }
       auto offer = [&](std::uint32_t f) {
         const auto& t = F[f];
         for (std::size_t k = 0; k < open.size();) {
@@ -873,47 +903,54 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
           if (d < open[k].best) open[k].best = d, open[k].face = f;
           ++k;
         }
+        return open.empty();
       };
-      auto finish = [&](std::uint32_t sid) {
-        if (open.empty()) return;
-        const Sample* w = &open[0];
-        for (const auto& o : open)
-          if (o.best > w->best) w = &o;
-        const Seg& sg = segs[sid];
-        found.push_back(sid);
-        loose.push_back({sg.pl, sg.i, -1, -1, w->face, w->face >= 0 ? mesh.pieceOf(static_cast<std::size_t>(w->face)) : -1,
-                         w->x, w->best});
-      };
-      forEachBoxQuery(fboxes, qboxes, [&](std::uint32_t segId, std::uint32_t faceId) {
-        if (cross && boxesOverlap(sboxes[segId], fboxes[boxOfFace[faceId]])) crossTest(segId, faceId);
-        if (!(D > 0)) return;
-        if (static_cast<std::int64_t>(segId) != current) {
-          if (current >= 0) finish(static_cast<std::uint32_t>(current));
-          current = segId;
-          seen[segId] = 1;
-          begin(segId);
-        }
-        if (!open.empty()) offer(faceId);
+      // The faces next to the segment first (all of them when crossings are wanted): they
+      // settle most samples, and the grown box's many cells are then left unvisited.
+      const FaceBox close = makeBox(e, 2, 0.5 * grow, sid);
+      grid.query(cross ? close : raw, [&](std::uint32_t f) {
+        if (cross && boxesOverlap(raw, fboxes[boxOfFace[f]])) crossTest(sid, f, out);
+        if (!open.empty()) offer(f);
+        return false;
       });
-      if (D > 0) {
-        if (current >= 0) finish(static_cast<std::uint32_t>(current));
-        for (auto s : ids)
-          if (!seen[s]) begin(s), finish(s);
-      }
-      return loose;
+      if (!open.empty()) grid.query(q, offer);
+      if (open.empty()) return;
+      const Sample* w = &open[0];
+      for (const auto& o : open)
+        if (o.best > w->best || (o.best == w->best && (o.x[0] < w->x[0] || (o.x[0] == w->x[0] && o.x[1] < w->x[1])))) w = &o;
+      out.looseIds.push_back(sid);
+      out.loose.push_back({sg.pl, sg.i, -1, -1, w->face, w->face >= 0 ? mesh.pieceOf(static_cast<std::size_t>(w->face)) : -1,
+                           w->x, w->best});
     };
-    std::vector<std::uint32_t> all(segs.size()), found, again;
-    for (std::uint32_t s = 0; s < segs.size(); ++s) all[s] = s;
-    scan(all, std::max(D, 0.0), true, found);
+    auto scanAll = [&](const std::vector<std::uint32_t>& ids, double grow, bool cross) {
+      constexpr std::size_t kBlock = 2048;
+      std::vector<Found> blocks((ids.size() + kBlock - 1) / kBlock);
+      forBlocks(blocks.size(), par, [&](std::size_t b) {
+        for (std::size_t i = b * kBlock; i < std::min(ids.size(), (b + 1) * kBlock); ++i)
+          scanSegment(ids[i], grow, cross, blocks[b]);
+      });
+      Found all;
+      for (auto& b : blocks) {
+        all.crossing.insert(all.crossing.end(), b.crossing.begin(), b.crossing.end());
+        all.loose.insert(all.loose.end(), b.loose.begin(), b.loose.end());
+        all.looseIds.insert(all.looseIds.end(), b.looseIds.begin(), b.looseIds.end());
+        all.used += b.used;
+      }
+      return all;
+    };
+    std::vector<std::uint32_t> ids(segs.size());
+    for (std::uint32_t s = 0; s < segs.size(); ++s) ids[s] = s;
+    Found first = scanAll(ids, std::max(D, 0.0), true);
+    std::vector<ThreadFinding> crossing = std::move(first.crossing);
     std::sort(crossing.begin(), crossing.end(), [](const ThreadFinding& x, const ThreadFinding& y) {
       return std::make_tuple(x.polyline, x.segment, x.face) < std::make_tuple(y.polyline, y.segment, y.face);
     });
     res.threadFabricCrossings = crossing.size();
-    res.threadPuncturesUsed = used;
+    res.threadPuncturesUsed = first.used;
     if (crossing.size() > opt.maxOffenders) crossing.resize(opt.maxOffenders);
     res.threadFabric = std::move(crossing);
     if (D > 0) {
-      std::vector<ThreadFinding> loose = scan(found, 2 * D, false, again);
+      std::vector<ThreadFinding> loose = scanAll(first.looseIds, 2 * D, false).loose;
       std::sort(loose.begin(), loose.end(), [](const ThreadFinding& a, const ThreadFinding& b) {
         return a.distance != b.distance ? a.distance > b.distance
                                         : std::make_pair(a.polyline, a.segment) < std::make_pair(b.polyline, b.segment);
