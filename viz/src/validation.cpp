@@ -149,25 +149,12 @@ double triangleDistance(const V3* A, const V3* B, V3& ca, V3& cb) {
   return best;
 }
 
+// f(i) for i < n, in parallel (chunks of `grain`) when asked and n exceeds `serialUpTo`.
 template <typename F>
-void forRange(std::size_t n, bool parallel, F&& f) {
+void forRange(std::size_t n, bool parallel, F&& f, std::size_t grain = 1024, std::size_t serialUpTo = 4096) {
 #ifdef TRUESEAMS_HAVE_TBB
-  if (parallel && n > 4096) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
-    });
-    return;
-  }
-#endif
-  for (std::size_t i = 0; i < n; ++i) f(i);
-}
-
-// The same over a few large work items (blocks of queries): each its own task.
-template <typename F>
-void forBlocks(std::size_t n, bool parallel, F&& f) {
-#ifdef TRUESEAMS_HAVE_TBB
-  if (parallel && n > 1) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+  if (parallel && n > serialUpTo) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const tbb::blocked_range<std::size_t>& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
     });
     return;
@@ -925,10 +912,11 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     auto scanAll = [&](const std::vector<std::uint32_t>& ids, double grow, bool cross) {
       constexpr std::size_t kBlock = 2048;
       std::vector<Found> blocks((ids.size() + kBlock - 1) / kBlock);
-      forBlocks(blocks.size(), par, [&](std::size_t b) {
+      auto block = [&](std::size_t b) {
         for (std::size_t i = b * kBlock; i < std::min(ids.size(), (b + 1) * kBlock); ++i)
           scanSegment(ids[i], grow, cross, blocks[b]);
-      });
+      };
+      forRange(blocks.size(), par, block, 1, 1);  // each block a task
       Found all;
       for (auto& b : blocks) {
         all.crossing.insert(all.crossing.end(), b.crossing.begin(), b.crossing.end());
