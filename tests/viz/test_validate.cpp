@@ -387,8 +387,8 @@ TEST_CASE("a thread hanging in air is reported, one lying on its layers is not, 
     // 1: on the top face (t/2 + r = 0.35 above the sheet), a loop 3 d = 0.6 mm above it;
     // 2: an arch 3 mm over the sheet; 3: an interlock mid-gap, 2 mm from both sheets;
     // 4: a thread 20 mm above everything.
-    const std::string text = v(1, 2, 0.35) + v(5, 2, 0.95) + v(9, 2, 0.35) + "l 1 2 3\n" +  //
-                             v(2, 4, 0.35) + v(5, 4, 3.0) + v(8, 4, 0.35) + "l 4 5 6\n" +    //
+    const std::string text = v(1, 2, 0.35) + v(5, 2, 0.95) + v(9, 2, 0.35) + "g on_top\nl 1 2 3\n" +  //
+                             v(2, 4, 0.35) + v(5, 4, 3.0) + v(8, 4, 0.35) + "g arch\nl 4 5 6\n" +      //
                              v(2, 7, -2) + v(8, 7, -2) + "l 7 8\n" +                         //
                              v(2, 9, 20) + v(8, 9, 20) + "l 9 10\n";
     ThreadSet t;
@@ -407,6 +407,7 @@ TEST_CASE("a thread hanging in air is reported, one lying on its layers is not, 
       CHECK(r.threadLoose[k].distance == Approx(3.0 * s));
       CHECK(r.threadLoose[k].position[2] == Approx(3.0 * s));
       CHECK(r.threadLoose[k].piece == 0);
+      CHECK(r.threadLoose[k].name == "arch");
     }
     CHECK(r.threadLoose[3].polyline == 2);
     CHECK(r.threadLoose[3].distance == Approx(2.0 * s));

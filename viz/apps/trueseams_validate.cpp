@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -200,6 +201,16 @@ int run(int argc, char** argv) {
                 << "  thread-thread crossings:   " << res.threadThreadCrossings << "\n"
                 << "  thread segments in air:    " << res.threadLooseSegments << " (> " << res.looseDistance
                 << " mm from fabric)\n";
+    if (!res.threadLoose.empty()) {
+      const ThreadFinding& w = res.threadLoose[0];
+      char line[200];
+      if (std::isfinite(w.distance))
+        std::snprintf(line, sizeof line, "%.2f mm off at (%.1f, %.1f, %.1f)", w.distance, w.position[0], w.position[1], w.position[2]);
+      else
+        std::snprintf(line, sizeof line, "no fabric within %.2f mm at (%.1f, %.1f, %.1f)", 2 * res.looseDistance,
+                      w.position[0], w.position[1], w.position[2]);
+      std::cout << "    farthest: " << line << ", polyline " << w.polyline << (w.name.empty() ? "" : " (" + w.name + ")") << "\n";
+    }
     double total = readSeconds;
     for (const auto& t : res.timings) total += t.second;
     std::cout << "  read + check: " << total << " s\n";

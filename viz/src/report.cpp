@@ -44,7 +44,7 @@ enum class ThreadCheck { Fabric, Thread, Loose };
 json threadFindings(const std::vector<ThreadFinding>& v, ThreadCheck check) {
   json a = json::array();
   for (const auto& t : v) {
-    json o = {{"polyline", t.polyline}, {"segment", t.segment}, {"position", vec3(t.position)}};
+    json o = {{"polyline", t.polyline}, {"name", t.name}, {"segment", t.segment}, {"position", vec3(t.position)}};
     if (check == ThreadCheck::Fabric) {
       o["face"] = t.face;
       o["piece"] = t.piece;
@@ -231,7 +231,7 @@ std::string reportHtml(const ReportInputs& in) {
       << (check == ThreadCheck::Fabric ? "nearest puncture (mm)" : thread ? "distance (mm)" : "distance to fabric (mm)")
       << "</th></tr>\n";
     for (const auto& t : v) {
-      h << "<tr><td>" << t.polyline << ", " << t.segment << "</td><td>";
+      h << "<tr><td>" << t.polyline << (t.name.empty() ? "" : " (" + xmlEscape(t.name) + ")") << ", " << t.segment << "</td><td>";
       if (thread) h << t.otherPolyline << ", " << t.otherSegment;
       else h << t.face << " (" << t.piece << ")";
       h << "</td><td>" << pos(t.position) << "</td><td>"

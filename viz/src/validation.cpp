@@ -857,7 +857,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
         ++out.used;
         return;
       }
-      out.crossing.push_back({sg.pl, sg.i, -1, -1, static_cast<std::int64_t>(f), mesh.pieceOf(f), x, best});
+      out.crossing.push_back({sg.pl, sg.i, -1, -1, static_cast<std::int64_t>(f), mesh.pieceOf(f), x, best, ""});
     };
     // Segment sid against the faces near it (box grown by `grow`): crossings when `cross`,
     // and whether it hangs in air (D > 0).
@@ -907,7 +907,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
         if (o.best > w->best || (o.best == w->best && (o.x[0] < w->x[0] || (o.x[0] == w->x[0] && o.x[1] < w->x[1])))) w = &o;
       out.looseIds.push_back(sid);
       out.loose.push_back({sg.pl, sg.i, -1, -1, w->face, w->face >= 0 ? mesh.pieceOf(static_cast<std::size_t>(w->face)) : -1,
-                           w->x, w->best});
+                           w->x, w->best, ""});
     };
     auto scanAll = [&](const std::vector<std::uint32_t>& ids, double grow, bool cross) {
       constexpr std::size_t kBlock = 2048;
@@ -966,7 +966,7 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
       const double d = segmentSegmentDistance(ts.points[s1->v0], ts.points[s1->v1], ts.points[s2->v0],
                                               ts.points[s2->v1], &c1, &c2);
       if (d < 2 * r || (r == 0 && d == 0))
-        tt.push_back({s1->pl, s1->i, s2->pl, s2->i, -1, -1, mul(add(c1, c2), 0.5), d});
+        tt.push_back({s1->pl, s1->i, s2->pl, s2->i, -1, -1, mul(add(c1, c2), 0.5), d, ""});
     });
     std::sort(tt.begin(), tt.end(), [](const ThreadFinding& a, const ThreadFinding& b) {
       return a.distance != b.distance ? a.distance < b.distance
@@ -976,6 +976,9 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     res.threadThreadCrossings = tt.size();
     if (tt.size() > opt.maxOffenders) tt.resize(opt.maxOffenders);
     res.threadThread = std::move(tt);
+    for (auto* list : {&res.threadFabric, &res.threadThread, &res.threadLoose})
+      for (ThreadFinding& f : *list)
+        if (f.polyline < ts.names.size()) f.name = ts.names[f.polyline];
 
     res.timings.emplace_back("threads", timer.lap());
   }

@@ -70,6 +70,7 @@ struct ThreadFinding {
   int piece = -1;
   std::array<double, 3> position{};          ///< mm; loose: the segment's point farthest from the fabric
   double distance = 0;                       ///< thread-thread: segment distance; thread-fabric: distance to nearest declared puncture (inf if none); loose: that point's distance to the fabric (inf if none within twice the loose distance), mm
+  std::string name;                          ///< the polyline's `g`/`o` name in the threads file ("" if none)
 };
 
 /// Counts and worst offenders of every check. Offender lists are sorted worst first and
