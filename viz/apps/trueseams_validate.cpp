@@ -105,6 +105,7 @@ int run(int argc, char** argv) {
   if (!(opt.thickness > 0)) return fail(ExitCode::BadInput, "--thickness must be > 0 mm");
   if (!(opt.needleRatio > 1)) return fail(ExitCode::BadInput, "--needle-ratio must be > 1");
   if (opt.threadRadius < 0) return fail(ExitCode::BadInput, "--thread-radius must be >= 0 mm");
+  if (!std::isfinite(opt.looseDistance)) return fail(ExitCode::BadInput, "--loose-distance must be a number of mm");
   if (ropt.width < 64 || ropt.width > 8192) return fail(ExitCode::BadInput, "--image-size must be within 64..8192");
   ropt.height = ropt.width * 3 / 4;
   ropt.thickness = opt.thickness;
@@ -205,9 +206,9 @@ int run(int argc, char** argv) {
       const ThreadFinding& w = res.threadLoose[0];
       char line[200];
       if (std::isfinite(w.distance))
-        std::snprintf(line, sizeof line, "%.2f mm off at (%.1f, %.1f, %.1f)", w.distance, w.position[0], w.position[1], w.position[2]);
+        std::snprintf(line, sizeof line, "%.2f mm off at (%.6g, %.6g, %.6g)", w.distance, w.position[0], w.position[1], w.position[2]);
       else
-        std::snprintf(line, sizeof line, "no fabric within %.2f mm at (%.1f, %.1f, %.1f)", 2 * res.looseDistance,
+        std::snprintf(line, sizeof line, "no fabric within %.3g mm at (%.6g, %.6g, %.6g)", 2 * res.looseDistance,
                       w.position[0], w.position[1], w.position[2]);
       std::cout << "    farthest: " << line << ", polyline " << w.polyline << (w.name.empty() ? "" : " (" + w.name + ")") << "\n";
     }

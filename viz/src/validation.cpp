@@ -874,7 +874,8 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
       };
       std::vector<Sample> open;
       if (D > 0) {
-        const int n = std::max(1, static_cast<int>(std::ceil(norm(sub(p1, p0)) / (0.25 * D))));
+        // (At most 4096 steps: a segment longer than 1000 D is no stitch, and is loose anyway.)
+        const int n = static_cast<int>(std::clamp(std::ceil(norm(sub(p1, p0)) / (0.25 * D)), 1.0, 4096.0));
         for (int k = 0; k <= n; ++k)
           open.push_back({add(p0, mul(sub(p1, p0), double(k) / n)), std::numeric_limits<double>::infinity(), -1});
       }
