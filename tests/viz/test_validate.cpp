@@ -422,6 +422,18 @@ TEST_CASE("a thread hanging in air is reported, one lying on its layers is not, 
   }
 }
 
+TEST_CASE("a thread segment a million times the loose distance long is checked within bounds", "[viz]") {
+  TriangleSoup m;
+  addGrid(m, 10, 10, 1.0, 0, 0, 0, 0);
+  ThreadSet t;
+  REQUIRE(parseThreadSet("t.obj", "v 5 5 0.35\nv 5.2 5 0.35\nv 5.2 5 1e9\nl 1 2 3\n", t).ok());
+  const ValidationResult r = validateMesh(m, optionsFor(1), &t);
+  CHECK(r.threadLooseSegments == 1);
+  REQUIRE(r.threadLoose.size() == 1);
+  CHECK(r.threadLoose[0].segment == 1);
+  CHECK(r.threadLoose[0].distance > 1e8);
+}
+
 TEST_CASE("readers: PLY ascii and binary, OBJ groups, STL ascii and binary", "[viz]") {
   const fs::path dir = tempDir("readers");
   SECTION("PLY ascii with attributes") {
