@@ -353,8 +353,8 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
       lookFrom(s, centre, v.dir, v.up, 0.5 * s.diag, true);
       if (!save(v.file, v.caption, "view")) return out;
     }
-  // Close-ups at the worst spots, spread out: intersections, thread crossings,
-  // near-contacts, non-manifold edges, flipped neighbours, needles.
+  // Close-ups at the worst spots, spread out: intersections, thread crossings, threads in
+  // air, near-contacts, non-manifold edges, flipped neighbours, needles.
   std::vector<Spot> spots;
   auto add = [&](const V3& p, std::uint32_t face, double size, std::string cap) {
     for (const auto& q : spots) {
@@ -372,6 +372,11 @@ RenderOutcome renderWithDisplay(void* dpy, const TriangleSoup& mesh, const Valid
     if (t.face >= 0)
       add(t.position, static_cast<std::uint32_t>(t.face), faceSize(mesh, static_cast<std::uint32_t>(t.face)),
           "thread " + std::to_string(t.polyline) + " crosses face " + std::to_string(t.face));
+  for (const auto& t : res.threadLoose)
+    if (t.face >= 0)
+      add(t.position, static_cast<std::uint32_t>(t.face), std::max(faceSize(mesh, static_cast<std::uint32_t>(t.face)), t.distance),
+          "thread " + std::to_string(t.polyline) + (t.name.empty() ? "" : " (" + t.name + ")") + " " + num(t.distance) +
+              " mm off the fabric");
   for (const auto& p : res.nearContacts)
     add(p.position, p.a, std::max(faceSize(mesh, p.a), 4 * p.distance),
         "near-contact " + num(p.distance) + " mm: faces " + std::to_string(p.a) + ", " + std::to_string(p.b));

@@ -66,10 +66,10 @@ struct EdgeFinding {
 struct ThreadFinding {
   std::uint32_t polyline = 0, segment = 0;  ///< the thread segment (segment i joins vertices i, i+1)
   std::int64_t otherPolyline = -1, otherSegment = -1;  ///< thread-thread: the other segment
-  std::int64_t face = -1;                   ///< thread-fabric: the fabric face crossed; loose: the nearest face (-1 if none within twice the loose distance)
+  std::int64_t face = -1;                   ///< thread-fabric: the fabric face crossed; loose: the nearest face (-1 if no face box comes within twice the loose distance)
   int piece = -1;
   std::array<double, 3> position{};          ///< mm; loose: the segment's point farthest from the fabric
-  double distance = 0;                       ///< thread-thread: segment distance; thread-fabric: distance to nearest declared puncture (inf if none); loose: that point's distance to the fabric (inf if none within twice the loose distance), mm
+  double distance = 0;                       ///< thread-thread: segment distance; thread-fabric: distance to nearest declared puncture (inf if none); loose: that point's distance to the fabric (inf if no face box comes within twice the loose distance), mm
   std::string name;                          ///< the polyline's `g`/`o` name in the threads file ("" if none)
 };
 
