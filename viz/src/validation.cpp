@@ -818,9 +818,11 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
 
     // Thread against fabric: crossings away from punctures, and threads in air (a segment
     // point farther than D from every face, sampled every D/4: a loose stretch shorter than
-    // that can be missed). One grid query per segment, its box grown by D, serves both.
-    // The loose ones are measured again with boxes grown by 2 D, so that how far they are
-    // is known up to 2 D without every segment paying for the larger boxes. Segments in
+    // that can be missed). A face within D of a sample has its box within the segment's box
+    // grown by D; the faces in the box grown by D/2 (every face a crossing can involve) come
+    // first and settle most samples, the rest of the D box is asked only for samples still
+    // open. The loose ones are measured again with boxes grown by 2 D, so that how far they
+    // are is known up to 2 D without every segment paying for the larger boxes. Segments in
     // blocks side by side, the blocks' findings joined in order: the same for any --jobs.
     const double D = res.looseDistance;
     std::vector<FaceBox> fboxes;
@@ -893,8 +895,6 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
         }
         return open.empty();
       };
-      // The faces next to the segment first (all of them when crossings are wanted): they
-      // settle most samples, and the grown box's many cells are then left unvisited.
       const FaceBox close = makeBox(e, 2, 0.5 * grow, sid);
       grid.query(cross ? close : raw, [&](std::uint32_t f) {
         if (cross && boxesOverlap(raw, fboxes[boxOfFace[f]])) crossTest(sid, f, out);
