@@ -5,10 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "trueseams/validate/cross_section.h"
@@ -419,6 +421,8 @@ TEST_CASE("a thread hanging in air is reported, one lying on its layers is not, 
     CHECK(validateMesh(m, o, &t).threadLooseSegments == 0);
     o.looseDistance = 2.5 * s;
     CHECK(validateMesh(m, o, &t).threadLooseSegments == 3);
+    o.looseDistance = std::numeric_limits<double>::quiet_NaN();
+    CHECK(validateMesh(m, o, &t).status.code == ExitCode::BadInput);
   }
 }
 

@@ -472,10 +472,11 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
   res.clearance = opt.effectiveClearance();
   res.punctureTolerance = opt.effectivePunctureTolerance();
   res.looseDistance = opt.effectiveLooseDistance();
-  if (!(opt.thickness > 0) || res.clearance < 0 || !(opt.needleRatio > 1) || opt.threadRadius < 0) {
+  if (!(opt.thickness > 0) || res.clearance < 0 || !(opt.needleRatio > 1) || opt.threadRadius < 0 ||
+      !std::isfinite(res.looseDistance)) {
     res.status = Status::failure(ExitCode::BadInput,
                                  "validation options: thickness must be > 0, clearance >= 0, needle ratio > 1, "
-                                 "thread radius >= 0");
+                                 "thread radius >= 0, loose distance a number");
     return res;
   }
   if (nf == 0) {
