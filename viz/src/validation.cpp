@@ -342,7 +342,7 @@ void forEachBoxPair(const std::vector<FaceBox>& boxes, bool parallel, std::vecto
 }
 
 // Query form of the same grid, built once over `boxes` (fabric faces) and asked box by
-// box (thread segments) from any number of threads: query(q, f) calls f(box.fid) once for
+// box (thread segments) from any number of threads: query(q, f) calls f(box) once for
 // every box overlapping q. Boxes spanning very many cells, and queries spanning very many
 // cells, are tested directly.
 class BoxQueryGrid {
@@ -379,13 +379,13 @@ class BoxQueryGrid {
         forCells(boxes[i], [&](std::uint64_t k) { items_[fill[bucketOf(k)]++] = {k, static_cast<std::uint32_t>(i)}; });
   }
 
-  /// Calls f(box.fid) for the boxes overlapping q until f returns true; whether it did.
+  /// Calls f(box) for the boxes overlapping q until f returns true; whether it did.
   template <typename F>
   bool query(const FaceBox& q, F&& f) const {
     if (boxes_.empty()) return false;
     if (cellsOf(q) > kMaxCells) {
       for (const FaceBox& b : boxes_)
-        if (boxesOverlap(q, b) && f(b.fid)) return true;
+        if (boxesOverlap(q, b) && f(b)) return true;
       return false;
     }
     if (forCells(q, [&](std::uint64_t k) {
@@ -397,13 +397,13 @@ class BoxQueryGrid {
             // Once per pair: in the cell holding the low corner of the overlap.
             const std::uint64_t home = keyOf(cellOf(std::max(q.lo[0], b.lo[0]), 0), cellOf(std::max(q.lo[1], b.lo[1]), 1),
                                              cellOf(std::max(q.lo[2], b.lo[2]), 2));
-            if (home == k && f(b.fid)) return true;
+            if (home == k && f(b)) return true;
           }
           return false;
         }))
       return true;
     for (auto i : big_)
-      if (boxesOverlap(q, boxes_[i]) && f(boxes_[i].fid)) return true;
+      if (boxesOverlap(q, boxes_[i]) && f(boxes_[i])) return true;
     return false;
   }
 
@@ -827,11 +827,9 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
     // blocks side by side, the blocks' findings joined in order: the same for any --jobs.
     const double D = res.looseDistance;
     std::vector<FaceBox> fboxes;
-    std::vector<std::uint32_t> boxOfFace(nf, 0);
     for (std::size_t f = 0; f < nf; ++f) {
       if (degenerate[f]) continue;
       const V3 tri[3] = {P[F[f][0]], P[F[f][1]], P[F[f][2]]};
-      boxOfFace[f] = static_cast<std::uint32_t>(fboxes.size());
       fboxes.push_back(makeBox(tri, 3, 0.0, static_cast<std::uint32_t>(f)));
     }
     const BoxQueryGrid grid(fboxes);
@@ -897,12 +895,12 @@ ValidationResult validateMesh(const TriangleSoup& mesh, const ValidationOptions&
         return open.empty();
       };
       const FaceBox close = makeBox(e, 2, 0.5 * grow, sid);
-      grid.query(cross ? close : raw, [&](std::uint32_t f) {
-        if (cross && boxesOverlap(raw, fboxes[boxOfFace[f]])) crossTest(sid, f, out);
-        if (!open.empty()) offer(f);
+      grid.query(cross ? close : raw, [&](const FaceBox& b) {
+        if (cross && boxesOverlap(raw, b)) crossTest(sid, b.fid, out);
+        if (!open.empty()) offer(b.fid);
         return false;
       });
-      if (!open.empty()) grid.query(q, offer);
+      if (!open.empty()) grid.query(q, [&](const FaceBox& b) { return offer(b.fid); });
       if (open.empty()) return;
       const Sample* w = &open[0];
       for (const auto& o : open)
