@@ -3,6 +3,7 @@
 
 #include "command.h"
 #include "trueseams/util/error.h"
+#include "trueseams/util/memory.h"
 
 namespace trueseams::cli {
 
@@ -24,6 +25,7 @@ int fail(int code, const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace trueseams;
+  keepFreedMemoryForReuse();
   CLI::App app{"TrueSeams: real seam construction for digital garments (Rodriguez & Cirio 2022)"};
   app.require_subcommand(1);
   int exitCode = 0;

@@ -6,7 +6,17 @@
 namespace trueseams {
 
 /// Returns the allocator's free pages to the system (glibc: malloc_trim); elsewhere does
-/// nothing. Costs a few milliseconds; changes no result.
-void releaseFreedMemory();
+/// nothing. Whether any page went back. Costs a few milliseconds; changes no result.
+bool releaseFreedMemory();
+
+/// Has the allocator keep freed blocks of up to 32 MiB in its heap for the next request,
+/// instead of handing each back to the system and faulting fresh zeroed pages in for the
+/// next (glibc: M_MMAP_THRESHOLD 32 MiB, M_TRIM_THRESHOLD 1 GiB, M_TOP_PAD 64 MiB);
+/// elsewhere does nothing. For a process that does the same large work again and again
+/// (animation frames: a frame of the skirt faulted in ~65,000 pages, a tenth of its time,
+/// most of it system time). The peak is unchanged: a freed block is reused before the heap
+/// grows, and releaseFreedMemory still returns what is free. Call once, before any work,
+/// in a program's main; a library host (MeshLab) keeps its own settings. Changes no result.
+void keepFreedMemoryForReuse();
 
 }  // namespace trueseams
