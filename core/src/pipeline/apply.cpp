@@ -230,7 +230,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
     if (!options.keepCaptures)
       for (fold::SewnOperation& op : out.sewing.operations) std::vector<fold::CapturedNode>().swap(op.captured);
     // Folding's working memory (Sewing) and the captures are gone: give the pages back
-    // before the lift's arrays are made (15 mm sweatshirt peak 522 -> 491 MiB).
+    // before the lift's arrays are made. (The 522 -> 491 MiB once credited to this came
+    // from the rest of its commit: the call did nothing until 11ede3c, and since then the
+    // skirt's and the 5 mm sweatshirt's peaks are the same within a run's noise.)
     releaseFreedMemory();
   }
 
