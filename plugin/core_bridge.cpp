@@ -284,7 +284,7 @@ BridgeResult applyPlan(const ApplyRequest& request, ApplyOutcome* outcome, const
     FrameDrape frame;
     if (request.reuse2D && request.drape) {
       FrameReference reference;
-      if (!(result.status = readFrameReference(job.plan.meshPath, reference)).ok()) return;
+      if (!(result.status = readFrameReference(job, reference)).ok()) return;
       frame.path = "layer '" + request.drape->name + "'";
       frame.positions = std::move(drapePositions);
       if (!(result.status = checkFrame(frame, {}, reference)).ok()) return;

@@ -62,3 +62,16 @@ TEST_CASE("a drape with another vertex count is BadInput naming both counts", "[
   CHECK(r.status.message.find("the draped mesh has " + std::to_string(n - 1) + " vertices, this garment file has " +
                               std::to_string(n)) != std::string::npos);
 }
+
+TEST_CASE("a drape's vertex that is no finite length in millimetres is BadInput naming it", "[io]") {
+  const std::string obj = weldedTubeObj();
+  GarmentReadOptions o;
+  o.unit = Unit::Metre;
+  o.drapedPositions = objPositions(obj);
+  o.drapedPositions[2][1] = 1e306;  // a number in metres, none in millimetres
+  const GarmentReadResult r = readGarmentFromMemory(obj, "tube.obj", o);
+  CHECK(r.status.code == ExitCode::BadInput);
+  CHECK(r.status.message.find("tube.obj: the draped mesh's vertex 3 at") != std::string::npos);
+  o.unit = Unit::Millimetre;
+  CHECK(readGarmentFromMemory(obj, "tube.obj", o).status.ok());  // far, but a length
+}

@@ -206,3 +206,47 @@ TEST_CASE("apply --frames refuses a frame that is not the garment moved, naming 
   CHECK(broken.err.find("c.ply") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out4"));
 }
+
+TEST_CASE("a frame's positions must be finite in millimetres, checked in the garment's unit", "[pipeline][frames]") {
+  FrameReference ref;
+  ref.garmentPath = "garment.obj";
+  ref.vertices = 3;
+  ref.millimetresPerUnit = 10;  // cm
+  FrameDrape frame;
+  frame.path = "f.obj";
+  frame.positions = {Vec3d(0, 0, 0), Vec3d(1e307, 0, 0), Vec3d(0, 1, 0)};
+  CHECK(checkFrame(frame, {}, ref).ok());  // 1e308 mm
+  frame.positions[1] = Vec3d(0, 0, 1e308);  // 1e309 mm
+  const Status st = checkFrame(frame, {}, ref);
+  CHECK(st.code == ExitCode::BadInput);
+  CHECK(st.message.find("f.obj: vertex 2") != std::string::npos);
+  CHECK(st.message.find("finite") != std::string::npos);
+  ref.millimetresPerUnit = 1;
+  CHECK(checkFrame(frame, {}, ref).ok());
+}
+
+TEST_CASE("apply --frames refuses a frame beyond any length in millimetres before any work", "[pipeline][cli][frames]") {
+  const std::string dir = test::tempFolder("frames_huge");
+  REQUIRE(test::runCli("fixture two_panels --shape cylinder -o " + dir).exitCode == 0);
+  // The plan and its garment in centimetres: 1e308 is a number in the file and none in
+  // millimetres.
+  std::string plan = test::slurp(dir + "/two_panels.json");
+  for (size_t at; (at = plan.find("\"mm\"")) != std::string::npos;) plan.replace(at, 4, "\"cm\"");
+  test::writeText(dir + "/cm.json", plan);
+  FrameReference ref;
+  JobLoadResult jr = loadJob(dir + "/cm.json");
+  REQUIRE(jr.status.ok());
+  REQUIRE(readFrameReference(jr.job, ref).ok());
+  CHECK(ref.millimetresPerUnit == 10);
+  bool first = true;
+  fs::create_directories(dir + "/frames");
+  writeMovedObj(dir + "/two_panels.obj", dir + "/frames/huge.obj", [&](const Vec3d& p) {
+    const Vec3d q = first ? Vec3d(p[0], 1e308, p[2]) : p;
+    first = false;
+    return q;
+  });
+  const auto run = test::runCli("apply " + dir + "/cm.json --frames '" + dir + "/frames/*.obj' -o " + dir + "/out");
+  CHECK(run.exitCode == 2);
+  CHECK(run.err.find(dir + "/frames/huge.obj: vertex 1:") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out"));
+}

@@ -52,7 +52,7 @@ int collectFrames(const std::string& pattern, const Job& job, FrameReference& re
     for (size_t i = 0; i < g.gl_pathc; ++i) paths.push_back(g.gl_pathv[i]);
   ::globfree(&g);
   if (paths.empty()) return fail(2, "--frames '" + pattern + "': no file matches");
-  Status st = readFrameReference(job.plan.meshPath, reference);
+  Status st = readFrameReference(job, reference);
   if (!st.ok()) return fail(static_cast<int>(st.code), st.message);
   std::map<std::string, std::string> byStem;
   for (const auto& p : paths) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdio>
 
 #include "trueseams/io/obj_reader.h"
 #include "trueseams/io/ply_reader.h"
@@ -70,6 +72,19 @@ GarmentReadResult readGarmentFromMemory(std::string_view bytes, const std::strin
   AssemblyOptions ao;
   ao.layout = options.layout;
   ao.unitScale = millimetresPer(unit);
+  // A drape's own vertex, not the file's line the faces name (which points at the file's
+  // drape): finite in the file's unit and in millimetres (1e308 cm is not).
+  for (size_t v = 0; v < options.drapedPositions.size(); ++v) {
+    const Vec3d mm = options.drapedPositions[v] * ao.unitScale;
+    if (std::isfinite(mm[0]) && std::isfinite(mm[1]) && std::isfinite(mm[2])) continue;
+    const Vec3d& p = options.drapedPositions[v];
+    char at[160];
+    std::snprintf(at, sizeof at, "(%g, %g, %g)", p[0], p[1], p[2]);
+    r.status = Status::failure(ExitCode::BadInput,
+                               formatLocated(filename, "", "the draped mesh's vertex " + std::to_string(v + 1) + " at " + at + " " +
+                                                               unitName(unit) + " is not a finite position in millimetres"));
+    return r;
+  }
   ao.weldTolerance = options.weldTolerance;
   Garment g;
   r.status = assembleGarment(soup, ao, g, &r.info);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 
 #include "trueseams/io/obj_reader.h"
 #include "trueseams/io/ply_reader.h"
@@ -53,6 +55,15 @@ Status readFrameReference(const std::string& garmentPath, FrameReference& out) {
   return {};
 }
 
+Status readFrameReference(const Job& job, FrameReference& out) {
+  FrameReference r;
+  Status st = readFrameReference(job.plan.meshPath, r);
+  if (!st.ok()) return st;
+  r.millimetresPerUnit = millimetresPer(job.garment.sourceUnit);
+  out = std::move(r);
+  return {};
+}
+
 Status readFrame(const std::string& path, const FrameReference& reference, FrameDrape& out) {
   FrameDrape f;
   f.path = path;
@@ -71,6 +82,14 @@ Status checkFrame(const FrameDrape& f, const std::vector<std::array<int, 3>>& tr
                            formatLocated(path, "", "the frame has " + std::to_string(f.positions.size()) + " vertices, the garment " +
                                                        reference.garmentPath + " has " + std::to_string(reference.vertices) +
                                                        "; a frame must be the same mesh with its vertices moved"));
+  for (size_t v = 0; v < f.positions.size(); ++v) {
+    const Vec3d mm = f.positions[v] * reference.millimetresPerUnit;
+    if (std::isfinite(mm[0]) && std::isfinite(mm[1]) && std::isfinite(mm[2])) continue;
+    char at[160];
+    std::snprintf(at, sizeof at, "(%g, %g, %g)", f.positions[v][0], f.positions[v][1], f.positions[v][2]);
+    return Status::failure(ExitCode::BadInput, formatLocated(path, "vertex " + std::to_string(v + 1),
+                                                             std::string(at) + " is not a finite position in millimetres"));
+  }
   if (!triangles.empty()) {
     // Fan triangulation of the same polygons gives the same triangles, so any difference
     // is a different mesh (or the same one renumbered, which would sew the wrong places).

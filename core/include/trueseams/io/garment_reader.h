@@ -23,7 +23,8 @@ struct GarmentReadOptions {
   /// one per vertex `v` of the file, in the file's order) replace the file's own before
   /// the pieces are built, e.g. a MeshLab layer the user moved or re-simulated. The
   /// pattern (texture coordinates) and connectivity still come from the file. A count
-  /// other than the file's vertex count is BadInput naming both counts.
+  /// other than the file's vertex count is BadInput naming both counts, a position that is
+  /// not finite in millimetres BadInput naming its vertex.
   std::vector<Vec3d> drapedPositions;
 };
 

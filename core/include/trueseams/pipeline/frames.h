@@ -31,19 +31,26 @@ struct FrameReference {
   std::string garmentPath;
   size_t vertices = 0;
   std::vector<std::array<int, 3>> triangles;  ///< 0-based file vertex indices
+  /// Millimetres per unit of the garment file (Garment::sourceUnit), default 1: a frame's
+  /// position must be finite in millimetres too (1e308 cm is not).
+  double millimetresPerUnit = 1.0;
 };
 
 /// Reads the vertex count and triangles of the garment file (OBJ or PLY) a plan names.
 Status readFrameReference(const std::string& garmentPath, FrameReference& out);
 
+/// The same for the garment of `job` (job.plan.meshPath), in its unit (Garment::sourceUnit).
+Status readFrameReference(const Job& job, FrameReference& out);
+
 /// Reads a frame (OBJ `v` lines or PLY vertex x y z) and checks it against `reference`:
-/// the same number of vertices, and the same triangles over the same vertex indices when
-/// the frame has faces (a file of `v` lines alone is accepted). Anything else is BadInput
-/// "frame: what differs"; `out` is untouched on failure.
+/// the same number of vertices, every one finite in millimetres, and the same triangles
+/// over the same vertex indices when the frame has faces (a file of `v` lines alone is
+/// accepted). Anything else is BadInput "frame: what differs"; `out` is untouched on
+/// failure.
 Status readFrame(const std::string& path, const FrameReference& reference, FrameDrape& out);
 
 /// The checks of readFrame on a frame already in memory (a MeshLab layer): its vertex
-/// count, and its triangles when `triangles` is not empty. BadInput naming frame.path.
+/// count and positions, and its triangles when `triangles` is not empty. BadInput naming frame.path.
 Status checkFrame(const FrameDrape& frame, const std::vector<std::array<int, 3>>& triangles, const FrameReference& reference);
 
 /// A frame's own drape and its lift.
