@@ -235,6 +235,35 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       for (int k = 0; k < 3; ++k) flo[k] = std::min(flo[k], c[k]), fhi[k] = std::max(fhi[k], c[k]);
     std::unordered_set<Cell, CellHash> freshBlocks;  // the blocks holding a fresh cell
     for (const Cell& c : fresh) freshBlocks.insert(blockOf(c));
+    // The fresh blocks marked 2 in the thread blocks' bitmap for this pass (a fresh cell's
+    // block is a thread block): a triangle's cell outside them is no fresh cell, told by
+    // an array read instead of a hash lookup (most of the first pass's time on the skirt).
+    std::vector<size_t> marked;
+    bool byMark = !blockMap.empty();
+    for (const Cell& b : freshBlocks) {
+      bool in = byMark;
+      for (int k = 0; k < 3 && in; ++k) in = b[k] >= blo[k] && b[k] <= bhi[k];
+      if (!in || blockMap[blockIndex(b)] != 1) {
+        byMark = false;
+        break;
+      }
+      blockMap[blockIndex(b)] = 2;
+      marked.push_back(static_cast<size_t>(blockIndex(b)));
+    }
+    struct Unmark {  // on every way out
+      std::vector<char>& map;
+      const std::vector<size_t>& at;
+      ~Unmark() {
+        for (size_t i : at) map[i] = 1;
+      }
+    } unmark{blockMap, marked};
+    auto maybeFresh = [&](const Cell& c) {
+      if (!byMark) return true;
+      const Cell b = blockOf(c);
+      for (int k = 0; k < 3; ++k)
+        if (b[k] < blo[k] || b[k] > bhi[k]) return false;
+      return blockMap[blockIndex(b)] == 2;
+    };
     // Triangle ti of mesh m: a large one filed (first pass), a small one's blocks filed
     // (first pass), and it into the fresh cells it meets.
     auto triangle = [&](size_t m, size_t ti) {
@@ -274,7 +303,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       for (int k = 0; k < 3; ++k)
         if (cb[k] < flo[k] || ca[k] > fhi[k]) return;
       anyCell(cellBox(ca, cb), [&](const Cell& c) {
-        if (fresh.count(c)) fabricCells[c].push_back(g);
+        if (maybeFresh(c) && fresh.count(c)) fabricCells[c].push_back(g);
         return false;
       });
     };
