@@ -1,6 +1,7 @@
 #include "trueseams/plan/load_job.h"
 
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 
 #include "trueseams/io/garment_reader.h"
@@ -38,6 +39,17 @@ JobLoadResult loadJob(const std::string& planPath, const JobLoadOptions& options
   Job job;
   job.plan = std::move(pr.plan);
 
+  // A plan copied away from its garment (the commonest first error) is told by the plan's
+  // key, not only by a path the user never wrote in that form.
+  for (const auto& [file, key] : {std::pair<const std::string&, const char*>{job.plan.meshPath, "/garment/mesh"},
+                                  {job.plan.patternPath, "/garment/pattern"}}) {
+    std::error_code ec;
+    if (file.empty() || std::filesystem::exists(file, ec)) continue;
+    out.status = Status::failure(ExitCode::BadInput,
+                                 formatLocated(job.plan.path, key, "no file " + file +
+                                                                       " (a relative path is taken from the plan's folder)"));
+    return out;
+  }
   io::GarmentReadOptions ro;
   ro.unit = job.plan.meshUnit;
   ro.layout = job.plan.layout;
