@@ -147,6 +147,18 @@ TEST_CASE("readPlan reports a missing file by name", "[plan]") {
   CHECK(r.status.message.find("/nonexistent/plan.json") == 0);
 }
 
+TEST_CASE("a garment mesh or a GarmentCode pattern given for the plan is told for what it is", "[plan]") {
+  const auto mesh = parsePlan("# Written by Maya\nv 0 0 0\nvt 0 0\nf 1/1 1/1 1/1\n", "skirt_sim.OBJ");
+  CHECK(mesh.status.code == ExitCode::BadInput);
+  CHECK(mesh.status.message.find("skirt_sim.OBJ: a garment mesh, not a plan") == 0);
+  CHECK(mesh.status.message.find("\"mesh\": \"skirt_sim.OBJ\"") != std::string::npos);
+  const auto pattern = parsePlan(R"({"pattern": {"panels": {"front": {}}}, "parameters": {}})", "skirt.json");
+  CHECK(pattern.status.code == ExitCode::BadInput);
+  CHECK(pattern.status.message.find("skirt.json: a GarmentCode pattern, not a plan") == 0);
+  // Not JSON in a .json: where it breaks, as before.
+  CHECK(parsePlan("v 0 0 0\n", "plan.json").status.message.find("plan.json: line 1, column 1: not valid JSON") == 0);
+}
+
 TEST_CASE("the bundled seam and stitch tables cover the types the paper uses", "[plan]") {
   const Catalog& c = defaultCatalog();
   for (const char* t : {"SSa 1.01", "LSb 2.02.01", "LSq 2.02.03", "LSc1 2.04.01", "LSc 2.04.06", "EFa 6.02.01", "EFb 6.03.01", "fold"})

@@ -1,5 +1,6 @@
 #include "trueseams/plan/plan_reader.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -345,6 +346,15 @@ class Parser {
       for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
         if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
       }
+      // The commonest first try: the garment mesh itself given as the plan.
+      std::string ext = std::filesystem::path(file_).extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (ext == ".obj" || ext == ".ply")
+        throw InputError(file_, "", "a garment mesh, not a plan: give a trueseams/1 plan (JSON) that names it in /garment/mesh "
+                                    "(the smallest: {\"format\": \"trueseams/1\", \"garment\": {\"mesh\": \"" +
+                                        std::filesystem::path(file_).filename().string() +
+                                        "\"}, \"defaults\": {\"seam\": {\"type\": \"SSa 1.01\"}}}; "
+                                        "docs/plan-format.md); `trueseams inspect` reads the mesh alone");
       throw InputError(file_, "line " + std::to_string(line) + ", column " + std::to_string(col),
                        "not valid JSON");
     } catch (const json::exception&) {
@@ -353,6 +363,10 @@ class Parser {
       throw InputError(file_, "", "not valid JSON (a number out of range, or bad UTF-8)");
     }
     object(j, "");
+    // A GarmentCode pattern (its panels under /pattern) given for the plan that names it.
+    if (!j.contains("format") && j.contains("pattern") && j["pattern"].is_object() && j["pattern"].contains("panels"))
+      throw InputError(file_, "", "a GarmentCode pattern, not a plan: give a trueseams/1 plan (JSON) that names it in /garment/pattern "
+               "beside the mesh simulated from it in /garment/mesh (docs/plan-format.md)");
     allowKeys(j, "", {"format", "units", "garment", "resolution", "fabrics", "pieces", "defaults", "operations", "comment"});
     if (!j.contains("format")) fail("/format", "missing (expected \"trueseams/1\")");
     if (string(j["format"], "/format") != "trueseams/1")
