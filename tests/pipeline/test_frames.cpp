@@ -211,7 +211,7 @@ TEST_CASE("a frame's positions must be finite in millimetres, checked in the gar
   FrameReference ref;
   ref.garmentPath = "garment.obj";
   ref.vertices = 3;
-  ref.millimetresPerUnit = 10;  // cm
+  ref.unit = Unit::Centimetre;
   FrameDrape frame;
   frame.path = "f.obj";
   frame.positions = {Vec3d(0, 0, 0), Vec3d(1e307, 0, 0), Vec3d(0, 1, 0)};
@@ -221,7 +221,7 @@ TEST_CASE("a frame's positions must be finite in millimetres, checked in the gar
   CHECK(st.code == ExitCode::BadInput);
   CHECK(st.message.find("f.obj: vertex 2") != std::string::npos);
   CHECK(st.message.find("finite") != std::string::npos);
-  ref.millimetresPerUnit = 1;
+  ref.unit = Unit::Millimetre;
   CHECK(checkFrame(frame, {}, ref).ok());
 }
 
@@ -237,7 +237,8 @@ TEST_CASE("apply --frames refuses a frame beyond any length in millimetres befor
   JobLoadResult jr = loadJob(dir + "/cm.json");
   REQUIRE(jr.status.ok());
   REQUIRE(readFrameReference(jr.job, ref).ok());
-  CHECK(ref.millimetresPerUnit == 10);
+  CHECK(ref.unit == Unit::Centimetre);
+  CHECK(ref.extent > 0);
   bool first = true;
   fs::create_directories(dir + "/frames");
   writeMovedObj(dir + "/two_panels.obj", dir + "/frames/huge.obj", [&](const Vec3d& p) {
@@ -249,4 +250,31 @@ TEST_CASE("apply --frames refuses a frame beyond any length in millimetres befor
   CHECK(run.exitCode == 2);
   CHECK(run.err.find(dir + "/frames/huge.obj: vertex 1:") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/out"));
+}
+
+TEST_CASE("a frame far larger or smaller across than its garment is refused as another unit", "[pipeline][frames]") {
+  FrameReference ref;
+  ref.garmentPath = "garment.obj";
+  ref.vertices = 4;
+  ref.unit = Unit::Centimetre;
+  ref.triangles = {{{0, 1, 2}}};  // vertex 3 unused: it may lie anywhere
+  ref.extent = std::sqrt(2.0) * 50;
+  FrameDrape frame;
+  frame.path = "f.obj";
+  auto scaled = [&](double k, const Vec3d& shift) {
+    frame.positions = {k * Vec3d(0, 0, 0) + shift, k * Vec3d(50, 0, 0) + shift, k * Vec3d(0, 50, 0) + shift, Vec3d(1e6, 0, 0)};
+    return checkFrame(frame, {}, ref);
+  };
+  CHECK(scaled(1, Vec3d(0, 0, 0)).ok());
+  CHECK(scaled(1, Vec3d(1e5, -3e4, 7)).ok());  // moved far: the size counts, not the place
+  CHECK(scaled(0.5, Vec3d(0, 0, 0)).ok());
+  CHECK(scaled(3, Vec3d(0, 0, 0)).ok());
+  for (double k : {0.01, 0.1, 10.0, 1000.0}) {
+    const Status st = scaled(k, Vec3d(0, 0, 0));
+    CHECK(st.code == ExitCode::BadInput);
+    CHECK(st.message.find("f.obj: the garment is") == 0);
+    CHECK(st.message.find("cm across") != std::string::npos);
+  }
+  ref.extent = 0;  // not known: not checked
+  CHECK(scaled(0.01, Vec3d(0, 0, 0)).ok());
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "trueseams/io/obj_reader.h"
 #include "trueseams/io/ply_reader.h"
@@ -42,6 +43,19 @@ Status readMeshArrays(const std::string& path, std::vector<Vec3d>& positions, st
   return Status::failure(ExitCode::BadInput, formatLocated(path, "", "unknown mesh file extension, expected .obj or .ply"));
 }
 
+/// The diagonal of the box of the vertices `triangles` use (0 with none or out of range).
+double usedExtent(const std::vector<Vec3d>& positions, const std::vector<std::array<int, 3>>& triangles) {
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec3d lo(inf, inf, inf), hi(-inf, -inf, -inf);
+  for (const auto& t : triangles)
+    for (int v : t) {
+      if (v < 0 || static_cast<size_t>(v) >= positions.size()) return 0;
+      lo.minimize(positions[v]);
+      hi.maximize(positions[v]);
+    }
+  return hi[0] >= lo[0] ? (hi - lo).norm() : 0;
+}
+
 }  // namespace
 
 Status readFrameReference(const std::string& garmentPath, FrameReference& out) {
@@ -51,6 +65,7 @@ Status readFrameReference(const std::string& garmentPath, FrameReference& out) {
   Status st = readMeshArrays(garmentPath, positions, r.triangles);
   if (!st.ok()) return st;
   r.vertices = positions.size();
+  r.extent = usedExtent(positions, r.triangles);
   out = std::move(r);
   return {};
 }
@@ -59,7 +74,7 @@ Status readFrameReference(const Job& job, FrameReference& out) {
   FrameReference r;
   Status st = readFrameReference(job.plan.meshPath, r);
   if (!st.ok()) return st;
-  r.millimetresPerUnit = millimetresPer(job.garment.sourceUnit);
+  r.unit = job.garment.sourceUnit;
   out = std::move(r);
   return {};
 }
@@ -83,12 +98,24 @@ Status checkFrame(const FrameDrape& f, const std::vector<std::array<int, 3>>& tr
                                                        reference.garmentPath + " has " + std::to_string(reference.vertices) +
                                                        "; a frame must be the same mesh with its vertices moved"));
   for (size_t v = 0; v < f.positions.size(); ++v) {
-    const Vec3d mm = f.positions[v] * reference.millimetresPerUnit;
+    const Vec3d mm = f.positions[v] * (reference.unit ? millimetresPer(*reference.unit) : 1.0);
     if (std::isfinite(mm[0]) && std::isfinite(mm[1]) && std::isfinite(mm[2])) continue;
     char at[160];
     std::snprintf(at, sizeof at, "(%g, %g, %g)", f.positions[v][0], f.positions[v][1], f.positions[v][2]);
     return Status::failure(ExitCode::BadInput, formatLocated(path, "vertex " + std::to_string(v + 1),
                                                              std::string(at) + " is not a finite position in millimetres"));
+  }
+  if (reference.extent > 0) {
+    const double e = usedExtent(f.positions, reference.triangles), ratio = e / reference.extent;
+    if (!(ratio <= kFrameSizeFactor && ratio >= 1 / kFrameSizeFactor)) {
+      const std::string unit = reference.unit ? unitName(*reference.unit) : "units";
+      char what[400];
+      std::snprintf(what, sizeof what,
+                    "the garment is %.4g %s across in this frame and %.4g in %s: %.3g times its size; a frame must be the "
+                    "garment moved, in its file's unit (one written in another unit, or a simulation that blew up, is refused)",
+                    e, unit.c_str(), reference.extent, reference.garmentPath.c_str(), ratio);
+      return Status::failure(ExitCode::BadInput, formatLocated(path, "", what));
+    }
   }
   if (!triangles.empty()) {
     // Fan triangulation of the same polygons gives the same triangles, so any difference

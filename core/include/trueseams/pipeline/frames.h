@@ -13,6 +13,7 @@
 // byte for byte, and a frame whose lengths are the plan's (a rigid motion) gives the
 // output `apply` gives on it.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,10 +32,20 @@ struct FrameReference {
   std::string garmentPath;
   size_t vertices = 0;
   std::vector<std::array<int, 3>> triangles;  ///< 0-based file vertex indices
-  /// Millimetres per unit of the garment file (Garment::sourceUnit), default 1: a frame's
-  /// position must be finite in millimetres too (1e308 cm is not).
-  double millimetresPerUnit = 1.0;
+  /// The garment file's unit (Garment::sourceUnit; empty: not known, taken as mm): a
+  /// frame's position must be finite in millimetres too (1e308 cm is not).
+  std::optional<Unit> unit;
+  /// The diagonal of the bounding box of the vertices the triangles use, in the file's
+  /// unit (0: not checked). A frame's must lie within a factor of kFrameSizeFactor of it.
+  double extent = 0;
 };
+
+/// How much larger or smaller across than the garment file a frame may be. A drape moves
+/// and stretches a garment little (a flat-packed pattern draped on a body halves it); a
+/// frame written in another unit (x10, x100, x1000) or a simulation that blew up is far
+/// beyond, and would cost minutes to lift into nonsense (a skirt frame in m instead of cm:
+/// over ten minutes).
+constexpr double kFrameSizeFactor = 4;
 
 /// Reads the vertex count and triangles of the garment file (OBJ or PLY) a plan names.
 Status readFrameReference(const std::string& garmentPath, FrameReference& out);
@@ -43,14 +54,15 @@ Status readFrameReference(const std::string& garmentPath, FrameReference& out);
 Status readFrameReference(const Job& job, FrameReference& out);
 
 /// Reads a frame (OBJ `v` lines or PLY vertex x y z) and checks it against `reference`:
-/// the same number of vertices, every one finite in millimetres, and the same triangles
+/// the same number of vertices, every one finite in millimetres, the size across of the
+/// garment within kFrameSizeFactor, and the same triangles
 /// over the same vertex indices when the frame has faces (a file of `v` lines alone is
 /// accepted). Anything else is BadInput "frame: what differs"; `out` is untouched on
 /// failure.
 Status readFrame(const std::string& path, const FrameReference& reference, FrameDrape& out);
 
 /// The checks of readFrame on a frame already in memory (a MeshLab layer): its vertex
-/// count and positions, and its triangles when `triangles` is not empty. BadInput naming frame.path.
+/// count, positions and size, and its triangles when `triangles` is not empty. BadInput naming frame.path.
 Status checkFrame(const FrameDrape& frame, const std::vector<std::array<int, 3>>& triangles, const FrameReference& reference);
 
 /// A frame's own drape and its lift.
