@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "trueseams/util/error.h"
+#include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
 namespace lift {
@@ -101,7 +102,8 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
       for (long long j = coord(lo[1]); j <= coord(hi[1]); ++j)
         for (long long k = coord(lo[2]); k <= coord(hi[2]); ++k) filed.push_back({key(i, j, k), static_cast<int>(t)});
   }
-  std::sort(filed.begin(), filed.end());
+  // Keys are >= 0 (21 bits an axis), made in increasing triangle: the order std::sort gives.
+  radixSortStable(filed, [](const std::pair<long long, int>& e) { return static_cast<std::uint64_t>(e.first); });
   // Per cell, the cone of its triangles' normals: a cell whose every normal lies within
   // acos(facingDot) of N̄_v holds nothing facing v (on a smooth drape: every cell).
   const double facingAngle = std::acos(std::clamp(options.facingDot, -1.0, 1.0));
@@ -160,7 +162,7 @@ std::vector<SheetGap> facingSheetGaps(const SeamedSurface& surface, const std::v
   for (size_t v = 0; v < nv; ++v)
     if (hb[v] > 0 || ha[v] > 0)
       queries.push_back({key(coord(surface.points[v][0]), coord(surface.points[v][1]), coord(surface.points[v][2])), static_cast<int>(v)});
-  std::sort(queries.begin(), queries.end());
+  radixSortStable(queries, [](const std::pair<long long, int>& e) { return static_cast<std::uint64_t>(e.first); });
   Cell cone{};
   for (size_t qi = 0; qi < queries.size(); ++qi) {
     const size_t v = static_cast<size_t>(queries[qi].second);

@@ -13,6 +13,7 @@
 #include "trueseams/geometry/segment_closest.h"
 #include "trueseams/util/error.h"
 #include "trueseams/util/parallel.h"
+#include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
 namespace stitch {
@@ -75,7 +76,8 @@ class BoxGrid {
         for (long long y = a[1]; y <= b[1]; ++y)
           for (long long z = a[2]; z <= b[2]; ++z) entries.push_back({key(Cell{x, y, z}), static_cast<int>(k)});
     }
-    std::sort(entries.begin(), entries.end());
+    // Made in increasing segment: the order std::sort gives.
+    radixSortStable(entries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
     keys_.resize(entries.size());
     entries_.resize(entries.size());
     for (int k = 0; k < 3; ++k) origin_[k] = 8 * blo_[k];

@@ -15,6 +15,7 @@
 #include "trueseams/geometry/segment_closest.h"
 #include "trueseams/stitch/thread_clearance.h"
 #include "trueseams/util/error.h"
+#include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
 namespace stitch {
@@ -105,7 +106,8 @@ void sortEntries(std::vector<std::pair<Cell, int>>& entries) {
                      static_cast<std::uint64_t>(c[2] + kBias),
                  entries[i].second};
   }
-  std::sort(packed.begin(), packed.end());
+  // Entries are made in increasing segment within a cell: the order std::sort gives.
+  radixSortStable(packed, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
   const std::uint64_t mask = (1ULL << 21) - 1;
   for (size_t i = 0; i < packed.size(); ++i) {
     const std::uint64_t k = packed[i].first;
@@ -355,7 +357,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (runFar(m, r0, r1)) continue;
         for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti);
       }
-    if (first) std::sort(blockTriangles.begin(), blockTriangles.end());
+    if (first) radixSortStable(blockTriangles, [](std::uint64_t k) { return k; });
   };
   auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
     if (!((b - a).norm() < 8 * fcell)) return;  // a long run: never tested (below)
