@@ -105,18 +105,6 @@ Status checkFrame(const FrameDrape& f, const std::vector<std::array<int, 3>>& tr
     return Status::failure(ExitCode::BadInput, formatLocated(path, "vertex " + std::to_string(v + 1),
                                                              std::string(at) + " is not a finite position in millimetres"));
   }
-  if (reference.extent > 0) {
-    const double e = usedExtent(f.positions, reference.triangles), ratio = e / reference.extent;
-    if (!(ratio <= kFrameSizeFactor && ratio >= 1 / kFrameSizeFactor)) {
-      const std::string unit = reference.unit ? unitName(*reference.unit) : "units";
-      char what[400];
-      std::snprintf(what, sizeof what,
-                    "the garment is %.4g %s across in this frame and %.4g in %s: %.3g times its size; a frame must be the "
-                    "garment moved, in its file's unit (one written in another unit, or a simulation that blew up, is refused)",
-                    e, unit.c_str(), reference.extent, reference.garmentPath.c_str(), ratio);
-      return Status::failure(ExitCode::BadInput, formatLocated(path, "", what));
-    }
-  }
   if (!triangles.empty()) {
     // Fan triangulation of the same polygons gives the same triangles, so any difference
     // is a different mesh (or the same one renumbered, which would sew the wrong places).
@@ -130,6 +118,20 @@ Status checkFrame(const FrameDrape& f, const std::vector<std::array<int, 3>>& tr
                                formatLocated(path, "triangle " + std::to_string(t + 1),
                                              "its vertices differ from the garment " + reference.garmentPath +
                                                  "'s: a frame must keep the garment's vertex order"));
+  }
+  // After the triangles: a renumbered frame is told as such, not by a size its
+  // mismatched vertices give.
+  if (reference.extent > 0) {
+    const double e = usedExtent(f.positions, reference.triangles), ratio = e / reference.extent;
+    if (!(ratio <= kFrameSizeFactor && ratio >= 1 / kFrameSizeFactor)) {
+      const std::string unit = reference.unit ? unitName(*reference.unit) : "units";
+      char what[400];
+      std::snprintf(what, sizeof what,
+                    "the garment is %.4g %s across in this frame and %.4g in %s: %.3g times its size; a frame must be the "
+                    "garment moved, in its file's unit (one written in another unit, or a simulation that blew up, is refused)",
+                    e, unit.c_str(), reference.extent, reference.garmentPath.c_str(), ratio);
+      return Status::failure(ExitCode::BadInput, formatLocated(path, "", what));
+    }
   }
   return {};
 }

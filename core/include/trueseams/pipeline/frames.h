@@ -54,15 +54,15 @@ Status readFrameReference(const std::string& garmentPath, FrameReference& out);
 Status readFrameReference(const Job& job, FrameReference& out);
 
 /// Reads a frame (OBJ `v` lines or PLY vertex x y z) and checks it against `reference`:
-/// the same number of vertices, every one finite in millimetres, the size across of the
-/// garment within kFrameSizeFactor, and the same triangles
-/// over the same vertex indices when the frame has faces (a file of `v` lines alone is
-/// accepted). Anything else is BadInput "frame: what differs"; `out` is untouched on
-/// failure.
+/// the same number of vertices, every one finite in millimetres, the same triangles over
+/// the same vertex indices when the frame has faces (a file of `v` lines alone is
+/// accepted), and the garment's size across within kFrameSizeFactor. Anything else is
+/// BadInput "frame: what differs"; `out` is untouched on failure.
 Status readFrame(const std::string& path, const FrameReference& reference, FrameDrape& out);
 
 /// The checks of readFrame on a frame already in memory (a MeshLab layer): its vertex
-/// count, positions and size, and its triangles when `triangles` is not empty. BadInput naming frame.path.
+/// count, positions and size, and its triangles when `triangles` is not empty. BadInput
+/// naming frame.path.
 Status checkFrame(const FrameDrape& frame, const std::vector<std::array<int, 3>>& triangles, const FrameReference& reference);
 
 /// A frame's own drape and its lift.
