@@ -39,8 +39,9 @@ garments=("skirt|$here/tests/data/plans/garmentcode-skirt.json"
 row() {  # label binary plan threads -> one table row
   local label="$1" bin="$2" plan="$3" threads="$4" out="$work/out" flag=()
   rm -rf "$out"
-  # An old binary may not know --threads: it ran on one.
-  if [ "$bin" = "$new" ]; then flag=(--threads "$threads"); else threads=1; fi
+  # An old binary that knows --threads gets it too (its default is every core: until
+  # 2026-12-25 the old rows ran on two cores under a "1"); one that does not ran on one.
+  if [ "$bin" = "$new" ] || "$bin" apply --help 2>/dev/null | grep -q -- '--threads'; then flag=(--threads "$threads"); else threads=1; fi
   [ "$threads" != 0 ] || threads=$(nproc)
   /usr/bin/time -f "%e %M" -o "$work/time.txt" "$bin" apply "$plan" "${flag[@]}" -o "$out" >/dev/null 2>"$work/err.txt" ||
     { echo "| $label | failed: $(tail -n1 "$work/err.txt") |"; return; }
