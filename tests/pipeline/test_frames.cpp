@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <sstream>
+#include <tuple>
 
 #include "apps/cli_runner.h"
 #include "trueseams/io/ply_reader.h"
@@ -207,13 +208,21 @@ TEST_CASE("apply --frames refuses a frame that is not the garment moved, naming 
   CHECK_FALSE(fs::exists(dir + "/out4"));
 }
 
-TEST_CASE("a frame's positions must be finite in millimetres, checked in the garment's unit", "[pipeline][frames]") {
+/// A reference to a garment.obj of `vertices` vertices in cm, and an empty frame f.obj.
+static std::pair<FrameReference, FrameDrape> centimetreGarment(size_t vertices) {
   FrameReference ref;
   ref.garmentPath = "garment.obj";
-  ref.vertices = 3;
+  ref.vertices = vertices;
   ref.unit = Unit::Centimetre;
   FrameDrape frame;
   frame.path = "f.obj";
+  return {ref, frame};
+}
+
+TEST_CASE("a frame's positions must be finite in millimetres, checked in the garment's unit", "[pipeline][frames]") {
+  FrameReference ref;
+  FrameDrape frame;
+  std::tie(ref, frame) = centimetreGarment(3);
   frame.positions = {Vec3d(0, 0, 0), Vec3d(1e307, 0, 0), Vec3d(0, 1, 0)};
   CHECK(checkFrame(frame, {}, ref).ok());  // 1e308 mm
   frame.positions[1] = Vec3d(0, 0, 1e308);  // 1e309 mm
@@ -253,14 +262,11 @@ TEST_CASE("apply --frames refuses a frame beyond any length in millimetres befor
 }
 
 TEST_CASE("a frame far larger or smaller across than its garment is refused as another unit", "[pipeline][frames]") {
-  FrameReference ref;
-  ref.garmentPath = "garment.obj";
-  ref.vertices = 4;
-  ref.unit = Unit::Centimetre;
+  FrameReference ref;  // not a structured binding: a lambda below captures it (C++17)
+  FrameDrape frame;
+  std::tie(ref, frame) = centimetreGarment(4);
   ref.triangles = {{{0, 1, 2}}};  // vertex 3 unused: it may lie anywhere
   ref.extent = std::sqrt(2.0) * 50;
-  FrameDrape frame;
-  frame.path = "f.obj";
   auto scaled = [&](double k, const Vec3d& shift) {
     frame.positions = {k * Vec3d(0, 0, 0) + shift, k * Vec3d(50, 0, 0) + shift, k * Vec3d(0, 50, 0) + shift, Vec3d(1e6, 0, 0)};
     return checkFrame(frame, {}, ref);
