@@ -76,30 +76,73 @@ struct Cells {
   }
 };
 
-/// Twice the median of the boxes' largest extents: a grid cell a box of the set meets a
-/// few of.
-double cellFor(const std::vector<Box>& boxes) {
-  std::vector<double> ext;
-  ext.reserve(boxes.size());
-  for (const Box& b : boxes) ext.push_back((b.hi - b.lo).max());
+/// Twice the median of the boxes' largest extents (`ext`, reordered): a grid cell a box of
+/// the set meets a few of.
+double cellForExtents(std::vector<double>& ext) {
   if (ext.empty()) return 1;
   std::nth_element(ext.begin(), ext.begin() + static_cast<std::ptrdiff_t>(ext.size() / 2), ext.end());
   return std::max(2 * ext[ext.size() / 2], 1e-300);
 }
 
+double cellFor(const std::vector<Box>& boxes) {
+  std::vector<double> ext;
+  ext.reserve(boxes.size());
+  for (const Box& b : boxes) ext.push_back((b.hi - b.lo).max());
+  return cellForExtents(ext);
+}
+
+/// The tested nodes' neighbours in the fabric, compressed (one array for all, not a vector
+/// per node: on the sweatshirt 4·10^5 of those were 25 MB at the lift's peak). Node v's
+/// neighbours, increasing, are next[first[v]] .. next[first[v + 1] - 1].
+struct Adjacency {
+  std::vector<int> first, next;
+};
+
+/// Adjacency over `n` local nodes of the triangles `tris` (global nodes, numbered by `local`).
+Adjacency adjacencyOf(const std::vector<Tri>& tris, const std::vector<int>& local, size_t n) {
+  Adjacency a;
+  a.first.assign(n + 1, 0);
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) a.first[local[t[k]] + 1] += 2;  // each corner: its two edges
+  for (size_t v = 0; v < n; ++v) a.first[v + 1] += a.first[v];
+  a.next.resize(static_cast<size_t>(a.first[n]));
+  std::vector<int> fill(a.first.begin(), a.first.end() - 1);
+  for (const auto& t : tris)
+    for (int k = 0; k < 3; ++k) {
+      const int u = local[t[k]], v = local[t[(k + 1) % 3]];
+      a.next[fill[u]++] = v;
+      a.next[fill[v]++] = u;
+    }
+  std::vector<int>().swap(fill);
+  int out = 0;  // each list sorted, without repeats, packed down in place
+  for (size_t v = 0; v < n; ++v) {
+    const auto b = a.next.begin() + a.first[v], e = a.next.begin() + a.first[v + 1];
+    std::sort(b, e);
+    const int kept = static_cast<int>(std::unique(b, e) - b);
+    std::copy(b, b + kept, a.next.begin() + out);
+    a.first[v] = out;
+    out += kept;
+  }
+  a.first[n] = out;
+  a.next.resize(static_cast<size_t>(out));
+  a.next.shrink_to_fit();
+  return a;
+}
+
 /// Breadth-first rings over `adj` around `from` out to `depth`: ring[v] is set for every
 /// node reached (`ring` holds -1 for every node on entry), which are returned nearest
 /// first; the caller puts -1 back.
-std::vector<int> ringsAround(const std::vector<std::vector<int>>& adj, const std::vector<int>& from, int depth,
-                             std::vector<int>& ring) {
+std::vector<int> ringsAround(const Adjacency& adj, const std::vector<int>& from, int depth, std::vector<int>& ring) {
   std::vector<int> reached;
   for (int v : from)
     if (ring[v] < 0) ring[v] = 0, reached.push_back(v);
   for (size_t i = 0; i < reached.size(); ++i) {
     const int v = reached[i];
     if (ring[v] == depth) continue;
-    for (int w : adj[v])
+    for (int e = adj.first[v]; e < adj.first[v + 1]; ++e) {
+      const int w = adj.next[e];
       if (ring[w] < 0) ring[w] = ring[v] + 1, reached.push_back(w);
+    }
   }
   return reached;
 }
@@ -260,14 +303,30 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   std::vector<std::pair<std::uint64_t, int>> gridEntries;
   std::vector<int> bigTris;  // over too many grid cells: every query looks at them
   {
-    std::vector<Box> boxes(tris.size());
-    for (size_t i = 0; i < tris.size(); ++i) boxes[i] = boxOf(tris[i], positions);
-    grid.size = std::max(cellFor(boxes), 4 * hMax);
+    // Boxes made again in each pass rather than kept (48 bytes a triangle), and the
+    // entries counted before they are made, so that they are held once, at their size.
+    std::vector<double> ext(tris.size());
     for (size_t i = 0; i < tris.size(); ++i) {
-      Box b = boxes[i];
+      const Box b = boxOf(tris[i], positions);
+      ext[i] = (b.hi - b.lo).max();
+    }
+    grid.size = std::max(cellForExtents(ext), 4 * hMax);
+    std::vector<double>().swap(ext);
+    auto grownBox = [&](size_t i) {
+      Box b = boxOf(tris[i], positions);
       double hi = 0;
       for (int k = 0; k < 3; ++k) hi = std::max(hi, std::abs(nodes[tris[i][k]].h));
       b.grow(2 * hi);
+      return b;
+    };
+    size_t count = 0;
+    for (size_t i = 0; i < tris.size(); ++i) {
+      const double n = grid.count(grownBox(i));
+      if (!(n > Cells::kMaxCells)) count += static_cast<size_t>(n);
+    }
+    gridEntries.reserve(count);
+    for (size_t i = 0; i < tris.size(); ++i) {
+      const Box b = grownBox(i);
       if (grid.count(b) > Cells::kMaxCells) bigTris.push_back(static_cast<int>(i));
       else grid.forEach(b, [&](std::uint64_t k) { gridEntries.push_back({k, static_cast<int>(i)}); });
     }
@@ -320,17 +379,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   for (const auto& t : tris)
     for (int k = 0; k < 3; ++k)
       if (local[t[k]] < 0) local[t[k]] = static_cast<int>(ids.size()), ids.push_back(t[k]);
-  std::vector<std::vector<int>> adj(ids.size());
-  for (const auto& t : tris)
-    for (int k = 0; k < 3; ++k) {
-      const int u = local[t[k]], v = local[t[(k + 1) % 3]];
-      adj[u].push_back(v);
-      adj[v].push_back(u);
-    }
-  for (auto& a : adj) {
-    std::sort(a.begin(), a.end());
-    a.erase(std::unique(a.begin(), a.end()), a.end());
-  }
+  const Adjacency adj = adjacencyOf(tris, local, ids.size());
   std::vector<int> ringOf(ids.size(), -1);
 
   std::vector<Vec3d> lifted;  // where the field put the nodes moved so far, by movedIndex
