@@ -562,6 +562,13 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
     // the first round), sorted by cell and within a cell by segment.
     std::vector<std::pair<Cell, int>> entries;
     if (round == 0) {
+      // Counted first and held at their size (32 bytes each, ~10^6 on a garment: grown, they
+      // were the skirt's peak memory).
+      size_t count = 0;
+      for (size_t k = 0; k < segs.size(); ++k)
+        count += static_cast<size_t>((boxHi[k][0] - boxLo[k][0] + 1) * (boxHi[k][1] - boxLo[k][1] + 1) *
+                                     (boxHi[k][2] - boxLo[k][2] + 1));
+      laid.reserve(count);
       for (size_t k = 0; k < segs.size(); ++k)
         forCells(boxLo[k], boxHi[k], [&](const Cell& c) { laid.push_back({c, static_cast<int>(k)}); });
       sortEntries(laid);
