@@ -76,7 +76,9 @@ TEST_CASE("cyclic armholes share one normal across each underarm, slide along th
   JobLoadResult jr = loadJob(dir + "/shirt.json");
   INFO(jr.status.message);
   REQUIRE(jr.status.ok());
-  const PreparedFabric pf = prepareFabric(jr.job);
+  ApplyOptions keepSupport;
+  keepSupport.keepFabricSupport = true;  // the tear check below reads the meshes' supports
+  const PreparedFabric pf = prepareFabric(jr.job, keepSupport);
   INFO(pf.status.message);
   REQUIRE(pf.status.ok());
   const Garment& g = pf.garment;  // refined near seams: the seamlines index its vertices

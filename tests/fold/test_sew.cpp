@@ -346,6 +346,7 @@ PreparedFabric meshedUnsewn(const Job& job) {
   ApplyOptions o;
   o.fold = false;
   o.stitch = false;
+  o.keepFabricSupport = true;  // the tests sew these meshes: sewGarment reads their supports
   PreparedFabric pf = prepareFabric(job, o);
   INFO(pf.status.message);
   REQUIRE(pf.status.ok());

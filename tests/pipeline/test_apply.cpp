@@ -44,7 +44,9 @@ Job fixtureJob(const std::string& name, FixtureShape shape, const std::string& d
 TEST_CASE("apply cuts, meshes and lifts a curved garment: bands fine, lengths kept, nothing lost", "[pipeline]") {
   const std::string dir = test::tempFolder("apply");
   const Job job = fixtureJob("t_shape", FixtureShape::Cylinder, dir);
-  const PreparedFabric pf = prepareFabric(job);
+  ApplyOptions keepSupport;
+  keepSupport.keepFabricSupport = true;  // the length check below reads NodeSupport::outside
+  const PreparedFabric pf = prepareFabric(job, keepSupport);
   INFO(pf.status.message);
   REQUIRE(pf.status.ok());
   REQUIRE(pf.fabric.size() == job.garment.pieces.size());
@@ -261,12 +263,13 @@ TEST_CASE("trueseams apply gives the same bytes on 1 thread and on 2", "[pipelin
   }
 }
 
-TEST_CASE("the folded nodes are let go after stitching unless kept, the lift does not need them", "[pipeline]") {
+TEST_CASE("the folded nodes and the meshes' supports are let go unless kept, the lift does not need them", "[pipeline]") {
   const std::string dir = test::tempFolder("apply_captures");
   const Job job = fixtureJob("t_shape", FixtureShape::Flat, dir);
   const PreparedFabric lean = prepareFabric(job);
   ApplyOptions keep;
   keep.keepCaptures = true;
+  keep.keepFabricSupport = true;
   const PreparedFabric full = prepareFabric(job, keep);
   REQUIRE(lean.status.ok());
   REQUIRE(full.status.ok());
@@ -279,11 +282,33 @@ TEST_CASE("the folded nodes are let go after stitching unless kept, the lift doe
     CHECK(lean.sewing.operations[k].figures.captured == full.sewing.operations[k].figures.captured);
   }
   CHECK(kept > 0);
+  REQUIRE(lean.fabric.size() == full.fabric.size());
+  REQUIRE(lean.nodes.size() == full.nodes.size());
+  size_t differ = 0;  // what the lift reads of the supports is in the nodes, the same either way
+  for (size_t m = 0; m < lean.fabric.size(); ++m) {
+    CHECK(lean.fabric[m].support.empty());
+    REQUIRE(full.fabric[m].support.size() == full.fabric[m].positions.size());
+    for (size_t n = 0; n < full.fabric[m].support.size(); ++n) {
+      const NodeSupport& s = full.fabric[m].support[n];
+      const lift::FabricNodeSupport& g = lean.nodes[lean.nodeOffset[m] + n];
+      differ += s.piece == g.piece && s.triangle == g.face && s.bary == g.bary ? 0 : 1;
+    }
+  }
+  CHECK(differ == 0);
   const LiftedFabric a = liftFabric(lean), b = liftFabric(full);
   REQUIRE(a.status.ok());
   REQUIRE(b.status.ok());
   CHECK(a.positions == b.positions);
   CHECK(a.threads == b.threads);
+  REQUIRE(a.restAngles.size() == b.restAngles.size());
+  CHECK(!a.restAngles.empty());
+  size_t angles = 0;
+  for (size_t k = 0; k < a.restAngles.size(); ++k)
+    angles += a.restAngles[k].a == b.restAngles[k].a && a.restAngles[k].b == b.restAngles[k].b &&
+                      a.restAngles[k].angle == b.restAngles[k].angle
+                  ? 0
+                  : 1;
+  CHECK(angles == 0);
 }
 
 TEST_CASE("a mesh read in the wrong unit is named: a warning at load, and the budget's refusal says it", "[pipeline][cli]") {

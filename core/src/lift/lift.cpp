@@ -32,11 +32,16 @@ Vec3d fieldDirection(const SeamedSurface& surface, const std::vector<Vec3d>& nor
 
 LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
                      const std::vector<FabricNodeSupport>& nodes) {
+  return liftNodes(surface, normals, nodes.data(), nodes.size());
+}
+
+LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals, const FabricNodeSupport* nodes,
+                     size_t count) {
   LiftResult r;
   TRUESEAMS_ASSERT(normals.size() == surface.points.size(), "one normal per surface vertex");
   std::vector<Vec3d> out;
-  out.reserve(nodes.size());
-  for (size_t i = 0; i < nodes.size(); ++i) {
+  out.reserve(count);
+  for (size_t i = 0; i < count; ++i) {
     const FabricNodeSupport& n = nodes[i];
     auto fail = [&](const std::string& what) {
       r.status = Status::failure(ExitCode::BadInput,

@@ -200,6 +200,9 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
         return out;
       }
     out.fabric = std::move(fabric);
+    // CGAL's triangulations are gone: their pages back before folding adds its own (the
+    // skirt's peak came at the end of folding, with them still resident: 400 -> 381 MB).
+    releaseFreedMemory();
     record(out.timings, options, {"fabric meshing", sw.seconds()});
   }
 
@@ -297,6 +300,8 @@ PreparedFabric prepareFabric(const Job& job, const ApplyOptions& options) {
   }
   // Thread points lifted as the fabric nodes they are (§8), from supports made once here.
   out.threadSupports = stitch::threadNodeSupports(out.stitching, out.fabric, out.garment);
+  if (!options.keepFabricSupport)  // in nodes and restNodes now
+    for (FabricMesh& fm : out.fabric) std::vector<NodeSupport>().swap(fm.support);
   measurePrepared(out);
   return out;
 }
@@ -383,33 +388,33 @@ LiftedFabric liftOn(const PreparedFabric& prepared, const lift::SeamedSurface& s
   out.restAnglesComputed = options.restAngles;
   if (options.restAngles && !prepared.restNodes.empty()) {
     Stopwatch sr;
-    // §7.2: the fold's own bending, apart from the drape's.
-    lift::LiftResult flat = lift::liftNodes(surface, out.normals.normals, prepared.restNodes);
-    if (flat.status.ok()) {
+    // §7.2: the fold's own bending, apart from the drape's. A piece at a time: pieces share
+    // no node, so no edge, and their node ranges ascend, so the pieces' sorted lists joined
+    // are the sorted list of all; only one piece's unfolded lift and half-edges are held at
+    // once (the garment's were the skirt's peak memory).
+    std::vector<std::vector<lift::RestAngle>> pieces(prepared.fabric.size());
+    std::vector<std::array<int, 3>> tris;
+    bool lifted = true;
+    size_t total = 0;
+    for (size_t pi = 0; pi < prepared.fabric.size() && lifted; ++pi) {
+      const size_t o = static_cast<size_t>(prepared.nodeOffset[pi]), n = prepared.fabric[pi].positions.size();
+      const lift::LiftResult flat = lift::liftNodes(surface, out.normals.normals, prepared.restNodes.data() + o, n);
+      if (!(lifted = flat.status.ok())) break;
       // Only edges of triangles the seams moved can have bent: triangles with a node that
       // left its cut place (the flat ones beside them share their edges, so those count).
-      std::vector<char> moved(out.positions.size(), 0);
-      for (size_t n = 0; n < moved.size(); ++n)
-        moved[n] = (out.positions[n] - flat.positions[n]).sqrnorm() > 0 ? 1 : 0;
-      // A piece at a time: pieces share no node, so no edge, and their node ranges ascend,
-      // so the pieces' sorted lists joined are the sorted list of all (the half-edges of
-      // one piece, not of the garment, are in memory at once).
-      // Each piece's list, then all joined at their exact size: grown piece by piece, the
-      // garment's list would be reallocated, and held twice, at its largest.
-      std::vector<std::array<int, 3>> tris;
-      std::vector<std::vector<lift::RestAngle>> pieces(prepared.fabric.size());
-      size_t total = 0;
-      for (size_t pi = 0; pi < prepared.fabric.size(); ++pi) {
-        tris.clear();
-        tris.reserve(prepared.fabric[pi].triangles.size());
-        for (const auto& t : prepared.fabric[pi].triangles) {
-          const std::array<int, 3> g{t[0] + prepared.nodeOffset[pi], t[1] + prepared.nodeOffset[pi], t[2] + prepared.nodeOffset[pi]};
-          if (moved[g[0]] || moved[g[1]] || moved[g[2]]) tris.push_back(g);
-        }
-        pieces[pi] = lift::ironingRestAngles(tris, out.positions, flat.positions);
-        total += pieces[pi].size();
-      }
-      std::vector<std::array<int, 3>>().swap(tris);
+      auto moved = [&](int local) { return (out.positions[o + local] - flat.positions[local]).sqrnorm() > 0; };
+      tris.clear();
+      tris.reserve(prepared.fabric[pi].triangles.size());
+      for (const auto& t : prepared.fabric[pi].triangles)
+        if (moved(t[0]) || moved(t[1]) || moved(t[2])) tris.push_back(t);
+      pieces[pi] = lift::ironingRestAngles(tris, out.positions.data() + o, flat.positions.data(), n);
+      for (lift::RestAngle& r : pieces[pi]) r.a += static_cast<int>(o), r.b += static_cast<int>(o);
+      total += pieces[pi].size();
+    }
+    std::vector<std::array<int, 3>>().swap(tris);
+    if (lifted) {
+      // Joined at their exact size: grown piece by piece, the garment's list would be
+      // reallocated, and held twice, at its largest.
       out.restAngles.reserve(total);
       for (auto& piece : pieces) {
         out.restAngles.insert(out.restAngles.end(), piece.begin(), piece.end());

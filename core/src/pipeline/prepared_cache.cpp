@@ -399,7 +399,7 @@ std::string checkIndices(const PreparedFabric& pf) {
   for (size_t pi = 0; pi < np; ++pi) {
     const FabricMesh& fm = pf.fabric[pi];
     const size_t n = fm.positions.size();
-    if (fm.support.size() != n || fm.height.size() != n || fm.band.size() != n || fm.onSeamLine.size() != n)
+    if ((!fm.support.empty() && fm.support.size() != n) || fm.height.size() != n || fm.band.size() != n || fm.onSeamLine.size() != n)
       return "fabric mesh " + std::to_string(pi) + ": node arrays of other lengths";
     for (const auto& t : fm.triangles)
       for (int k : t)

@@ -48,6 +48,11 @@ Vec3d fieldDirection(const SeamedSurface& surface, const std::vector<Vec3d>& nor
 LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals,
                      const std::vector<FabricNodeSupport>& nodes);
 
+/// The same for the `count` nodes from `nodes` on (a piece's range of a garment's nodes,
+/// without copying it out); a failure names the node by its place in that range.
+LiftResult liftNodes(const SeamedSurface& surface, const std::vector<Vec3d>& normals, const FabricNodeSupport* nodes,
+                     size_t count);
+
 /// h_max per surface triangle for prepareNormalField (Appendix A.2): the largest |h| of the
 /// nodes each triangle supports, 0 for a triangle supporting none. Nodes naming no
 /// existing face are ignored (liftNodes reports them).

@@ -32,5 +32,11 @@ std::vector<RestAngle> ironingRestAngles(const std::vector<std::array<int, 3>>& 
                                          const std::vector<Vec3d>& folded, const std::vector<Vec3d>& unfolded,
                                          double threshold = 1e-4);
 
+/// The same over raw arrays: `folded` and `unfolded` each hold `nodes` positions, and the
+/// triangles' indices are into them (a piece's range of a garment's nodes, say, without
+/// copying it out).
+std::vector<RestAngle> ironingRestAngles(const std::vector<std::array<int, 3>>& triangles, const Vec3d* folded,
+                                         const Vec3d* unfolded, size_t nodes, double threshold = 1e-4);
+
 }  // namespace lift
 }  // namespace trueseams

@@ -89,6 +89,13 @@ struct ApplyOptions {
   /// bytes per captured node: 58 MB on the sweatshirt-scale garment); a prepared cache never
   /// holds them. On: kept, for inspecting the folding.
   bool keepCaptures = false;
+  /// Keep each fabric mesh's node supports (FabricMesh::support) in the prepared fabric.
+  /// They are copied into PreparedFabric::nodes (with the heights) and restNodes, and the
+  /// thread supports are made from them, so by default they are let go after that (40
+  /// bytes a node: 32 MB on the skirt at 1 mm, a tenth of its peak); a prepared cache holds
+  /// them only if they were kept. On: kept, for meshes to be sewn again (fold::sewGarment
+  /// reads them) and for reading NodeSupport::outside and ::mirrored, which are only there.
+  bool keepFabricSupport = false;
   /// Threads for the work that is independent per piece (allowance outlines, fabric
   /// meshing, node supports), for the normal field's separate parts (it overrides
   /// `normals.threads`) and for formatting the output files: 0 = every core, 1 = one.
@@ -104,7 +111,9 @@ struct PreparedFabric {
   /// One per garment piece, cut on the working pattern of the pattern optimisation (the
   /// input pattern where it moved nothing).
   std::vector<AllowanceOutline> outlines;
-  std::vector<FabricMesh> fabric;          ///< one per garment piece
+  /// One per garment piece; their `support` is empty unless ApplyOptions::keepFabricSupport
+  /// (the supports are in `nodes`).
+  std::vector<FabricMesh> fabric;
   std::vector<lift::FabricNodeSupport> nodes;  ///< every fabric node, piece after piece
   /// The same nodes where they were cut, unfolded (height 0): the reference of the
   /// ironing rest angles (§7.2).
