@@ -12,6 +12,7 @@
 #include "command.h"
 #include "trueseams/pipeline/apply.h"
 #include "trueseams/pipeline/frames.h"
+#include "trueseams/util/memory.h"
 #include "trueseams/util/parallel.h"
 #include "trueseams/pipeline/prepared_cache.h"
 
@@ -131,6 +132,9 @@ int run(const ApplyArgs& a) {
     if (int rc = collectFrames(a.frames, jr.job, reference, frames)) return rc;
   PreparedFabric pf;
   if (!frames.empty()) {
+    // The same large arrays made and freed frame after frame: kept in the heap for the
+    // next, not faulted in again (util/memory.h).
+    keepFreedMemoryForReuse();
     // The 2D work once (or not at all, from the cache), then per frame: its drape, the
     // lift, the files (pipeline/frames.h).
     if (int rc = prepareWithCache(a, jr.job, opt, pf)) return rc;

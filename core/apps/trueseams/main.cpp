@@ -25,7 +25,7 @@ int fail(int code, const std::string& message) {
 
 int main(int argc, char** argv) {
   using namespace trueseams;
-  keepFreedMemoryForReuse();
+  mapLargeBlocks();  // `apply --frames` keeps freed blocks instead (cmd_apply.cpp)
   CLI::App app{"TrueSeams: real seam construction for digital garments (Rodriguez & Cirio 2022)"};
   app.require_subcommand(1);
   int exitCode = 0;

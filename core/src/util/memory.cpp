@@ -16,6 +16,12 @@ bool releaseFreedMemory() {
 #endif
 }
 
+void mapLargeBlocks() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);  // set, it no longer rises
+#endif
+}
+
 void keepFreedMemoryForReuse() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: blocks above it are mapped whatever is set
