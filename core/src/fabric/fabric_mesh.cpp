@@ -32,7 +32,8 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 /// double in the vertex base would be left uninitialised.
 struct SizeInfo {
   double size = -1;
-  int index = -1;  ///< node index in the extracted mesh (-1: not extracted yet)
+  int index = -1;             ///< node index in the extracted mesh (-1: not extracted yet)
+  bool onConstraint = false;  ///< an end of a constrained edge (set for the extraction)
 };
 using Vb0 = CGAL::Triangulation_vertex_base_with_info_2<SizeInfo, K>;
 using Vb = CGAL::Delaunay_mesh_vertex_base_2<K, Vb0>;
@@ -629,7 +630,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   // Strip points along every band (rows at constant μ, columns at constant α).
   std::vector<const std::vector<Vec2d>*> ringPtrs;
   for (const auto& ring : rings) ringPtrs.push_back(&ring);
-  const RingIndex inside(ringPtrs, 4 * r);
+  const RingIndex inside(ringPtrs, 0.5 * r);
   GradedHash graded(0.55 * r, 0.55 * coarse);
   // Strip spacing a little under r: an exact lattice of edge r would put Delaunay edges at
   // r·(1 ± ulps) and the refinement would split every one of them.
@@ -799,6 +800,13 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   clock.lap("refinement");
   // Extract the domain.
   // (Node indices live in the vertex info: a hash map from handles cost a third of this.)
+  // A node lies on a constraint when it ends a constrained edge: marked from the edges,
+  // once, instead of circling each vertex's edges (are_there_incident_constraints: 0.2 s
+  // of the skirt's two pieces).
+  for (auto e = cdt.constrained_edges_begin(); e != cdt.constrained_edges_end(); ++e) {
+    e->first->vertex(CDT::cw(e->second))->info().onConstraint = true;
+    e->first->vertex(CDT::ccw(e->second))->info().onConstraint = true;
+  }
   out.positions.reserve(cdt.number_of_vertices());
   out.onSeamLine.reserve(cdt.number_of_vertices());
   out.triangles.reserve(2 * cdt.number_of_vertices());
@@ -810,7 +818,7 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
       if (v->info().index < 0) {
         v->info().index = static_cast<int>(out.positions.size());
         out.positions.emplace_back(CGAL::to_double(v->point().x()), CGAL::to_double(v->point().y()));
-        out.onSeamLine.push_back(cdt.are_there_incident_constraints(v) ? 1 : 0);
+        out.onSeamLine.push_back(v->info().onConstraint ? 1 : 0);
       }
       t[k] = v->info().index;
     }
