@@ -630,6 +630,8 @@ FabricMesh meshImpl(const Piece* piece, const AllowanceOutline& outline, const s
   // Strip points along every band (rows at constant μ, columns at constant α).
   std::vector<const std::vector<Vec2d>*> ringPtrs;
   for (const auto& ring : rings) ringPtrs.push_back(&ring);
+  // Rows 0.5 r high: a hem's or waist's nearly horizontal edges span one or two of them (at
+  // 4 r, hundreds shared a row and each point seeded there scanned them all).
   const RingIndex inside(ringPtrs, 0.5 * r);
   GradedHash graded(0.55 * r, 0.55 * coarse);
   // Strip spacing a little under r: an exact lattice of edge r would put Delaunay edges at
@@ -928,7 +930,9 @@ FabricMeshStats fabricMeshStats(const FabricMesh& m) {
   s.nodes = m.positions.size();
   s.triangles = m.triangles.size();
   for (int b : m.band) s.bandNodes += b >= 0;
-  double minAngle = M_PI;
+  // The smallest angle has the largest cosine: one acos for the mesh, not one a corner
+  // (4.8 M of them on the skirt were most of report.json's measuring).
+  double maxCos = -2;
   for (const auto& t : m.triangles) {
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
@@ -937,10 +941,11 @@ FabricMeshStats fabricMeshStats(const FabricMesh& m) {
       if (!m.band.empty() && m.band[a] >= 0 && m.band[b] >= 0) s.maxBandEdge = std::max(s.maxBandEdge, len);
       const Vec2d u = m.positions[b] - m.positions[a], v = m.positions[c] - m.positions[a];
       const double nu = u.norm(), nv = v.norm();
-      if (nu > 0 && nv > 0) minAngle = std::min(minAngle, std::acos(std::clamp((u | v) / (nu * nv), -1.0, 1.0)));
+      if (nu > 0 && nv > 0) maxCos = std::max(maxCos, std::clamp((u | v) / (nu * nv), -1.0, 1.0));
     }
     s.area += 0.5 * orient2d(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]]);
   }
+  const double minAngle = maxCos >= -1 ? std::acos(maxCos) : M_PI;
   s.minAngleDeg = m.triangles.empty() ? 0 : minAngle * 180 / M_PI;
   return s;
 }
