@@ -1028,7 +1028,14 @@ class Sewing {
         splits += static_cast<int>(order.size());
         std::vector<std::array<int, 3>> tris;
         tris.reserve(mesh.triangles.size() + 2 * order.size());  // a split edge borders at most two
-        for (const auto& t : mesh.triangles) splitTriangle(mesh, t, mid, tris);
+        // A triangle with no corner on a split edge is kept as it is, without the three
+        // hash lookups (most of a round's time: a garment has a million triangles, a round
+        // splits a few thousand edges).
+        std::vector<char> ends(mesh.positions.size(), 0);
+        for (const auto& [key, local] : order) ends[static_cast<size_t>(key >> 32)] = ends[static_cast<size_t>(key & 0xffffffff)] = 1;
+        for (const auto& t : mesh.triangles)
+          if (ends[t[0]] || ends[t[1]] || ends[t[2]]) splitTriangle(mesh, t, mid, tris);
+          else tris.push_back(t);
         mesh.triangles = std::move(tris);
       }
       if (splits == 0) break;
