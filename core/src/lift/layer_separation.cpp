@@ -119,7 +119,7 @@ Adjacency adjacencyOf(const std::vector<Tri>& tris, const std::vector<int>& loca
     const auto b = a.next.begin() + a.first[v], e = a.next.begin() + a.first[v + 1];
     std::sort(b, e);
     const int kept = static_cast<int>(std::unique(b, e) - b);
-    std::copy(b, b + kept, a.next.begin() + out);
+    if (out != a.first[v]) std::copy(b, b + kept, a.next.begin() + out);  // down, never onto itself
     a.first[v] = out;
     out += kept;
   }
