@@ -4,12 +4,14 @@
 #include <chrono>
 #include <ctime>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <unordered_map>
 
 #include "trueseams/util/error.h"
 #include "trueseams/util/lbfgs.h"
 #include "trueseams/util/parallel.h"
+#include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
 namespace lift {
@@ -191,10 +193,17 @@ NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
   p.triangleHMax = triangleHMax;
   p.vertexVariable.assign(surface.points.size(), -1);
   // Edge key over surface vertices (merged across seams, so a seam edge is one edge and
-  // gets the bound of the triangles of both pieces).
-  std::unordered_map<long long, int> edgeIndex;
-  std::vector<std::vector<int>> tris;
-  std::vector<std::array<int, 2>> surfaceEdges;
+  // gets the bound of the triangles of both pieces). Edges are numbered in the order they
+  // are first met, each listing its triangles in increasing order: every (edge, triangle)
+  // occurrence sorted by edge, stably, instead of a hash map and a vector per edge (a
+  // garment's 6·10^5 edges: most of this function's time).
+  struct Occurrence {
+    std::uint64_t key;  // (min, max) surface vertex pair
+    int seq;            // the order met
+    int triangle;
+  };
+  std::vector<Occurrence> occ;
+  occ.reserve(3 * surface.triangles.size());
   for (size_t t = 0; t < surface.triangles.size(); ++t) {
     const double h = triangleHMax[t];
     TRUESEAMS_ASSERT(std::isfinite(h) && h >= 0, "h_max must be finite and >= 0");
@@ -204,20 +213,19 @@ NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
       int a = tri[k], b = tri[(k + 1) % 3];
       if (a == b) continue;
       if (a > b) std::swap(a, b);
-      const long long key = (static_cast<long long>(a) << 32) | static_cast<unsigned>(b);
-      auto it = edgeIndex.find(key);
-      int e;
-      if (it == edgeIndex.end()) {
-        e = static_cast<int>(surfaceEdges.size());
-        edgeIndex.emplace(key, e);
-        surfaceEdges.push_back({a, b});
-        tris.emplace_back();
-      } else {
-        e = it->second;
-      }
-      tris[e].push_back(static_cast<int>(t));
+      occ.push_back({(static_cast<std::uint64_t>(a) << 32) | static_cast<unsigned>(b), static_cast<int>(occ.size()),
+                     static_cast<int>(t)});
     }
   }
+  radixSortStable(occ, [](const Occurrence& o) { return o.key; });
+  std::vector<std::pair<int, int>> firstMet;  // (first occurrence, start in occ) per edge
+  for (size_t i = 0; i < occ.size(); ++i)
+    if (i == 0 || occ[i].key != occ[i - 1].key) firstMet.push_back({occ[i].seq, static_cast<int>(i)});
+  std::sort(firstMet.begin(), firstMet.end());
+  std::vector<std::array<int, 2>> surfaceEdges;
+  surfaceEdges.reserve(firstMet.size());
+  for (const auto& [seq, start] : firstMet)
+    surfaceEdges.push_back({static_cast<int>(occ[start].key >> 32), static_cast<int>(occ[start].key & 0xffffffffu)});
   for (const auto& e : surfaceEdges)
     for (int v : e)
       if (p.vertexVariable[v] < 0) {
@@ -225,10 +233,13 @@ NormalFieldProblem prepareNormalField(const SeamedSurface& surface,
         p.variableVertex.push_back(v);
       }
   p.edges.reserve(surfaceEdges.size());
+  p.edgeTriangles.reserve(occ.size());
+  p.edgeTriangleStart.reserve(surfaceEdges.size() + 1);
   p.edgeTriangleStart.push_back(0);
   for (size_t e = 0; e < surfaceEdges.size(); ++e) {
     p.edges.push_back({p.vertexVariable[surfaceEdges[e][0]], p.vertexVariable[surfaceEdges[e][1]]});
-    p.edgeTriangles.insert(p.edgeTriangles.end(), tris[e].begin(), tris[e].end());
+    for (size_t i = static_cast<size_t>(firstMet[e].second); i < occ.size() && occ[i].key == occ[firstMet[e].second].key; ++i)
+      p.edgeTriangles.push_back(occ[i].triangle);
     p.edgeTriangleStart.push_back(static_cast<int>(p.edgeTriangles.size()));
   }
   return p;
