@@ -26,15 +26,16 @@ double FoldedStack::sigmaOf(int side, const seamline::SeamlineCoordinates& at) c
 FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperation& op,
                          const std::vector<FabricMesh>& fabric, const std::vector<double>& thickness, double bucket)
     : op_(op), thickness_(thickness), bucket_(bucket) {
-  // Folded coordinates of every captured node, by global node id.
-  std::vector<int> local(sewing.nodeMesh.size(), -1);
-  std::vector<std::vector<int>> gidOf(fabric.size());
-  for (size_t m = 0; m < fabric.size(); ++m) gidOf[m].assign(fabric[m].positions.size(), -1);
-  for (size_t g = 0; g < sewing.nodeMesh.size(); ++g) gidOf[sewing.nodeMesh[g]][sewing.nodeLocal[g]] = static_cast<int>(g);
+  // Folded coordinates of every captured node, and which it is by mesh and node there; a
+  // mesh the operation captured nothing of is not looked at (the sweatshirt's 23 stacks
+  // each went over all 12 meshes' nodes and triangles).
+  std::vector<std::vector<int>> capturedAt(fabric.size());
   nodes_.reserve(op.captured.size());
   for (size_t k = 0; k < op.captured.size(); ++k) {
     const auto& c = op.captured[k];
-    local[c.node] = static_cast<int>(k);
+    const int m = sewing.nodeMesh[c.node];
+    if (capturedAt[m].empty()) capturedAt[m].assign(fabric[m].positions.size(), -1);
+    capturedAt[m][sewing.nodeLocal[c.node]] = static_cast<int>(k);
     nodes_.push_back(foldedPoint(op, c));
   }
   lo_ = std::numeric_limits<double>::infinity();
@@ -46,13 +47,13 @@ FoldedStack::FoldedStack(const fold::SewResult& sewing, const fold::SewnOperatio
   if (nodes_.empty()) lo_ = hi_ = 0;
   triIndex_.resize(fabric.size());
   for (size_t m = 0; m < fabric.size(); ++m) {
+    if (capturedAt[m].empty()) continue;
     triIndex_[m].assign(fabric[m].triangles.size(), -1);
     for (size_t t = 0; t < fabric[m].triangles.size(); ++t) {
       Tri tri{static_cast<int>(m), static_cast<int>(t), {}, 0, 0, 0, 0};
       bool all = true;
       for (int k = 0; k < 3 && all; ++k) {
-        const int g = gidOf[m][fabric[m].triangles[t][k]];
-        const int i = g >= 0 ? local[g] : -1;
+        const int i = capturedAt[m][fabric[m].triangles[t][k]];
         if (i < 0) all = false;
         else tri.p[k] = nodes_[i];
       }
@@ -100,6 +101,7 @@ int FoldedStack::cell(double sigma) const {
 }
 
 bool FoldedStack::corners(int mesh, int triangle, Vec3d& a, Vec3d& b, Vec3d& c) const {
+  if (triIndex_[mesh].empty()) return false;  // a mesh the operation captured nothing of
   const int i = triIndex_[mesh][triangle];
   if (i < 0) return false;
   a = tris_[i].p[0];

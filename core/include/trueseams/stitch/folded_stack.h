@@ -87,7 +87,7 @@ class FoldedStack {
   std::vector<Vec3d> nodes_;  // folded coordinates of the captured nodes
   std::vector<std::vector<int>> cells_, nodeCells_;
   std::vector<double> thickness_;
-  std::vector<std::vector<int>> triIndex_;  // per mesh, per triangle: index into tris_ or -1
+  std::vector<std::vector<int>> triIndex_;  // per mesh, per triangle: index into tris_ or -1 (empty: none)
   double bucket_ = 1, lo_ = 0, hi_ = 0;
   int cell(double sigma) const;
   /// Heights (lowest, highest) of the captured nodes within `window` of σ on `side` of the
