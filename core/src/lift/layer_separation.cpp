@@ -1,6 +1,7 @@
 #include "trueseams/lift/layer_separation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -9,6 +10,7 @@
 #include "trueseams/geometry/triangle_crossing.h"
 #include "trueseams/util/error.h"
 #include "trueseams/util/parallel.h"
+#include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
 namespace lift {
@@ -162,14 +164,20 @@ std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>
   const Cells cells{cellFor(boxes)};
   std::vector<std::pair<std::uint64_t, int>> entries;
   std::vector<int> big;
+  // Each box's low corner cell, for the test below of the cell a pair is looked at in (the
+  // cell of the overlap's low corner is the larger of the two boxes' low cells, axis by
+  // axis: no floor a pair).
+  std::vector<std::array<long long, 3>> lowCell(subset.size());
   for (size_t i = 0; i < subset.size(); ++i) {
+    for (int d = 0; d < 3; ++d) lowCell[i][d] = cells.at(boxes[i].lo[d]);
     if (cells.count(boxes[i]) > Cells::kMaxCells) {
       big.push_back(static_cast<int>(i));
       continue;
     }
     cells.forEach(boxes[i], [&](std::uint64_t k) { entries.push_back({k, static_cast<int>(i)}); });
   }
-  std::sort(entries.begin(), entries.end());
+  // Made in increasing i: sorted stably by key, the order std::sort gives the pairs.
+  radixSortStable(entries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
   for (int a : big)
     for (size_t b = 0; b < subset.size(); ++b)
       if (static_cast<int>(b) != a && boxes[a].meets(boxes[b]) &&
@@ -181,12 +189,11 @@ std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>
     for (size_t i = e0; i < e1; ++i)
       for (size_t j = i + 1; j < e1; ++j) {
         const int a = entries[i].second, b = entries[j].second;
-        if (!boxes[a].meets(boxes[b])) continue;
-        const Box& A = boxes[a];
-        const Box& B = boxes[b];
-        if (Cells::key(cells.at(std::max(A.lo[0], B.lo[0])), cells.at(std::max(A.lo[1], B.lo[1])),
-                       cells.at(std::max(A.lo[2], B.lo[2]))) != entries[e0].first)
+        const auto& ca = lowCell[a];
+        const auto& cb = lowCell[b];
+        if (Cells::key(std::max(ca[0], cb[0]), std::max(ca[1], cb[1]), std::max(ca[2], cb[2])) != entries[e0].first)
           continue;
+        if (!boxes[a].meets(boxes[b])) continue;
         if (geometry::trianglesCross(tris[subset[a]], corners[a], tris[subset[b]], corners[b]))
           out.push_back({std::min(subset[a], subset[b]), std::max(subset[a], subset[b])});
       }
