@@ -88,6 +88,27 @@ struct Sheets {
     for (const auto& t : m.triangles) all.push_back({{o + t[0], o + t[1], o + t[2]}});
     meshes.push_back(std::move(m));
   }
+  /// The parallelogram a, a + u, a + u + v, a + v as n x n quads, two triangles each, row
+  /// by row (runs of consecutive triangles lie close together, as a fabric mesh's do).
+  void grid(const Vec3d& a, const Vec3d& u, const Vec3d& v, int n) {
+    FabricMesh m;
+    m.piece = static_cast<int>(meshes.size());
+    const int o = static_cast<int>(positions.size());
+    offset.push_back(o);
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        m.positions.push_back(Vec2d(double(i) / n, double(j) / n));
+        positions.push_back(a + (double(i) / n) * u + (double(j) / n) * v);
+      }
+    auto at = [n](int i, int j) { return j * (n + 1) + i; };
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        m.triangles.push_back({{at(i, j), at(i + 1, j), at(i + 1, j + 1)}});
+        m.triangles.push_back({{at(i, j), at(i + 1, j + 1), at(i, j + 1)}});
+      }
+    for (const auto& t : m.triangles) all.push_back({{o + t[0], o + t[1], o + t[2]}});
+    meshes.push_back(std::move(m));
+  }
 };
 
 /// A sewn case with its output as a tree.

@@ -112,3 +112,24 @@ TEST_CASE("a thread clear of the fabric is never slid through a layer beside it"
     for (const auto& p : world[0]) CHECK(p[1] > -0.03 * k);
   }
 }
+
+TEST_CASE("a thread clear of a finely meshed layer is never slid through it", "[stitch][separation]") {
+  // The floor and the wall in triangles far smaller than the separation's cells, so that
+  // the wall is found among the fabric filed near the threads (runs of consecutive
+  // triangles), not by a pass over every triangle.
+  for (double k : {1e-3, 1.0, 1e3}) {
+    CAPTURE(k);
+    TwoThreads c(k, {{Vec3d(0, 0, 0), Vec3d(0, 0, 0), Vec3d(0, 0, 0), Vec3d(0, 0, 0)}});
+    c.s = Sheets();
+    c.s.grid(k * Vec3d(-5, -5, 0), k * Vec3d(10, 0, 0), k * Vec3d(0, 10, 0), 32);
+    c.s.grid(k * Vec3d(-2, -0.03, -1), k * Vec3d(6, 0, 0), k * Vec3d(0, 0, 2), 32);
+    const auto& world = c.world;
+    const FabricTree tree(c.s.positions, c.s.all);
+    REQUIRE(closestBetween(world[0], world[1]) == Approx(0.1 * k).epsilon(1e-9));
+    CHECK(c.separate() > 0);
+    CHECK(closestBetween(world[0], world[1]) >= (0.2 - 1e-6) * k);
+    for (const auto& w : world)
+      for (size_t i = 0; i + 1 < w.size(); ++i) CHECK(tree.hits(w[i], w[i + 1]).empty());
+    for (const auto& p : world[0]) CHECK(p[1] > -0.03 * k);
+  }
+}

@@ -206,23 +206,32 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
   auto mayBeNear = [&](const Cell& ca, const Cell& cb) { return anyCell(cellBox(blockOf(ca), blockOf(cb)), isThreadBlock); };
   std::vector<std::array<int, 3>> farLarge;
   bool scanned = false;
-  // The small triangles near the threads by the block of their first cell, filed on the
-  // first pass over the fabric: a fresh cell (near a thread point) lies in a thread block,
-  // and a small triangle spans at most two blocks an axis, so a later pass need only look
-  // at the triangles filed in a fresh cell's block and the seven below it (on the
-  // sweatshirt the separation passed over the whole fabric 29 times, most of its time).
-  // Filed as (block << 32 | triangle), 8 bytes each, blocks numbered over the thread
-  // blocks' bounds and one below (a near triangle's first block lies there); without the
-  // thread blocks' bitmap (a garment at an absurd scale) every pass looks at every triangle.
+  // The fabric near the threads filed on the first pass over it, so that a later pass
+  // (a fresh cell, near a thread point, lies in a thread block) need only look at what is
+  // filed in the fresh cells' blocks (on the sweatshirt the separation passed over the
+  // whole fabric 29 times, most of its time). Runs of kRun triangles consecutive in a
+  // mesh lie close together (a few mm for 32 of 1 mm on the skirt): a run whose box spans
+  // at most 8 cells an axis is filed whole in each thread block its box meets (a triangle
+  // of it meets only cells of that box), as (block << 32 | run). The triangles of the
+  // other runs, and of runs not finite, one by one: a small one by the block of its first
+  // cell (it spans at most two blocks an axis, so it is found from a fresh cell's block
+  // and the seven below it), as (block << 32 | triangle), blocks numbered over the thread
+  // blocks' bounds and one below. Filing every triangle (the skirt's threads come near
+  // almost all of its 1.6 M) was most of a frame's separation. Without the thread blocks'
+  // bitmap (a garment at an absurd scale) every pass looks at every triangle.
+  constexpr size_t kRun = 32;
   std::vector<int> firstTriangle(fabric.size() + 1, 0);  // global number of mesh m's first
-  for (size_t m = 0; m < fabric.size(); ++m)
+  std::vector<int> firstRun(fabric.size() + 1, 0);       // and of its first run
+  for (size_t m = 0; m < fabric.size(); ++m) {
     firstTriangle[m + 1] = firstTriangle[m] + static_cast<int>(fabric[m].triangles.size());
+    firstRun[m + 1] = firstRun[m] + static_cast<int>((fabric[m].triangles.size() + kRun - 1) / kRun);
+  }
   const bool fileByBlock = !blockMap.empty();
   auto lowBlock = [&](const Cell& b) {
     return static_cast<std::uint64_t>(((b[0] - blo[0] + 1) * (bdim[1] + 1) + (b[1] - blo[1] + 1)) * (bdim[2] + 1) +
                                       (b[2] - blo[2] + 1));
   };
-  std::vector<std::uint64_t> blockTriangles;  // sorted
+  std::vector<std::uint64_t> blockTriangles, blockRuns;  // sorted
   // Indexes `wanted` (cells not indexed yet): the triangles that meet one, in order.
   auto indexCells = [&](const std::unordered_set<Cell, CellHash>& wanted) {
     for (const Cell& c : wanted) fabricCells[c];
@@ -266,9 +275,9 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         if (b[k] < blo[k] || b[k] > bhi[k]) return false;
       return blockMap[blockIndex(b)] == 2;
     };
-    // Triangle ti of mesh m: a large one filed (first pass), a small one's blocks filed
-    // (first pass), and it into the fresh cells it meets.
-    auto triangle = [&](size_t m, size_t ti) {
+    // Triangle ti of mesh m: a large one filed, a small one's blocks filed (`file`: on the
+    // first pass), and it into the fresh cells it meets (`fill`).
+    auto triangle = [&](size_t m, size_t ti, bool file, bool fill) {
       const auto& t = fabric[m].triangles[ti];
       const int o = nodeOffset[m];
       const std::array<int, 3> g{{o + t[0], o + t[1], o + t[2]}};
@@ -282,7 +291,7 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
       if (apart) return;
       const Cell ca = fkey(lo), cb = fkey(hi);
       if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) {
-        if (first) {
+        if (file) {
           const auto blocks = cellBox(lkey(lo), lkey(hi));
           const auto& [la, lb] = blocks;
           if ((lb[0] - la[0] + 1) * (lb[1] - la[1] + 1) * (lb[2] - la[2] + 1) > 4096) {
@@ -299,9 +308,9 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         return;
       }
       if (!mayBeNear(ca, cb)) return;
-      if (first && fileByBlock)
+      if (file && fileByBlock)
         blockTriangles.push_back(lowBlock(blockOf(ca)) << 32 | static_cast<std::uint32_t>(firstTriangle[m] + static_cast<int>(ti)));
-      if (fresh.empty()) return;
+      if (!fill || fresh.empty()) return;
       for (int k = 0; k < 3; ++k)
         if (cb[k] < flo[k] || ca[k] > fhi[k]) return;
       anyCell(cellBox(ca, cb), [&](const Cell& c) {
@@ -309,34 +318,19 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
         return false;
       });
     };
-    if (!first && fileByBlock) {
-      std::vector<int> near;
-      for (const Cell& fb : freshBlocks)
-        for (long long dx = -1; dx <= 0; ++dx)
-          for (long long dy = -1; dy <= 0; ++dy)
-            for (long long dz = -1; dz <= 0; ++dz) {
-              const std::uint64_t key = lowBlock(Cell{fb[0] + dx, fb[1] + dy, fb[2] + dz});
-              auto e = std::lower_bound(blockTriangles.begin(), blockTriangles.end(), key << 32);
-              for (; e != blockTriangles.end() && (*e >> 32) == key; ++e) near.push_back(static_cast<int>(*e & 0xffffffffu));
-            }
-      std::sort(near.begin(), near.end());
-      near.erase(std::unique(near.begin(), near.end()), near.end());
-      for (int id : near) {
-        const size_t m = static_cast<size_t>(std::upper_bound(firstTriangle.begin(), firstTriangle.end(), id) - firstTriangle.begin() - 1);
-        triangle(m, static_cast<size_t>(id - firstTriangle[m]));
-      }
-      return;
-    }
-    // Runs of triangles consecutive in the mesh lie close together (a few mm for 32 of 1 mm
-    // on the skirt), and most of a garment lies far from its threads: a run of small
-    // triangles whose box shows none of them near (the tests above, on the run's box
-    // instead of each triangle's) is passed over whole.
-    constexpr size_t kRun = 32;
-    auto runFar = [&](size_t m, size_t r0, size_t r1) {
+    auto meshOf = [](const std::vector<int>& first, int id) {
+      return static_cast<size_t>(std::upper_bound(first.begin(), first.end(), id) - first.begin() - 1);
+    };
+    // What run [r0, r1) of mesh m is to the threads, told by its box (the tests of
+    // `triangle` on it instead of each triangle's): no triangle of it near, near in at most
+    // 8 cells an axis (its cells ca..cb), or to be looked at triangle by triangle (a large
+    // one may be in it, or a point is not finite).
+    enum class Run { Far, Small, Each };
+    auto runIs = [&](size_t m, size_t r0, size_t r1, Cell& ca, Cell& cb) {
       const int o = nodeOffset[m];
       const auto& tris = fabric[m].triangles;
       Vec3d lo = positions[o + tris[r0][0]], hi = lo;
-      bool finite = true;  // else each triangle is looked at as it always was
+      bool finite = true;
       for (size_t t = r0; t < r1; ++t)
         for (int k = 0; k < 3; ++k) {
           const Vec3d& p = positions[o + tris[t][k]];
@@ -344,20 +338,75 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           lo.minimize(p);
           hi.maximize(p);
         }
-      if (!finite) return false;
+      if (!finite) return Run::Each;
       for (int c = 0; c < 3; ++c)
-        if (hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell) return true;
-      const Cell ca = fkey(lo), cb = fkey(hi);
-      if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) return false;  // may hold a large one
-      return !mayBeNear(ca, cb);
+        if (hi[c] < tlo[c] - fcell || lo[c] > thi[c] + fcell) return Run::Far;
+      ca = fkey(lo), cb = fkey(hi);
+      if (cb[0] - ca[0] > 8 || cb[1] - ca[1] > 8 || cb[2] - ca[2] > 8) return Run::Each;
+      return mayBeNear(ca, cb) ? Run::Small : Run::Far;
     };
+    if (first && fileByBlock) {
+      for (size_t m = 0; m < fabric.size(); ++m)
+        for (size_t r0 = 0; r0 < fabric[m].triangles.size(); r0 += kRun) {
+          const size_t r1 = std::min(fabric[m].triangles.size(), r0 + kRun);
+          Cell ca, cb;
+          const Run is = runIs(m, r0, r1, ca, cb);
+          if (is == Run::Far) continue;
+          if (is == Run::Small) {
+            const std::uint64_t run = static_cast<std::uint64_t>(firstRun[m]) + r0 / kRun;
+            anyCell(cellBox(blockOf(ca), blockOf(cb)), [&](const Cell& b) {
+              if (isThreadBlock(b)) blockRuns.push_back(static_cast<std::uint64_t>(blockIndex(b)) << 32 | run);
+              return false;
+            });
+            continue;
+          }
+          for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti, true, false);
+        }
+      radixSortStable(blockRuns, [](std::uint64_t k) { return k; });
+      radixSortStable(blockTriangles, [](std::uint64_t k) { return k; });
+    }
+    // (Without the bitmap, the first pass files the large triangles below.)
+    if (fresh.empty() && (fileByBlock || !first)) return;
+    // A fresh cell's block is a thread block (within one of a point's): where the runs it
+    // meets are filed. Should one not be, every triangle is looked at.
+    bool filed = fileByBlock;
+    for (const Cell& b : freshBlocks) filed = filed && isThreadBlock(b);
+    if (filed) {
+      std::vector<int> near;
+      for (const Cell& fb : freshBlocks) {
+        const std::uint64_t rk = static_cast<std::uint64_t>(blockIndex(fb));
+        for (auto e = std::lower_bound(blockRuns.begin(), blockRuns.end(), rk << 32); e != blockRuns.end() && (*e >> 32) == rk; ++e) {
+          const int run = static_cast<int>(*e & 0xffffffffu);
+          const size_t m = meshOf(firstRun, run);
+          const size_t r0 = static_cast<size_t>(run - firstRun[m]) * kRun, r1 = std::min(fabric[m].triangles.size(), r0 + kRun);
+          for (size_t t = r0; t < r1; ++t) near.push_back(firstTriangle[m] + static_cast<int>(t));
+        }
+        for (long long dx = -1; dx <= 0; ++dx)
+          for (long long dy = -1; dy <= 0; ++dy)
+            for (long long dz = -1; dz <= 0; ++dz) {
+              const std::uint64_t key = lowBlock(Cell{fb[0] + dx, fb[1] + dy, fb[2] + dz});
+              auto e = std::lower_bound(blockTriangles.begin(), blockTriangles.end(), key << 32);
+              for (; e != blockTriangles.end() && (*e >> 32) == key; ++e) near.push_back(static_cast<int>(*e & 0xffffffffu));
+            }
+      }
+      // In increasing number: each fresh cell's triangles in the order a pass over the
+      // fabric gives.
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      for (int id : near) {
+        const size_t m = meshOf(firstTriangle, id);
+        triangle(m, static_cast<size_t>(id - firstTriangle[m]), false, true);
+      }
+      return;
+    }
+    // Every triangle, but for the runs far from the threads.
     for (size_t m = 0; m < fabric.size(); ++m)
       for (size_t r0 = 0; r0 < fabric[m].triangles.size(); r0 += kRun) {
         const size_t r1 = std::min(fabric[m].triangles.size(), r0 + kRun);
-        if (runFar(m, r0, r1)) continue;
-        for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti);
+        Cell ca, cb;
+        if (runIs(m, r0, r1, ca, cb) == Run::Far) continue;
+        for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti, first && !fileByBlock, true);
       }
-    if (first) radixSortStable(blockTriangles, [](std::uint64_t k) { return k; });
   };
   auto segmentCells = [&](const Vec3d& a, const Vec3d& b, std::unordered_set<Cell, CellHash>& out) {
     if (!((b - a).norm() < 8 * fcell)) return;  // a long run: never tested (below)
