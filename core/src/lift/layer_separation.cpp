@@ -425,9 +425,12 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       // turn sharper than the stack is thick, the 5 mm shirts' shoulder points, has room
       // for no direction). The first trial that leaves the place fewest crossings is kept,
       // if fewer than it had.
-      // A trial: the moves of one blend and direction, and the place's crossings before
-      // and after them. Trials run a batch at a time on the threads allowed, and are taken
-      // in order, as one thread would: the same choice on any number of threads.
+      // A trial: the moves of one blend and direction, and the place's crossings after
+      // them. Trials run a batch at a time on the threads allowed, and are taken in order,
+      // as one thread would: the same choice on any number of threads. The crossings
+      // before a trial's moves are counted only where they decide, as long as no trial of
+      // the place has been kept (on the 5 mm sweatshirt 70 of 211 trials; they were a third
+      // of its layer separation).
       struct Trial {
         int rings = 0;
         bool face = false;     // the faces' mean normal, not the field's mean
@@ -435,7 +438,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         double squeeze = 1.0;  // height kept over the place
         std::vector<std::pair<int, Vec3d>> moves;  // sorted by node
         std::vector<LayerBlend> blend;             // every node reached, h 0 ones too
-        size_t before = 0, after = 0;
+        size_t after = 0;
         Box box;
       };
       auto evaluate = [&](Trial& t) {
@@ -467,8 +470,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         if (t.moves.empty()) return;
         std::sort(t.moves.begin(), t.moves.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
         for (const auto& [node, p] : t.moves) t.box.add(p), t.box.add(positions[node]);
-        const PositionView now(positions), then(positions, &t.moves);
-        t.before = crossings(tris, trianglesMeeting(t.box, now), now).size();
+        const PositionView then(positions, &t.moves);
         t.after = crossings(tris, trianglesMeeting(t.box, then), then).size();
       };
       std::vector<Trial> trials;
@@ -493,7 +495,10 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         parallelFor(n, options.threads, [&](size_t i) { evaluate(trials[k + i]); });
         for (size_t i = 0; i < n && !(best == 0 && !bestMoves.empty()); ++i) {
           Trial& t = trials[k + i];
-          if (!t.moves.empty() && t.after < (bestMoves.empty() ? t.before : best))
+          if (t.moves.empty()) continue;
+          const PositionView now(positions);
+          const size_t bar = bestMoves.empty() ? crossings(tris, trianglesMeeting(t.box, now), now).size() : best;
+          if (t.after < bar)
             best = t.after, bestMoves = std::move(t.moves), bestBlend = std::move(t.blend), bestBox = t.box;
         }
       }
