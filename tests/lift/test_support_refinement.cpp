@@ -82,6 +82,7 @@ TEST_CASE("support refinement: band edges at target, far region untouched, area 
     REQUIRE(r.status.ok());
     CHECK(r.verticesAfter > 4 * r.verticesBefore);
     CHECK(r.maxBandEdgeLength <= target);
+    CHECK(r.maxBandEdgeLength > 0.5 * target);  // measured over the band's edges, not none
     CHECK(r.minAngleDegrees > 10);
 
     // Seams: still one, same vertex count and world ids on both sides.

@@ -93,14 +93,22 @@ bool tooLongForBands(const BandGrid& bands, const Vec2d& p, const Vec2d& q, doub
   return tooLong;
 }
 
-/// True when segment p–q comes within some band's distance of its polyline.
-bool inAnyBand(const std::vector<BandSegment>& segs, const Vec2d& p, const Vec2d& q) {
+/// True when segment p–q comes within some band's distance of its polyline. Only the band
+/// segments within the largest distance of the edge are asked (the 5 mm sweatshirt's
+/// report statistic asked each of a piece's thousands for each of its edges: a third of its
+/// support refinement).
+bool inAnyBand(const BandGrid& bands, const Vec2d& p, const Vec2d& q) {
   const Vec2d lo(std::min(p[0], q[0]), std::min(p[1], q[1]));
   const Vec2d hi(std::max(p[0], q[0]), std::max(p[1], q[1]));
-  for (const auto& s : segs)
-    if (boxDistance(lo, hi, s.lo, s.hi) <= s.distance && segmentSegmentDistance(p, q, s.a, s.b) <= s.distance)
-      return true;
-  return false;
+  // A segment within its distance of p–q has a point within that and |pq| / 2 of its
+  // midpoint (with room for rounding: more are asked, none is missed).
+  const double radius = (bands.maxDistance + 0.5 * (q - p).norm()) * (1 + 1e-9) + 1e-300;
+  bool in = false;
+  bands.grid.visit(0.5 * (p + q), radius, [&](const SegmentGrid::Seg& sg, double, double) {
+    const BandSegment& s = (*bands.segs)[sg.owner];
+    in = in || (boxDistance(lo, hi, s.lo, s.hi) <= s.distance && segmentSegmentDistance(p, q, s.a, s.b) <= s.distance);
+  });
+  return in;
 }
 
 long long edgeKey(int a, int b) {
@@ -423,7 +431,7 @@ SupportRefinementResult refineSupports(Garment& garmentInOut, const std::vector<
       if (segs[p].empty()) break;
       const auto h = piece.mesh.halfedge_handle(e, 0);
       const auto va = piece.mesh.from_vertex_handle(h), vb = piece.mesh.to_vertex_handle(h);
-      if (!inAnyBand(segs[p], piece.pattern(va), piece.pattern(vb))) continue;
+      if (!inAnyBand(grids[p], piece.pattern(va), piece.pattern(vb))) continue;
       double l2, l3;
       edgeLengths(piece, e, &l2, &l3);
       r.maxBandEdgeLength = std::max({r.maxBandEdgeLength, l2, l3});
