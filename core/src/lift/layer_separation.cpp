@@ -279,7 +279,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         if (cells.count(box) > Cells::kMaxCells) bigNear.push_back(box);
         else cells.forEach(box, [&](std::uint64_t k) { near.push_back(k); });
       }
-    std::sort(near.begin(), near.end());
+    radixSortStable(near, [](std::uint64_t k) { return k; });
     near.erase(std::unique(near.begin(), near.end()), near.end());
     for (size_t m = 0; m < fabric.size(); ++m)
       for (const auto& t : fabric[m].triangles) {
@@ -337,7 +337,9 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
       if (grid.count(b) > Cells::kMaxCells) bigTris.push_back(static_cast<int>(i));
       else grid.forEach(b, [&](std::uint64_t k) { gridEntries.push_back({k, static_cast<int>(i)}); });
     }
-    std::sort(gridEntries.begin(), gridEntries.end());
+    // Made in increasing triangle: sorted stably by key, the order std::sort gives (a
+    // tenth of the 5 mm sweatshirt's layer separation, ~4·10^6 entries).
+    radixSortStable(gridEntries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
   }
   // The tested triangles that meet `box` (at `at`), in increasing order; any thread.
   auto trianglesMeeting = [&](const Box& box, const PositionView& at) {
