@@ -22,6 +22,7 @@
 
 #include "trueseams/garment/boundary_range.h"
 #include "trueseams/garment/piece.h"
+#include "trueseams/util/radix_sort.h"
 #include "trueseams/util/segment_grid.h"
 
 namespace trueseams {
@@ -904,7 +905,10 @@ std::vector<int> renumberForLocality(FabricMesh& m) {
     const auto y = static_cast<std::uint32_t>((m.positions[i][1] - lo[1]) * scale);
     key[i] = {spread(x) | spread(y) << 1, static_cast<int>(i)};
   }
-  std::sort(key.begin(), key.end());
+  // Made in increasing node: sorted stably by key, the order std::sort gives (the
+  // triangles' sort below likewise: a stable sort by the lowest corner, not a comparison
+  // sort of ~10^6 of them).
+  radixSortStable(key, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
   for (size_t k = 0; k < n; ++k) to[key[k].second] = static_cast<int>(k);
   auto permute = [&](auto& values) {
     if (values.size() != n) return;  // not filled (yet)
@@ -919,9 +923,8 @@ std::vector<int> renumberForLocality(FabricMesh& m) {
   permute(m.onSeamLine);
   for (auto& t : m.triangles)
     for (int& v : t) v = to[v];
-  auto lowest = [](const std::array<int, 3>& t) { return std::min({t[0], t[1], t[2]}); };
-  std::stable_sort(m.triangles.begin(), m.triangles.end(),
-                   [&](const std::array<int, 3>& a, const std::array<int, 3>& b) { return lowest(a) < lowest(b); });
+  radixSortStable(m.triangles,
+                  [](const std::array<int, 3>& t) { return static_cast<std::uint64_t>(std::min({t[0], t[1], t[2]})); });
   return to;
 }
 
