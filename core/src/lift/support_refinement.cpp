@@ -77,7 +77,8 @@ bool tooLongForBands(const BandGrid& bands, const Vec2d& p, const Vec2d& q, doub
   // (within that reach of the edge, so within reach + |pq| / 2 of its midpoint).
   const double reach = bands.maxDistance + (o.grading > 0 ? (len - o.targetEdgeLength) / o.grading : 0.0);
   bool tooLong = false;
-  bands.grid.visit(0.5 * (p + q), reach + 0.5 * (q - p).norm(), [&](const SegmentGrid::Seg& sg, double, double) {
+  const double half = 0.5 * (q - p).norm();
+  bands.grid.visit(0.5 * (p + q), reach + half, [&](const SegmentGrid::Seg& sg, double fromMid, double) {
     if (tooLong) return;
     const BandSegment& s = (*bands.segs)[sg.owner];
     auto allowed = [&](double dist) {
@@ -86,7 +87,9 @@ bool tooLongForBands(const BandGrid& bands, const Vec2d& p, const Vec2d& q, doub
       return o.targetEdgeLength + o.grading * (dist - s.distance);
     };
     // A lower bound on the distance gives a lower bound on the allowed length, enough to
-    // skip most segments.
+    // skip most segments: first the one the grid gives for free (the segment's distance
+    // from the midpoint less half the edge, a little less for rounding), then the boxes'.
+    if (allowed(fromMid - half - 1e-9 * (fromMid + half)) >= len) return;
     if (allowed(boxDistance(lo, hi, s.lo, s.hi)) >= len) return;
     tooLong = allowed(segmentSegmentDistance(p, q, s.a, s.b)) < len;
   });
