@@ -2,7 +2,7 @@
 # Table-1-style benchmark (issue 12 item 1): `trueseams apply` end to end on garment-scale
 # inputs, one row per garment: input vertices, output vertices, stage times, peak memory,
 # output vertices per second per core; then the animation-frame path (apply --frames) on
-# the skirt. With BENCH_OLD=/path/to/old/trueseams every garment runs with both binaries,
+# the skirt, and one frame of the sweatshirt-scale garment. With BENCH_OLD=/path/to/old/trueseams every garment runs with both binaries,
 # alternated, rows side by side. Figures are recorded in docs/benchmarks/table1.md.
 # BENCH_THREADS="1 2" runs each garment with `--threads 1` and `--threads 2` (default "0":
 # every core); per core = output vertices per second / threads.
@@ -107,3 +107,19 @@ PY
     echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
   done
 fi
+
+# The sweatshirt-scale garment's own drape as a frame: the skirt's drape gives the normal
+# field and the layer separation little to do, this one much, and a frame does it again.
+mkdir -p "$work/sweat_frames"
+cp "$work/sweat5/sweatshirt.obj" "$work/sweat_frames/g0.obj"
+echo
+echo "frames (sweatshirt, 5 mm input, apply --frames, its own drape as 1 frame, --frame-files ply,threads, --threads 1):"
+/usr/bin/time -f "%e %M" -o "$work/time.txt" "$new" apply "$work/sweat5/sweatshirt.json" --frames "$work/sweat_frames/*.obj" \
+  --frame-files ply,threads --threads 1 -o "$work/sweat_frames_out" 2>/dev/null | grep -E "^(prepared|frame|wrote)" | sed "s|$work/||g"
+read -r wall maxkb < "$work/time.txt"
+echo "wall ${wall} s, peak $((maxkb / 1024)) MiB"
+python3 - "$work/sweat_frames_out/g0/report.json" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))["timings_s"]
+print("frame stages: " + ", ".join(f"{k} {v:.2f} s" for k, v in t.items()))
+PY
