@@ -88,20 +88,32 @@ class BoxGrid {
       // A filed box's low cell lies in the blocks' bounds, under 2^27 cells from their corner.
       entries_[e] = {id, {static_cast<int>(l[0] - origin_[0]), static_cast<int>(l[1] - origin_[1]), static_cast<int>(l[2] - origin_[2])}};
     }
-    long long blocks = 1;
-    for (int k = 0; k < 3; ++k) blocks *= bhi_[k] - blo_[k] + 1;
-    blockOf_.assign(static_cast<size_t>(blocks), -1);
+    // Occupied blocks numbered in increasing block (the keys are sorted: a block's entries
+    // lie together).
     for (size_t e = 0; e < keys_.size(); ++e) {
-      int& b = blockOf_[keys_[e] >> 9];
-      if (b < 0) b = static_cast<int>(masks_.size()), masks_.push_back({}), begin_.push_back(static_cast<int>(e));
+      if (e == 0 || keys_[e] >> 9 != keys_[e - 1] >> 9) masks_.push_back({}), begin_.push_back(static_cast<int>(e));
       const int bit = static_cast<int>(keys_[e] & 511);
-      masks_[b][bit >> 6] |= 1ULL << (bit & 63);
+      masks_.back()[bit >> 6] |= 1ULL << (bit & 63);
     }
     begin_.push_back(static_cast<int>(keys_.size()));
+    size_t slots = 16;
+    while (slots < 2 * masks_.size()) slots *= 2;
+    tableKey_.assign(slots, 0);
+    tableSlot_.assign(slots, -1);
+    tableShift_ = 64;
+    for (size_t k = slots; k > 1; k >>= 1) --tableShift_;
+    for (size_t b = 0; b < masks_.size(); ++b) {
+      const std::uint64_t block = keys_[static_cast<size_t>(begin_[b])] >> 9;
+      size_t h = hash(block);
+      while (tableKey_[h] != 0) h = (h + 1) & (slots - 1);
+      tableKey_[h] = block + 1;
+      tableSlot_[h] = static_cast<int>(b);
+    }
     // Per occupied block, where each of its 512 cells' entries start (and the block's end):
     // a query finds a cell's segments without a search.
     cellStart_.assign(masks_.size() * 513, 0);
-    for (size_t e = 0; e < keys_.size(); ++e) ++cellStart_[blockOf_[keys_[e] >> 9] * 513 + (keys_[e] & 511) + 1];
+    for (size_t b = 0; b < masks_.size(); ++b)
+      for (int e = begin_[b]; e < begin_[b + 1]; ++e) ++cellStart_[b * 513 + (keys_[static_cast<size_t>(e)] & 511) + 1];
     for (size_t b = 0; b < masks_.size(); ++b) {
       int* cs = &cellStart_[b * 513];
       cs[0] = begin_[b];
@@ -173,7 +185,7 @@ class BoxGrid {
     for (long long bx = lo[0]; bx <= hi[0]; ++bx)
       for (long long by = lo[1]; by <= hi[1]; ++by)
         for (long long bz = lo[2]; bz <= hi[2]; ++bz) {
-          const int bi = blockOf_[blockIndex(bx, by, bz)];
+          const int bi = slotOf(static_cast<std::uint64_t>(blockIndex(bx, by, bz)));
           if (bi < 0) continue;
           const auto& m = masks_[bi];
           for (long long x = std::max(a[0], 8 * bx); x <= std::min(b[0], 8 * bx + 7); ++x)
@@ -209,7 +221,20 @@ class BoxGrid {
   std::vector<Entry> entries_;  // in keys_' order
   long long origin_[3] = {0, 0, 0};  // the first cell of the first block
   long long blo_[3] = {0, 0, 0}, bhi_[3] = {0, 0, 0};
-  std::vector<int> blockOf_;
+  // Occupied block (index over the blocks' bounds) -> its number, in an open-addressing
+  // table: an array over the bounds was 40 MB on the skirt (10^7 blocks, 2,458 of them
+  // occupied), the largest part of the threads stage's peak memory.
+  std::vector<std::uint64_t> tableKey_;  // block + 1; 0: an empty slot
+  std::vector<int> tableSlot_;
+  int tableShift_ = 64;
+  size_t hash(std::uint64_t block) const { return static_cast<size_t>((block * 0x9E3779B97F4A7C15ULL) >> tableShift_); }
+  int slotOf(std::uint64_t block) const {
+    const size_t mask = tableKey_.size() - 1;
+    for (size_t h = hash(block);; h = (h + 1) & mask) {
+      if (tableKey_[h] == block + 1) return tableSlot_[h];
+      if (tableKey_[h] == 0) return -1;
+    }
+  }
   std::vector<int> begin_;  // per occupied block, its first entry (and one past the last)
   std::vector<int> cellStart_;  // per occupied block, 513 entry offsets: cell bit's entries are [bit, bit + 1)
   std::vector<std::array<std::uint64_t, 8>> masks_;
