@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
 #include "trueseams/util/error.h"
-#include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
 namespace lift {
@@ -48,8 +46,8 @@ std::vector<RestAngle> ironingRestAngles(const std::vector<std::array<int, 3>>& 
       const long long key = (static_cast<long long>(std::min(a, b)) << 32) | static_cast<unsigned>(std::max(a, b));
       he.push_back({key, t[(k + 2) % 3], a < b ? 1 : 0});
     }
-  // By key in linear time, stably (the two of an edge in the order made).
-  radixSortStable(he, [](const HalfEdge& x) { return static_cast<std::uint64_t>(x.key); });
+  // In place (a radix sort's second array of them was the skirt's peak memory).
+  std::sort(he.begin(), he.end(), [](const HalfEdge& x, const HalfEdge& y) { return x.key < y.key; });
   // Exactly two half-edges, opposite ways round: an interior, manifold edge (an edge from a
   // node to itself runs both ways).
   auto interior = [&](size_t i, size_t j) {
