@@ -229,6 +229,7 @@ class BoxGrid {
   int tableShift_ = 64;
   size_t hash(std::uint64_t block) const { return static_cast<size_t>((block * 0x9E3779B97F4A7C15ULL) >> tableShift_); }
   int slotOf(std::uint64_t block) const {
+    if (tableKey_.empty()) return -1;  // not built
     const size_t mask = tableKey_.size() - 1;
     for (size_t h = hash(block);; h = (h + 1) & mask) {
       if (tableKey_[h] == block + 1) return tableSlot_[h];
