@@ -15,8 +15,11 @@ using Entry = std::pair<std::uint64_t, int>;
 void sameAsStdSort(std::vector<Entry> v) {
   std::vector<Entry> expected = v;
   std::sort(expected.begin(), expected.end());
+  std::vector<Entry> byOverload = v;
   radixSortStable(v, [](const Entry& e) { return e.first; });
   CHECK(v == expected);
+  radixSortStable(byOverload);  // the (key, index) overload
+  CHECK(byOverload == expected);
 }
 
 }  // namespace
@@ -47,8 +50,11 @@ TEST_CASE("radixSortStable sorts plain keys and keeps equal ones in order", "[ut
   for (auto& k : keys) k = rng() >> (rng() % 64);
   std::vector<std::uint64_t> expected = keys;
   std::sort(expected.begin(), expected.end());
+  std::vector<std::uint64_t> byOverload = keys;
   radixSortStable(keys, [](std::uint64_t k) { return k; });
   CHECK(keys == expected);
+  radixSortStable(byOverload);  // the plain-key overload
+  CHECK(byOverload == expected);
   // Stability by a key that ignores part of the element.
   std::vector<Entry> v;
   for (int i = 0; i < 10000; ++i) v.push_back({rng() % 97, i});

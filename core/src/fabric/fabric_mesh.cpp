@@ -908,7 +908,7 @@ std::vector<int> renumberForLocality(FabricMesh& m) {
   // Made in increasing node: sorted stably by key, the order std::sort gives (the
   // triangles' sort below likewise: a stable sort by the lowest corner, not a comparison
   // sort of ~10^6 of them).
-  radixSortStable(key, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
+  radixSortStable(key);
   for (size_t k = 0; k < n; ++k) to[key[k].second] = static_cast<int>(k);
   auto permute = [&](auto& values) {
     if (values.size() != n) return;  // not filled (yet)

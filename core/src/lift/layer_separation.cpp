@@ -177,7 +177,7 @@ std::vector<Pair> crossings(const std::vector<Tri>& tris, const std::vector<int>
     cells.forEach(boxes[i], [&](std::uint64_t k) { entries.push_back({k, static_cast<int>(i)}); });
   }
   // Made in increasing i: sorted stably by key, the order std::sort gives the pairs.
-  radixSortStable(entries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
+  radixSortStable(entries);
   for (int a : big)
     for (size_t b = 0; b < subset.size(); ++b)
       if (static_cast<int>(b) != a && boxes[a].meets(boxes[b]) &&
@@ -279,7 +279,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
         if (cells.count(box) > Cells::kMaxCells) bigNear.push_back(box);
         else cells.forEach(box, [&](std::uint64_t k) { near.push_back(k); });
       }
-    radixSortStable(near, [](std::uint64_t k) { return k; });
+    radixSortStable(near);
     near.erase(std::unique(near.begin(), near.end()), near.end());
     for (size_t m = 0; m < fabric.size(); ++m)
       for (const auto& t : fabric[m].triangles) {
@@ -339,7 +339,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
     }
     // Made in increasing triangle: sorted stably by key, the order std::sort gives (a
     // tenth of the 5 mm sweatshirt's layer separation, ~4·10^6 entries).
-    radixSortStable(gridEntries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
+    radixSortStable(gridEntries);
   }
   // The tested triangles that meet `box` (at `at`), in increasing order; any thread.
   auto trianglesMeeting = [&](const Box& box, const PositionView& at) {

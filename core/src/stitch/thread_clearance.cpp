@@ -77,7 +77,7 @@ class BoxGrid {
           for (long long z = a[2]; z <= b[2]; ++z) entries.push_back({key(Cell{x, y, z}), static_cast<int>(k)});
     }
     // Made in increasing segment: the order std::sort gives.
-    radixSortStable(entries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
+    radixSortStable(entries);
     keys_.resize(entries.size());
     entries_.resize(entries.size());
     for (int k = 0; k < 3; ++k) origin_[k] = 8 * blo_[k];

@@ -107,7 +107,7 @@ void sortEntries(std::vector<std::pair<Cell, int>>& entries) {
                  entries[i].second};
   }
   // Entries are made in increasing segment within a cell: the order std::sort gives.
-  radixSortStable(packed, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
+  radixSortStable(packed);
   const std::uint64_t mask = (1ULL << 21) - 1;
   for (size_t i = 0; i < packed.size(); ++i) {
     const std::uint64_t k = packed[i].first;
@@ -362,8 +362,8 @@ int separateThreads(const StitchResult& result, const std::vector<FabricMesh>& f
           }
           for (size_t ti = r0; ti < r1; ++ti) triangle(m, ti, true, false);
         }
-      radixSortStable(blockRuns, [](std::uint64_t k) { return k; });
-      radixSortStable(blockTriangles, [](std::uint64_t k) { return k; });
+      radixSortStable(blockRuns);
+      radixSortStable(blockTriangles);
     }
     // (Without the bitmap, the first pass files the large triangles below.)
     if (fresh.empty() && (fileByBlock || !first)) return;

@@ -50,4 +50,15 @@ void radixSortStable(std::vector<T>& v, Key&& key) {
   }
 }
 
+/// Sorts 64-bit keys ascending.
+inline void radixSortStable(std::vector<std::uint64_t>& keys) {
+  radixSortStable(keys, [](std::uint64_t k) { return k; });
+}
+
+/// Sorts (key, index) entries by key, stably: for entries made in increasing index (a
+/// grid's cell entries), the order std::sort gives the pairs.
+inline void radixSortStable(std::vector<std::pair<std::uint64_t, int>>& entries) {
+  radixSortStable(entries, [](const std::pair<std::uint64_t, int>& e) { return e.first; });
+}
+
 }  // namespace trueseams
