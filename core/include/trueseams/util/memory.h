@@ -15,7 +15,7 @@ bool releaseFreedMemory();
 /// freed, leave holes in the heap that the next stage's do not fit, so the heap grows
 /// past them: on the 5 mm sweatshirt it held 198 MB free at the lift's peak, and peak RSS
 /// was 425 MB; mapped, 364 MB (the skirt 404 -> 350 MB), for about twice the page faults
-/// (0.4 s of system time on the skirt). For a run that does each stage once. Call before
+/// (system time 0.46 -> 0.9-1.1 s on the skirt). For a run that does each stage once. Call before
 /// the work, in a program's main; a library host keeps its own settings. Changes no result.
 void mapLargeBlocks();
 
