@@ -102,8 +102,12 @@ class BoxGrid {
     tableSlot_.assign(slots, -1);
     tableShift_ = 64;
     for (size_t k = slots; k > 1; k >>= 1) --tableShift_;
+    long long blocks = 1;
+    for (int k = 0; k < 3; ++k) blocks *= bhi_[k] - blo_[k] + 1;
+    occupiedBits_.assign(static_cast<size_t>((blocks + 63) / 64), 0);
     for (size_t b = 0; b < masks_.size(); ++b) {
       const std::uint64_t block = keys_[static_cast<size_t>(begin_[b])] >> 9;
+      occupiedBits_[block >> 6] |= 1ULL << (block & 63);
       size_t h = hash(block);
       while (tableKey_[h] != 0) h = (h + 1) & (slots - 1);
       tableKey_[h] = block + 1;
@@ -188,12 +192,21 @@ class BoxGrid {
           const int bi = slotOf(static_cast<std::uint64_t>(blockIndex(bx, by, bz)));
           if (bi < 0) continue;
           const auto& m = masks_[bi];
-          for (long long x = std::max(a[0], 8 * bx); x <= std::min(b[0], 8 * bx + 7); ++x)
-            for (long long y = std::max(a[1], 8 * by); y <= std::min(b[1], 8 * by + 7); ++y)
-              for (long long z = std::max(a[2], 8 * bz); z <= std::min(b[2], 8 * bz + 7); ++z) {
-                const int bit = bitOf(Cell{x, y, z});
-                if ((m[bit >> 6] >> (bit & 63) & 1ULL) && g(bi, bit, x, y, z)) return true;
-              }
+          // A block's bit is (x·8 + y)·8 + z: one word per x, and the cells of a..b in it a
+          // byte pattern (z's bits in each of y's bytes), so the occupied ones are found by
+          // mask and count-trailing-zeros, not cell by cell.
+          const int x0 = static_cast<int>(std::max(a[0], 8 * bx) - 8 * bx), x1 = static_cast<int>(std::min(b[0], 8 * bx + 7) - 8 * bx);
+          const int y0 = static_cast<int>(std::max(a[1], 8 * by) - 8 * by), y1 = static_cast<int>(std::min(b[1], 8 * by + 7) - 8 * by);
+          const int z0 = static_cast<int>(std::max(a[2], 8 * bz) - 8 * bz), z1 = static_cast<int>(std::min(b[2], 8 * bz + 7) - 8 * bz);
+          const std::uint64_t zBits = ((1ULL << (z1 - z0 + 1)) - 1) << z0;
+          std::uint64_t yBytes = 0;
+          for (int y = y0; y <= y1; ++y) yBytes |= 1ULL << (8 * y);
+          const std::uint64_t select = zBits * yBytes;  // zBits < 2^8: no carries
+          for (int x = x0; x <= x1; ++x)
+            for (std::uint64_t w = m[x] & select; w != 0; w &= w - 1) {
+              const int low = __builtin_ctzll(w);
+              if (g(bi, x * 64 + low, 8 * bx + x, 8 * by + (low >> 3), 8 * bz + (low & 7))) return true;
+            }
         }
     return false;
   }
@@ -221,6 +234,9 @@ class BoxGrid {
   std::vector<Entry> entries_;  // in keys_' order
   long long origin_[3] = {0, 0, 0};  // the first cell of the first block
   long long blo_[3] = {0, 0, 0}, bhi_[3] = {0, 0, 0};
+  // One bit per block over the bounds (at most 2^24: 2 MB): a query in empty blocks, most
+  // of them, reads a bit instead of probing the table below.
+  std::vector<std::uint64_t> occupiedBits_;
   // Occupied block (index over the blocks' bounds) -> its number, in an open-addressing
   // table: an array over the bounds was 40 MB on the skirt (10^7 blocks, 2,458 of them
   // occupied), the largest part of the threads stage's peak memory.
@@ -229,7 +245,7 @@ class BoxGrid {
   int tableShift_ = 64;
   size_t hash(std::uint64_t block) const { return static_cast<size_t>((block * 0x9E3779B97F4A7C15ULL) >> tableShift_); }
   int slotOf(std::uint64_t block) const {
-    if (tableKey_.empty()) return -1;  // not built
+    if (tableKey_.empty() || !(occupiedBits_[block >> 6] >> (block & 63) & 1ULL)) return -1;  // not built, or empty
     const size_t mask = tableKey_.size() - 1;
     for (size_t h = hash(block);; h = (h + 1) & mask) {
       if (tableKey_[h] == block + 1) return tableSlot_[h];
