@@ -1,7 +1,9 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Dense>
+#include <climits>
 #include <cstdio>
+#include <random>
 
 #include "lift/lift_test_support.h"
 #include "trueseams/fixtures/fixtures.h"
@@ -290,6 +292,70 @@ TEST_CASE("the seamed surface merges seam vertices and their normals, frames upd
   const SeamedSurface fresh = buildSeamedSurface(moved);
   REQUIRE(fresh.points.size() == s.points.size());
   for (size_t i = 0; i < s.points.size(); ++i) CHECK(s.points[i] == fresh.points[i]);
+}
+
+TEST_CASE("the seamed surface lists a scattered piece's triangles along its pattern, the same for every drape", "[lift]") {
+  // A 60 x 60 grid piece whose vertices and faces are numbered at random, as a support
+  // refinement's splits leave them: the surface still reads nearby points one triangle
+  // after another, and maps every face and corner back.
+  const int n = 60;
+  Piece p;
+  p.name = "shuffled";
+  std::vector<int> vorder((n + 1) * (n + 1));
+  for (size_t i = 0; i < vorder.size(); ++i) vorder[i] = static_cast<int>(i);
+  std::mt19937 rng(7);
+  std::shuffle(vorder.begin(), vorder.end(), rng);
+  std::vector<VertexHandle> at(vorder.size());
+  for (int lattice : vorder) {
+    const Vec2d q(lattice % (n + 1), lattice / (n + 1));
+    at[lattice] = p.addVertex(Vec3d(q[0], q[1], 0.01 * q[0] * q[1]), q);
+    p.setWorldId(at[lattice], lattice);
+  }
+  std::vector<std::array<int, 3>> faces;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+      faces.push_back({a, b, c});
+      faces.push_back({a, c, d});
+    }
+  std::shuffle(faces.begin(), faces.end(), rng);
+  for (const auto& f : faces) p.mesh.add_face(at[f[0]], at[f[1]], at[f[2]]);
+  Garment g;
+  g.pieces.push_back(p);
+
+  const SeamedSurface s = buildSeamedSurface(g);
+  REQUIRE(s.points.size() == vorder.size());
+  REQUIRE(s.triangles.size() == faces.size());
+  double span = 0, pieceSpan = 0;
+  for (auto f : g.pieces[0].mesh.faces()) {
+    const int t = s.triangleOf(0, f.idx());
+    CHECK(s.trianglePiece[t] == 0);
+    CHECK(s.triangleFace[t] == f.idx());
+    int k = 0, lo = INT_MAX, hi = INT_MIN, plo = INT_MAX, phi = INT_MIN;
+    for (auto v : g.pieces[0].mesh.fv_range(f)) {
+      CHECK(s.triangles[t][k] == s.pieceVertex[0][v.idx()]);
+      CHECK(s.patternCorners[t][k] == g.pieces[0].pattern(v));
+      CHECK(s.points[s.triangles[t][k]] == g.pieces[0].mesh.point(v));
+      lo = std::min(lo, s.triangles[t][k]), hi = std::max(hi, s.triangles[t][k]);
+      plo = std::min(plo, v.idx()), phi = std::max(phi, v.idx());
+      ++k;
+    }
+    span += hi - lo;
+    pieceSpan += phi - plo;
+  }
+  span /= double(faces.size());
+  pieceSpan /= double(faces.size());
+  CAPTURE(span, pieceSpan);
+  CHECK(pieceSpan > 1000);  // the piece's own numbering: a third of its vertices apart
+  CHECK(span < 2 * (n + 1));  // along the Morton curve: about a row of the grid (61.7)
+
+  // Another drape of the same piece: the same order.
+  Garment moved = g;
+  for (auto v : moved.pieces[0].mesh.vertices()) moved.pieces[0].mesh.point(v) += Vec3d(0, 0, 3.0 * moved.pieces[0].pattern(v)[0]);
+  const SeamedSurface m = buildSeamedSurface(moved);
+  CHECK(m.triangles == s.triangles);
+  CHECK(m.pieceVertex == s.pieceVertex);
+  CHECK(m.pieceTriangle == s.pieceTriangle);
 }
 
 TEST_CASE("the reference normals do not change when a face around a vertex is split, at any scale", "[lift]") {

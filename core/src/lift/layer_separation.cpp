@@ -236,7 +236,7 @@ LayerSeparationResult separateLayers(const SeamedSurface& surface, const std::ve
   if (!any) return r;
   auto looked = [&](int node) {
     const FabricNodeSupport& s = nodes[node];
-    return s.piece >= 0 && s.piece < int(surface.pieceTriangleOffset.size()) && look[surface.triangleOf(s.piece, s.face)];
+    return s.piece >= 0 && s.piece < int(surface.pieceTriangle.size()) && look[surface.triangleOf(s.piece, s.face)];
   };
   std::vector<Tri> tris;
   for (size_t m = 0; m < fabric.size(); ++m)

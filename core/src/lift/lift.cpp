@@ -11,10 +11,8 @@ namespace lift {
 
 namespace {
 bool validSupport(const SeamedSurface& s, const FabricNodeSupport& n) {
-  if (n.piece < 0 || n.piece >= int(s.pieceTriangleOffset.size())) return false;
-  const int end = n.piece + 1 < int(s.pieceTriangleOffset.size()) ? s.pieceTriangleOffset[n.piece + 1]
-                                                                  : int(s.triangles.size());
-  return n.face >= 0 && s.pieceTriangleOffset[n.piece] + n.face < end;
+  if (n.piece < 0 || n.piece >= int(s.pieceTriangle.size())) return false;
+  return n.face >= 0 && n.face < int(s.pieceTriangle[n.piece].size());
 }
 }  // namespace
 

@@ -34,16 +34,22 @@ struct SeamedSurface {
   std::vector<int> triangleFace;
   /// `pieceVertex[p][v]`: surface vertex of vertex `v` of piece `p`.
   std::vector<std::vector<int>> pieceVertex;
-  /// `pieceTriangleOffset[p] + f`: surface triangle of face `f` of piece `p`.
-  std::vector<int> pieceTriangleOffset;
+  /// `pieceTriangle[p][f]`: surface triangle of face `f` of piece `p`.
+  std::vector<std::vector<int>> pieceTriangle;
   /// How many piece vertices were merged into each surface vertex (1 = not on a seam).
   std::vector<int> multiplicity;
 
-  int triangleOf(int piece, int face) const { return pieceTriangleOffset[piece] + face; }
+  int triangleOf(int piece, int face) const { return pieceTriangle[piece][face]; }
 };
 
 /// Builds the seamed surface of `garment`: vertices with the same world id (>= 0) are
 /// merged across and within pieces; a vertex with world id -1 stays on its own.
+/// Triangles come piece by piece, each piece's along a Morton curve of their pattern-space
+/// centroids, and vertices in the order the triangles first use them (then any a face
+/// does not use): the support refinement numbers faces and vertices in the order it split
+/// them, scattered over the garment, and every pass over the surface read its points at
+/// random (the skirt's reference normals: 0.05-0.08 s of a frame). The order depends on
+/// the connectivity and the pattern only, so every drape of a garment gets the same.
 /// Precondition: the pieces' meshes have no deleted elements (garbage collected).
 SeamedSurface buildSeamedSurface(const Garment& garment);
 
