@@ -98,3 +98,45 @@ TEST_CASE("L-BFGS stops at once on a zero gradient and leaves x alone", "[util]"
   CHECK(x[0] == 2.0);
   CHECK(x[1] == -3.0);
 }
+
+TEST_CASE("L-BFGS goes on from a kept history further than from a fresh start, and ignores one made for other unknowns", "[util]") {
+  // The ill-conditioned quadratic again (condition number 1e6), its centre moved a little
+  // between two runs of 25 evaluations each (an augmented Lagrangian's next outer
+  // iteration: the multipliers move, the curvature stays), at three scales.
+  const int n = 50;
+  for (double s : {1e-3, 1.0, 1e3}) {
+    INFO("objective scaled by " << s);
+    auto objective = [&](double centre, int size) {
+      return [=](const double* x, double* g) {
+        double v = 0;
+        for (int i = 0; i < size; ++i) {
+          const double w = s * std::pow(1e6, double(i) / (size - 1));
+          v += 0.5 * w * (x[i] - centre) * (x[i] - centre);
+          g[i] = w * (x[i] - centre);
+        }
+        return v;
+      };
+    };
+    LbfgsOptions o;
+    o.maxEvaluations = 25;
+    o.ftolRel = 0;
+    o.xtolRel = 0;
+    std::vector<double> first(n, 0.0);
+    LbfgsHistory kept;
+    minimizeLbfgs(n, first.data(), objective(1.0, n), o, &kept);
+    REQUIRE(kept.stored == o.history);
+    std::vector<double> fresh = first, carried = first;
+    const LbfgsResult a = minimizeLbfgs(n, fresh.data(), objective(1.01, n), o);
+    const LbfgsResult b = minimizeLbfgs(n, carried.data(), objective(1.01, n), o, &kept);
+    CAPTURE(a.value, b.value);
+    CHECK(b.value < a.value);
+    // Pairs for 49 unknowns: dropped, the run is a fresh start's to the bit.
+    LbfgsHistory other;
+    std::vector<double> x49(n - 1, 0.0);
+    minimizeLbfgs(n - 1, x49.data(), objective(1.0, n - 1), o, &other);
+    std::vector<double> again = first;
+    const LbfgsResult c = minimizeLbfgs(n, again.data(), objective(1.01, n), o, &other);
+    CHECK(c.value == a.value);
+    CHECK(again == fresh);
+  }
+}

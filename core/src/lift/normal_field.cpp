@@ -458,6 +458,8 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
       for (int g : part.gaps) w = std::max(w, gapWeight * gapViolation(al.unit, g));
       return w;
     };
+    LbfgsHistory history;
+    double historyRho = 0;
     LbfgsOptions lbfgs;
     lbfgs.history = options.lbfgsHistory;
     lbfgs.maxEvaluations = options.maxInnerEvaluations;
@@ -467,9 +469,16 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     for (int it = 0; it < options.maxIterations; ++it) {
       ++part.iterations;
       part.copyMultipliers();
+      // The iteration before's correction pairs while the penalty stays: the multipliers'
+      // step changes the objective little, and starting from their curvature instead of
+      // a steepest-descent step took the 5 mm sweatshirt's field 43 -> 32 outer iterations
+      // (objective Σ‖N − N̄‖² 2681.6 -> 2676.9); under a penalty ten times larger they are
+      // a poor guess (kept then too, one run left 4 crossing pairs after layer separation).
+      if (part.rho != historyRho) history.clear();
+      historyRho = part.rho;
       // x holds the best point found; the outer loop decides whether it is good enough.
       minimizeLbfgs(static_cast<int>(x.size()), x.data(),
-                    [&](const double* xs, double* grad) { return part.value(xs, grad); }, lbfgs);
+                    [&](const double* xs, double* grad) { return part.value(xs, grad); }, lbfgs, &history);
       part.normalise(x.data());
       for (size_t k = 0; k < part.vars.size(); ++k)
         for (int c = 0; c < 3; ++c) x[3 * k + c] = al.unit[part.vars[k]][c];  // keep ‖x‖ = 1
@@ -499,6 +508,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
         for (int e : part.edges) al.lambda[e] = 0;
         for (int g : part.gaps) al.gapLambda[g] = 0;
         part.rho = 10.0;
+        history.clear();
         previous = best = worst;
         continue;
       }

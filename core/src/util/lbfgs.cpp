@@ -32,7 +32,7 @@ double sum4(int n, F&& f) {
 }  // namespace
 
 LbfgsResult minimizeLbfgs(int n, double* xData, const std::function<double(const double*, double*)>& f,
-                          const LbfgsOptions& o) {
+                          const LbfgsOptions& o, LbfgsHistory* history) {
   TRUESEAMS_ASSERT(n >= 1 && o.history >= 1 && o.maxEvaluations >= 1 && o.ftolRel >= 0 && o.xtolRel >= 0 &&
                        o.armijo > 0 && o.armijo < o.curvature && o.curvature < 1,
                    "invalid LbfgsOptions");
@@ -40,16 +40,29 @@ LbfgsResult minimizeLbfgs(int n, double* xData, const std::function<double(const
   const size_t un = static_cast<size_t>(n);
   std::vector<double> x(xData, xData + un), g(un), d(un), xt(un), gt(un), q(un);
   const int m = o.history;
-  std::vector<std::vector<double>> s(m, std::vector<double>(un)), y(m, std::vector<double>(un));
-  std::vector<double> rho(m), alpha(m);
-  int stored = 0, newest = -1;  // circular: pairs newest, newest-1, ... (mod m)
+  LbfgsHistory local;
+  LbfgsHistory& h = history ? *history : local;
+  if (h.n != n || static_cast<int>(h.s.size()) != m) {
+    h.n = n;
+    h.s.assign(m, std::vector<double>(un));
+    h.y.assign(m, std::vector<double>(un));
+    h.rho.assign(m, 0.0);
+    h.stored = 0;
+    h.newest = -1;
+    h.gamma = 0;
+  }
+  std::vector<std::vector<double>>&s = h.s, &y = h.y;
+  std::vector<double>& rho = h.rho;
+  std::vector<double> alpha(m);
+  int& stored = h.stored;
+  int& newest = h.newest;  // circular: pairs newest, newest-1, ... (mod m)
   auto pair = [&](int k) { return (newest - k + m) % m; };  // k-th newest pair
 
   double fx = f(x.data(), g.data());
   ++r.evaluations;
   r.value = fx;
   TRUESEAMS_ASSERT(std::isfinite(fx), "L-BFGS: objective not finite at the start");
-  double gamma = 0;  // H0 = γ I, γ = sᵀy / yᵀy of the newest pair
+  double& gamma = h.gamma;  // H0 = γ I, γ = sᵀy / yᵀy of the newest pair
   while (true) {
     // Two-loop recursion (Nocedal & Wright, Alg. 7.4): d = −H g, each update fused with the
     // next dot product.

@@ -11,6 +11,7 @@
 // bisection (Lewis & Overton), which needs no second derivative and tolerates the C¹
 // (not C²) max(0, ·)² terms of an augmented Lagrangian.
 #include <functional>
+#include <vector>
 
 namespace trueseams {
 
@@ -37,10 +38,24 @@ struct LbfgsResult {
   Stop stop = Stop::MaxEvaluations;
 };
 
+/// Correction pairs kept from one minimisation for the next of a similar objective (an
+/// augmented Lagrangian's next outer iteration, its multipliers moved): the next starts
+/// with their curvature instead of a steepest-descent step. Plain data; empty = none.
+struct LbfgsHistory {
+  int n = 0;                           ///< unknowns the pairs were made for
+  std::vector<std::vector<double>> s, y;  ///< history slots, n values each
+  std::vector<double> rho;             ///< 1 / sᵀy per slot
+  int stored = 0, newest = -1;         ///< pairs held; the newest's slot (circular)
+  double gamma = 0;                    ///< H0 = γ I, from the newest pair
+  void clear() { *this = LbfgsHistory(); }
+};
+
 /// Minimises f from x (n values, overwritten with the result; never worse than the start).
 /// `f(x, grad)` returns f(x) and writes ∇f(x) into grad (n values; never null here).
 /// Preconditions: n >= 1; f finite at the start; options as documented.
+/// `history` (optional): pairs to start from, if made for n unknowns with as many slots as
+/// options.history; on return, this run's pairs.
 LbfgsResult minimizeLbfgs(int n, double* x, const std::function<double(const double* x, double* grad)>& f,
-                          const LbfgsOptions& options = {});
+                          const LbfgsOptions& options = {}, LbfgsHistory* history = nullptr);
 
 }  // namespace trueseams
