@@ -442,6 +442,12 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
   // penalty leaves L-BFGS no step to take (the flat-packed shirt at 5 mm triangles:
   // stalled at 0.002 rad for 400 iterations, 101 s; capped, 15 iterations, 15 s).
   const double rhoMax = mg > 0 ? 1e6 : 1e12;
+  // 100 rather than 10: from 10 the first outer iterations, their L-BFGS budget spent, did
+  // little a tenfold penalty would not redo (outer iterations 32 -> 25 on the 5 mm
+  // sweatshirt, 28 -> 23, 29 -> 26, 29 -> 25 on the shirts, each objective Σ‖N − N̄‖² the
+  // same or lower within 0.05 %, no crossing pairs left; from 1000: 23, its objective
+  // 0.7 % higher).
+  constexpr double kInitialPenalty = 100.0;
   // The augmented Lagrangian of one part, from its current normals; multipliers start at 0.
   auto solvePart = [&](Part& part) {
     for (int e : part.edges) al.lambda[e] = 0;
@@ -463,7 +469,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
     LbfgsOptions lbfgs;
     lbfgs.history = options.lbfgsHistory;
     lbfgs.maxEvaluations = options.maxInnerEvaluations;
-    part.rho = 10.0;
+    part.rho = kInitialPenalty;
     double previous = partWorst(), best = previous;
     int stalledFor = 0, restarts = 0;
     for (int it = 0; it < options.maxIterations; ++it) {
@@ -507,7 +513,7 @@ NormalFieldResult solveNormalField(const NormalFieldProblem& problem, const Seam
         stalledFor = 0;
         for (int e : part.edges) al.lambda[e] = 0;
         for (int g : part.gaps) al.gapLambda[g] = 0;
-        part.rho = 10.0;
+        part.rho = kInitialPenalty;
         history.clear();
         previous = best = worst;
         continue;
