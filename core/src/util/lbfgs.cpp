@@ -51,7 +51,8 @@ LbfgsResult minimizeLbfgs(int n, double* xData, const std::function<double(const
     h.newest = -1;
     h.gamma = 0;
   }
-  std::vector<std::vector<double>>&s = h.s, &y = h.y;
+  std::vector<std::vector<double>>& s = h.s;
+  std::vector<std::vector<double>>& y = h.y;
   std::vector<double>& rho = h.rho;
   std::vector<double> alpha(m);
   int& stored = h.stored;
