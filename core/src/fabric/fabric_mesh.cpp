@@ -22,6 +22,7 @@
 
 #include "trueseams/garment/boundary_range.h"
 #include "trueseams/garment/piece.h"
+#include "trueseams/util/morton.h"
 #include "trueseams/util/radix_sort.h"
 #include "trueseams/util/segment_grid.h"
 
@@ -891,19 +892,11 @@ std::vector<int> renumberForLocality(FabricMesh& m) {
   }
   const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
   const double scale = span > 0 ? 65535.0 / span : 0.0;
-  auto spread = [](std::uint32_t x) {  // the 16 bits of x to the even bits of the result
-    std::uint64_t v = x & 0xffff;
-    v = (v | (v << 8)) & 0x00ff00ffULL;
-    v = (v | (v << 4)) & 0x0f0f0f0fULL;
-    v = (v | (v << 2)) & 0x33333333ULL;
-    v = (v | (v << 1)) & 0x55555555ULL;
-    return v;
-  };
   std::vector<std::pair<std::uint64_t, int>> key(n);
   for (size_t i = 0; i < n; ++i) {
     const auto x = static_cast<std::uint32_t>((m.positions[i][0] - lo[0]) * scale);
     const auto y = static_cast<std::uint32_t>((m.positions[i][1] - lo[1]) * scale);
-    key[i] = {spread(x) | spread(y) << 1, static_cast<int>(i)};
+    key[i] = {mortonKey(x & 0xffff, y & 0xffff), static_cast<int>(i)};
   }
   // Made in increasing node: sorted stably by key, the order std::sort gives (the
   // triangles' sort below likewise: a stable sort by the lowest corner, not a comparison

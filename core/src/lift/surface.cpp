@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "trueseams/util/error.h"
+#include "trueseams/util/morton.h"
 #include "trueseams/util/radix_sort.h"
 
 namespace trueseams {
@@ -42,7 +43,7 @@ SeamedSurface buildSeamedSurface(const Garment& garment) {
     const TriMesh& m = piece.mesh;
     auto& map = s.pieceVertex[p];
     map.assign(m.n_vertices(), -1);
-    // Pattern-space centroids, 21 bits an axis over the piece's bounds, interleaved.
+    // Pattern-space centroids, 21 bits an axis over the piece's bounds, Morton keys.
     std::vector<Vec2d> centroid(m.n_faces());
     Vec2d lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
     for (auto f : m.faces()) {
@@ -55,20 +56,15 @@ SeamedSurface buildSeamedSurface(const Garment& garment) {
       lo.minimize(centroid[f.idx()]);
       hi.maximize(centroid[f.idx()]);
     }
-    auto spread = [](std::uint64_t x) {  // 21 bits to every other of 42
-      std::uint64_t r = 0;
-      for (int b = 0; b < 21; ++b) r |= (x >> b & 1ULL) << (2 * b);
-      return r;
-    };
     order.clear();
     for (size_t f = 0; f < centroid.size(); ++f) {
-      std::uint64_t q[2] = {0, 0};
+      std::uint32_t q[2] = {0, 0};
       for (int c = 0; c < 2; ++c) {
         const double w = hi[c] - lo[c];
         const double u = w > 0 && std::isfinite(w) ? (centroid[f][c] - lo[c]) / w : 0.0;
-        q[c] = static_cast<std::uint64_t>(std::clamp(u, 0.0, 1.0) * ((1 << 21) - 1));  // NaN: 0
+        q[c] = static_cast<std::uint32_t>((u >= 0 ? std::min(u, 1.0) : 0.0) * ((1 << 21) - 1));  // NaN: 0
       }
-      order.push_back({spread(q[0]) | spread(q[1]) << 1, static_cast<int>(f)});
+      order.push_back({mortonKey(q[0], q[1]), static_cast<int>(f)});
     }
     radixSortStable(order);
     s.pieceTriangle[p].assign(m.n_faces(), -1);

@@ -96,23 +96,16 @@ class BoxGrid {
       masks_.back()[bit >> 6] |= 1ULL << (bit & 63);
     }
     begin_.push_back(static_cast<int>(keys_.size()));
-    size_t slots = 16;
-    while (slots < 2 * masks_.size()) slots *= 2;
-    tableKey_.assign(slots, 0);
-    tableSlot_.assign(slots, -1);
-    tableShift_ = 64;
-    for (size_t k = slots; k > 1; k >>= 1) --tableShift_;
     long long blocks = 1;
     for (int k = 0; k < 3; ++k) blocks *= bhi_[k] - blo_[k] + 1;
     occupiedBits_.assign(static_cast<size_t>((blocks + 63) / 64), 0);
     for (size_t b = 0; b < masks_.size(); ++b) {
       const std::uint64_t block = keys_[static_cast<size_t>(begin_[b])] >> 9;
       occupiedBits_[block >> 6] |= 1ULL << (block & 63);
-      size_t h = hash(block);
-      while (tableKey_[h] != 0) h = (h + 1) & (slots - 1);
-      tableKey_[h] = block + 1;
-      tableSlot_[h] = static_cast<int>(b);
     }
+    occupiedBefore_.assign(occupiedBits_.size(), 0);
+    for (size_t w = 1; w < occupiedBits_.size(); ++w)
+      occupiedBefore_[w] = occupiedBefore_[w - 1] + __builtin_popcountll(occupiedBits_[w - 1]);
     // Per occupied block, where each of its 512 cells' entries start (and the block's end):
     // a query finds a cell's segments without a search.
     cellStart_.assign(masks_.size() * 513, 0);
@@ -234,23 +227,18 @@ class BoxGrid {
   std::vector<Entry> entries_;  // in keys_' order
   long long origin_[3] = {0, 0, 0};  // the first cell of the first block
   long long blo_[3] = {0, 0, 0}, bhi_[3] = {0, 0, 0};
-  // One bit per block over the bounds (at most 2^24: 2 MB): a query in empty blocks, most
-  // of them, reads a bit instead of probing the table below.
+  // One bit per block over the bounds (at most 2^24: 2 MB), and per 64 of them the occupied
+  // blocks before: an occupied block's number is its rank, as they are numbered in
+  // increasing block. (An array of numbers over the bounds was 40 MB on the skirt, 10^7
+  // blocks with 2,458 occupied, the largest part of the threads stage's peak memory; a
+  // hash table of the occupied ones was probed by every query in an empty block.)
   std::vector<std::uint64_t> occupiedBits_;
-  // Occupied block (index over the blocks' bounds) -> its number, in an open-addressing
-  // table: an array over the bounds was 40 MB on the skirt (10^7 blocks, 2,458 of them
-  // occupied), the largest part of the threads stage's peak memory.
-  std::vector<std::uint64_t> tableKey_;  // block + 1; 0: an empty slot
-  std::vector<int> tableSlot_;
-  int tableShift_ = 64;
-  size_t hash(std::uint64_t block) const { return static_cast<size_t>((block * 0x9E3779B97F4A7C15ULL) >> tableShift_); }
+  std::vector<int> occupiedBefore_;
   int slotOf(std::uint64_t block) const {
-    if (tableKey_.empty() || !(occupiedBits_[block >> 6] >> (block & 63) & 1ULL)) return -1;  // not built, or empty
-    const size_t mask = tableKey_.size() - 1;
-    for (size_t h = hash(block);; h = (h + 1) & mask) {
-      if (tableKey_[h] == block + 1) return tableSlot_[h];
-      if (tableKey_[h] == 0) return -1;
-    }
+    if (occupiedBits_.empty()) return -1;  // not built
+    const std::uint64_t word = occupiedBits_[block >> 6], bit = 1ULL << (block & 63);
+    if (!(word & bit)) return -1;
+    return occupiedBefore_[block >> 6] + __builtin_popcountll(word & (bit - 1));
   }
   std::vector<int> begin_;  // per occupied block, its first entry (and one past the last)
   std::vector<int> cellStart_;  // per occupied block, 513 entry offsets: cell bit's entries are [bit, bit + 1)
